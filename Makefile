@@ -1,0 +1,132 @@
+# tvg: two-view geometry at the accuracy limit.
+#   make deps    install the Debian packages the project needs (apt-get; root)
+#   make         build/libtvg.a and build/libtvg.so.$(VERSION) (SONAME libtvg.so.$(MAJOR))
+#   make test    build and run every test (Check suites)
+#   make demo    reproduce the paper's Fig. 3 (tables on stdout, PNG plots in build/demo/)
+#   make bench   time tvg against OpenCV on the same data
+#   make install PREFIX=/usr/local DESTDIR=   header, both libraries, tvg.pc
+
+MAJOR := $(shell sed -n 's/^\#define TVG_VERSION_MAJOR \([0-9]*\).*/\1/p' include/tvg.h)
+MINOR := $(shell sed -n 's/^\#define TVG_VERSION_MINOR \([0-9]*\).*/\1/p' include/tvg.h)
+PATCH := $(shell sed -n 's/^\#define TVG_VERSION_PATCH \([0-9]*\).*/\1/p' include/tvg.h)
+VERSION := $(MAJOR).$(MINOR).$(PATCH)
+
+PREFIX ?= /usr/local
+LIBDIR ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
+DESTDIR ?=
+
+CC ?= cc
+CXX ?= c++
+CFLAGS ?= -O2 -g
+CXXFLAGS ?= -O2 -g
+
+WARN := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual \
+        -Wvla -Wundef -Wdouble-promotion -Wconversion
+PROJ_CFLAGS := -std=c99 -fPIC -fvisibility=hidden -DTVG_BUILDING -Iinclude -Isrc $(WARN)
+LAPACK_LIBS := $(shell pkg-config --libs lapacke 2>/dev/null || echo -llapacke) -llapack -lblas -lm
+CHECK_LIBS = $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubunit -lrt -lm -pthread)
+OPENCV_CFLAGS = $(shell pkg-config --cflags opencv4 2>/dev/null)
+OPENCV_LIBS = $(shell pkg-config --libs opencv4 2>/dev/null)
+
+B := build
+SRC := $(wildcard src/*.c)
+OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(SRC))
+STATIC := $(B)/libtvg.a
+SHARED := $(B)/libtvg.so.$(VERSION)
+TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c
+TEST_BIN := $(B)/tests/check_tvg
+
+# Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
+# triangulation), gnuplot (the demo's PNG plots).
+DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-dev check libopencv-dev \
+                libceres-dev gnuplot-nox
+
+.PHONY: all deps test check demo bench install uninstall clean regen
+
+all: $(STATIC) $(SHARED)
+
+deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$missing"; \
+	  SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y $$missing; \
+	fi
+
+$(B)/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h
+	@mkdir -p $(dir $@)
+	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(STATIC): $(OBJ)
+	rm -f $@
+	$(AR) rcs $@ $(OBJ)
+
+$(SHARED): $(OBJ)
+	$(CC) -shared -fPIC -Wl,-soname,libtvg.so.$(MAJOR) -Wl,--no-undefined $(LDFLAGS) \
+	  -o $@ $(OBJ) $(LAPACK_LIBS)
+	ln -sf libtvg.so.$(VERSION) $(B)/libtvg.so.$(MAJOR)
+	ln -sf libtvg.so.$(MAJOR) $(B)/libtvg.so
+
+# src/hyperls_table.c is generated and committed; regenerate after changing the generator.
+regen:
+	python3 tools/gen_hyperls.py > src/hyperls_table.c
+
+# ---- tests --------------------------------------------------------------------------------------
+# The Check suites link the static library, so that they can test internal formulas directly.
+$(TEST_BIN): $(TEST_SRC) tests/testutil.h tests/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c99 -Iinclude -Isrc -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) \
+	  $(TEST_SRC) -o $@ $(STATIC) $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
+
+test check: deps
+	$(MAKE) all $(TEST_BIN)
+	$(TEST_BIN)
+
+# ---- demo and bench -----------------------------------------------------------------------------
+$(B)/demo/fig3: demo/fig3.c demo/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c99 -Iinclude -Idemo $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) demo/fig3.c \
+	  -o $@ $(STATIC) $(LAPACK_LIBS) $(LDFLAGS)
+
+demo: deps
+	$(MAKE) $(B)/demo/fig3
+	$(B)/demo/fig3 $(B)/demo
+	cd $(B)/demo && gnuplot ../../demo/fig3.gp
+	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png"
+
+$(B)/bench/bench_homography: bench/bench_homography.cpp demo/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude -Idemo $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
+	  bench/bench_homography.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
+
+bench: deps
+	$(MAKE) $(B)/bench/bench_homography
+	$(B)/bench/bench_homography
+
+# ---- install ------------------------------------------------------------------------------------
+$(B)/tvg.pc: tvg.pc.in include/tvg.h
+	@mkdir -p $(B)
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(patsubst $(PREFIX)%,$${prefix}%,$(LIBDIR))|' \
+	  -e 's|@INCLUDEDIR@|$(patsubst $(PREFIX)%,$${prefix}%,$(INCLUDEDIR))|' \
+	  -e 's|@VERSION@|$(VERSION)|' tvg.pc.in > $@
+
+install: all $(B)/tvg.pc
+	install -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR)
+	install -m 644 include/tvg.h $(DESTDIR)$(INCLUDEDIR)/tvg.h
+	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/libtvg.a
+	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/libtvg.so.$(VERSION)
+	ln -sf libtvg.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libtvg.so.$(MAJOR)
+	ln -sf libtvg.so.$(MAJOR) $(DESTDIR)$(LIBDIR)/libtvg.so
+	install -m 644 $(B)/tvg.pc $(DESTDIR)$(PKGCONFIGDIR)/tvg.pc
+
+uninstall:
+	rm -f $(DESTDIR)$(INCLUDEDIR)/tvg.h $(DESTDIR)$(LIBDIR)/libtvg.a \
+	  $(DESTDIR)$(LIBDIR)/libtvg.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libtvg.so.$(MAJOR) \
+	  $(DESTDIR)$(LIBDIR)/libtvg.so $(DESTDIR)$(PKGCONFIGDIR)/tvg.pc
+
+clean:
+	rm -rf $(B)

@@ -1,0 +1,191 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * tvg: two-view geometry at the accuracy limit.
+ *
+ * Homographies from point correspondences by the estimators of Niitsuma, Rangarajan and Kanatani,
+ * "High Accuracy Homography Computation without Iterations" (LS, Taubin, HyperLS), with Hartley's
+ * normalised DLT, multi-constraint FNS (maximum likelihood) and the KCR lower bound.
+ *
+ * Conventions (all functions):
+ *  - A point list is `const double *p` holding n points interleaved: p[2*i] = x, p[2*i+1] = y, in
+ *    pixels. This is the layout of a C-contiguous n x 2 array and of std::vector<cv::Point2d>.
+ *  - Matrices are row-major double arrays: 3x3 is double[9].
+ *  - H maps image 1 to image 2 in pixel homogeneous coordinates, (x2, y2, 1) ~ H (x1, y1, 1), the
+ *    convention of cv::findHomography(p1, p2). A returned H has unit Frobenius norm and H[8] >= 0
+ *    (if H[8] == 0, its first nonzero entry is positive).
+ *  - f0 is the papers' scale constant in pixels (default 600, about the image size). Computations
+ *    are done in f0-normalised coordinates (x/f0, y/f0, 1) and results returned in pixels.
+ *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
+ *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released
+ *    size gives TVG_ESIZE. Result structs follow the same rule; a NULL result means "not wanted".
+ *  - Outputs are caller-allocated. On any status other than TVG_OK nothing is written, unless the
+ *    function says otherwise.
+ *
+ * Threads: all functions are reentrant; concurrent calls are safe if they do not share output
+ * buffers. There is no global or static mutable state. The LAPACK/BLAS backend may run its own
+ * threads.
+ */
+#ifndef TVG_H
+#define TVG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- export ----------------------------------------------------------------------------------- */
+#ifndef TVG_API
+#  if defined(_WIN32) && !defined(TVG_STATIC)
+#    ifdef TVG_BUILDING
+#      define TVG_API __declspec(dllexport)
+#    else
+#      define TVG_API __declspec(dllimport)
+#    endif
+#  elif defined(__GNUC__) && __GNUC__ >= 4
+#    define TVG_API __attribute__((visibility("default")))
+#  else
+#    define TVG_API
+#  endif
+#endif
+
+#ifndef TVG_RESTRICT
+#  ifdef __cplusplus
+#    define TVG_RESTRICT __restrict
+#  else
+#    define TVG_RESTRICT restrict
+#  endif
+#endif
+
+/* ---- version ---------------------------------------------------------------------------------- */
+#define TVG_VERSION_MAJOR 0
+#define TVG_VERSION_MINOR 1
+#define TVG_VERSION_PATCH 0
+#define TVG_VERSION_NUMBER (TVG_VERSION_MAJOR * 10000 + TVG_VERSION_MINOR * 100 + TVG_VERSION_PATCH)
+#define TVG_VERSION_STRING "0.1.0"
+
+/** Runtime version, major*10000 + minor*100 + patch. Thread-safe. Since 0.1. */
+TVG_API unsigned tvg_version_number(void);
+/** Runtime version as "major.minor.patch", a static string. Thread-safe. Since 0.1. */
+TVG_API const char *tvg_version_string(void);
+
+/* ---- status codes (values pinned forever; append only) ---------------------------------------- */
+enum tvg_status {
+    TVG_OK = 0,
+    TVG_EINVAL = 1,      /* NULL where not allowed, n too small, NaN/Inf input, unknown method */
+    TVG_ESIZE = 2,       /* struct_size too small */
+    TVG_EDEGENERATE = 3, /* data do not determine the answer: collinear/coincident points, rank
+                            loss, a point at an epipole for a method that cannot handle it */
+    TVG_ENOCONVERGE = 4, /* iteration limit reached */
+    TVG_ELAPACK = 5,     /* LAPACK reported a failure */
+    TVG_ENOMEM = 6
+};
+
+/** Message for a status code: a static string, never NULL ("unknown error" for unknown codes).
+    Thread-safe. Since 0.1. */
+TVG_API const char *tvg_strerror(int status);
+
+/* ---- sizes ------------------------------------------------------------------------------------ */
+#define TVG_HOMOGRAPHY_LEN 9 /* doubles in H */
+
+/* ---- homography ------------------------------------------------------------------------------- */
+enum tvg_homography_method {
+    TVG_HOMOGRAPHY_LS = 0,      /* algebraic least squares, ||h|| = 1 (paper eq. 10) */
+    TVG_HOMOGRAPHY_DLT = 1,     /* Hartley-normalised DLT (the usual baseline) */
+    TVG_HOMOGRAPHY_TAUBIN = 2,  /* Taubin approximation, N = N_T (paper eq. 37) */
+    TVG_HOMOGRAPHY_HYPERLS = 3, /* hyper-accurate LS (paper eq. 41): the recommended default */
+    TVG_HOMOGRAPHY_FNS = 4,     /* multi-constraint FNS, maximum likelihood (iterative) */
+    TVG_HOMOGRAPHY_ONESTEP = 5  /* HyperLS followed by exactly one FNS step: fixed cost */
+};
+
+/** Options of tvg_homography_estimate. Fill with tvg_homography_options_init(). */
+typedef struct tvg_homography_options {
+    uint32_t struct_size; /* sizeof(tvg_homography_options), set by the init function */
+    int32_t max_iter;     /* FNS iteration limit, >= 1; default 100 */
+    double f0;            /* scale constant in pixels, finite and > 0; default 600 */
+    double tol;           /* FNS stops when ||h - h_prev|| < tol (unit h, signs aligned), >= 0;
+                             default 1e-10 */
+    /* Since 0.1, after the fields of API.md: */
+    int32_t fns_init;     /* the non-iterative method whose estimate starts FNS:
+                             TVG_HOMOGRAPHY_HYPERLS (default), _LS, _DLT or _TAUBIN. The paper
+                             started from LS, which fails to converge under strong perspective. */
+    int32_t reserved;     /* must be 0 */
+} tvg_homography_options;
+
+/** Fill opt with the defaults and set opt->struct_size. opt must not be NULL. Since 0.1. */
+TVG_API void tvg_homography_options_init(tvg_homography_options *opt);
+
+/** Optional details of a tvg_homography_estimate call. */
+typedef struct tvg_homography_result {
+    uint32_t struct_size; /* sizeof(tvg_homography_result), set by the init function */
+    int32_t iterations;   /* FNS iterations used (1 for ONESTEP), 0 for the non-iterative methods */
+    double residual_rms;  /* RMS Sampson distance of the correspondences from H, pixels (the
+                             first-order joint distance to an exactly consistent pair, both
+                             images' displacements counted) */
+} tvg_homography_result;
+
+/** Fill res with zeros and set res->struct_size. res must not be NULL. Since 0.1. */
+TVG_API void tvg_homography_result_init(tvg_homography_result *res);
+
+/**
+ * Estimate the homography of n correspondences p1[i] -> p2[i].
+ *
+ * @param[in]  p1, p2  n points each, interleaved x, y, pixels; finite.
+ * @param[in]  n       number of correspondences, >= 4.
+ * @param[in]  method  a tvg_homography_method.
+ * @param[in]  opt     options, or NULL for the defaults.
+ * @param[out] H       9 doubles, row-major, (x2, y2, 1) ~ H (x1, y1, 1), unit Frobenius norm,
+ *                     H[8] >= 0.
+ * @param[out] res     details, or NULL.
+ * @return TVG_OK; TVG_EINVAL for NULL p1/p2/H, n < 4, NaN/Inf, an unknown method or a bad option;
+ *         TVG_ESIZE for a too-small struct_size; TVG_EDEGENERATE when the points do not determine
+ *         H (fewer than 4 distinct points, all points collinear in either image, a second
+ *         near-zero eigenvalue of the moment matrix M); TVG_ENOCONVERGE when FNS reached max_iter
+ *         (H and res then hold the last iterate: the one exception to "nothing written");
+ *         TVG_ELAPACK; TVG_ENOMEM.
+ * @note Cost: one pass over the points for LS, Taubin and HyperLS (moments of the data), plus one
+ *       pass per FNS iteration. Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int method,
+                                    const tvg_homography_options *opt, double H[9],
+                                    tvg_homography_result *res);
+
+/**
+ * KCR lower bound (paper sec. 8) on the accuracy of any unbiased estimator of H.
+ *
+ * @param[in]  p1, p2  the TRUE (noise-free) points, n each, interleaved, pixels.
+ * @param[in]  n       >= 4.
+ * @param[in]  H       the TRUE homography, pixels, any nonzero scale.
+ * @param[in]  f0      scale constant, pixels, > 0.
+ * @param[out] rms     the bound on sqrt(E ||dh||^2) per unit pixel noise sigma (multiply by sigma),
+ *                     for the paper's error measure dh = (I - hb hb^T) h on unit f0-normalised
+ *                     9-vectors (see tvg_homography_error).
+ * @param[out] cov     81 doubles (row-major 9x9), or NULL: the bound covariance per unit sigma^2,
+ *                     (1/N) (Mbar)^-_8, in unit f0-normalised coordinates of h.
+ * @return TVG_OK, TVG_EINVAL (NULL, n < 4, NaN/Inf, f0 <= 0, H zero), TVG_EDEGENERATE, TVG_ELAPACK,
+ *         TVG_ENOMEM. Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const double H[9],
+                               double f0, double *TVG_RESTRICT rms, double *TVG_RESTRICT cov);
+
+/**
+ * The paper's error measure (eq. 45) between an estimate and the truth.
+ *
+ * Both are converted to f0-normalised unit 9-vectors h, hb (hn = D^-1 H D, D = diag(f0, f0, 1)),
+ * the sign of h aligned with hb, and *err = ||(I - hb hb^T) h||. The RMS of err over trials is the
+ * paper's E (eq. 46).
+ *
+ * @param[in]  H, H_true  9 doubles each, pixels, any nonzero scale.
+ * @param[in]  f0         > 0.
+ * @param[out] err        the error, >= 0.
+ * @return TVG_OK or TVG_EINVAL (NULL, NaN/Inf, zero matrix, f0 <= 0). Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_homography_error(const double H[9], const double H_true[9], double f0,
+                                 double *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TVG_H */

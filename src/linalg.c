@@ -1,0 +1,120 @@
+/* SPDX-License-Identifier: MIT */
+/* The LAPACKE calls. Column-major layout everywhere (row-major would make LAPACKE transpose into
+   malloc'd copies), the _work variants with stack workspaces for the fixed 9x9 problems, and
+   arguments validated before the call so that LAPACKE_xerbla never prints. */
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tvg_internal.h"
+
+#define N9 9
+#define LWORK 1024
+#define LIWORK 128
+
+static void normalise9(double h[9])
+{
+    double s = 0;
+    int i;
+    for (i = 0; i < N9; i++)
+        s += h[i] * h[i];
+    s = 1.0 / sqrt(s);
+    for (i = 0; i < N9; i++)
+        h[i] *= s;
+}
+
+int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
+{
+    double a[81], work[LWORK];
+    lapack_int iwork[LIWORK], isuppz[2 * N9], m = 0, info;
+    memcpy(a, A, sizeof a);
+    info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', N9, a, N9, 0.0, 0.0, 0, 0, 0.0, &m,
+                               w, Z, N9, isuppz, work, LWORK, iwork, LIWORK);
+    return (info == 0 && m == N9) ? TVG_OK : TVG_ELAPACK;
+}
+
+int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
+{
+    double a[81], w[N9], work[LWORK];
+    lapack_int iwork[LIWORK], isuppz[2], m = 0, info;
+    memcpy(a, A, sizeof a);
+    info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'I', 'U', N9, a, N9, 0.0, 0.0, 1, 1, 0.0, &m,
+                               w, z, N9, isuppz, work, LWORK, iwork, LIWORK);
+    if (info != 0 || m != 1)
+        return TVG_ELAPACK;
+    if (lambda)
+        *lambda = w[0];
+    normalise9(z);
+    return TVG_OK;
+}
+
+int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
+{
+    double a[81], b[81], w[N9], work[LWORK];
+    lapack_int info;
+    int j;
+    memcpy(a, N, sizeof a);
+    memcpy(b, M, sizeof b);
+    info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'U', N9, a, N9, b, N9, w, work, LWORK);
+    if (info != 0)
+        return TVG_ELAPACK; /* info > 9: M is not positive definite to rounding */
+    j = fabs(w[0]) > fabs(w[N9 - 1]) ? 0 : N9 - 1;
+    memcpy(h, a + N9 * j, N9 * sizeof *h);
+    normalise9(h);
+    return TVG_OK;
+}
+
+int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9])
+{
+    double a[81], b[81], ar[N9], ai[N9], be[N9], vr[81], vl[1], work[LWORK], best = HUGE_VAL;
+    lapack_int info;
+    int j, jbest = -1;
+    memcpy(a, M, sizeof a);
+    memcpy(b, N, sizeof b);
+    info = LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', 'V', N9, a, N9, b, N9, ar, ai, be, vl, 1, vr,
+                              N9, work, LWORK);
+    if (info != 0)
+        return TVG_ELAPACK;
+    /* |lambda| = |alpha| / |beta|, compared without dividing: beta may be 0 (infinite lambda). */
+    for (j = 0; j < N9; j++) {
+        const double num = hypot(ar[j], ai[j]), den = fabs(be[j]);
+        if (ai[j] != 0 || den == 0)
+            continue; /* the wanted eigenvalue is real and finite */
+        if (jbest < 0 || num < best * den) {
+            best = num / den;
+            jbest = j;
+        }
+    }
+    if (jbest < 0)
+        return TVG_ELAPACK;
+    memcpy(h, vr + N9 * jbest, N9 * sizeof *h);
+    normalise9(h);
+    return TVG_OK;
+}
+
+int tvg__svd_smallest_right9(double *A, size_t m, double h[9])
+{
+    double s[N9], vt[81], u[1], wq, *work;
+    lapack_int info, lwork, lm;
+    int i;
+    if (m > (size_t)0x7fffffff)
+        return TVG_EINVAL;
+    lm = (lapack_int)m;
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, &wq, -1);
+    if (info != 0)
+        return TVG_ELAPACK;
+    lwork = (lapack_int)wq;
+    work = malloc((size_t)lwork * sizeof *work);
+    if (!work)
+        return TVG_ENOMEM;
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, work,
+                               lwork);
+    free(work);
+    if (info != 0)
+        return TVG_ELAPACK;
+    for (i = 0; i < N9; i++)
+        h[i] = vt[N9 * i + (N9 - 1)]; /* last row of V^T, column-major */
+    normalise9(h);
+    return TVG_OK;
+}

@@ -1,0 +1,74 @@
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "tvg_internal.h"
+
+/* The first released layout ends after tol (API.md); later fields are read only when the caller's
+   struct_size covers them, so that callers built against 0.1 headers keep working. */
+#define HOPT_V1_SIZE (offsetof(tvg_homography_options, tol) + sizeof(double))
+#define HRES_V1_SIZE (offsetof(tvg_homography_result, residual_rms) + sizeof(double))
+#define FITS(s, type, field) ((s) >= offsetof(type, field) + sizeof(((type *)0)->field))
+
+void tvg_homography_options_init(tvg_homography_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->struct_size = (uint32_t)sizeof *opt;
+    opt->max_iter = 100;
+    opt->f0 = 600.0;
+    opt->tol = 1e-10;
+    opt->fns_init = TVG_HOMOGRAPHY_HYPERLS;
+    opt->reserved = 0;
+}
+
+void tvg_homography_result_init(tvg_homography_result *res)
+{
+    if (!res)
+        return;
+    memset(res, 0, sizeof *res);
+    res->struct_size = (uint32_t)sizeof *res;
+}
+
+int tvg__homography_options_read(const tvg_homography_options *opt, tvg__hopt *out)
+{
+    out->max_iter = 100;
+    out->f0 = 600.0;
+    out->tol = 1e-10;
+    out->fns_init = TVG_HOMOGRAPHY_HYPERLS;
+    if (!opt)
+        return TVG_OK;
+    if (opt->struct_size < HOPT_V1_SIZE)
+        return TVG_ESIZE;
+    if (opt->max_iter < 1 || !isfinite(opt->f0) || !(opt->f0 > 0) || !(opt->tol >= 0) ||
+        !isfinite(opt->tol))
+        return TVG_EINVAL;
+    out->max_iter = opt->max_iter;
+    out->f0 = opt->f0;
+    out->tol = opt->tol;
+    if (FITS(opt->struct_size, tvg_homography_options, fns_init)) {
+        const int m = opt->fns_init;
+        if (m != TVG_HOMOGRAPHY_LS && m != TVG_HOMOGRAPHY_DLT && m != TVG_HOMOGRAPHY_TAUBIN &&
+            m != TVG_HOMOGRAPHY_HYPERLS)
+            return TVG_EINVAL;
+        out->fns_init = m;
+    }
+    if (FITS(opt->struct_size, tvg_homography_options, reserved) && opt->reserved != 0)
+        return TVG_EINVAL;
+    return TVG_OK;
+}
+
+int tvg__homography_result_check(const tvg_homography_result *res)
+{
+    return (!res || res->struct_size >= HRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+}
+
+void tvg__homography_result_write(tvg_homography_result *res, int iterations, double rms)
+{
+    if (!res)
+        return;
+    res->iterations = iterations;
+    res->residual_rms = rms;
+}

@@ -1,0 +1,92 @@
+/* SPDX-License-Identifier: MIT */
+/* Internal declarations shared between the source files. Nothing here is exported: the shared
+   library is built with -fvisibility=hidden and only TVG_API symbols of tvg.h are visible. */
+#ifndef TVG_INTERNAL_H
+#define TVG_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tvg.h"
+
+/* ---- validate.c ------------------------------------------------------------------------------- */
+int tvg__all_finite(const double *v, size_t count);
+/* 1 when the n points p lie on one line (or coincide) to rounding. */
+int tvg__collinear(const double *p, size_t n);
+
+/* ---- options.c: the fields of the caller's struct that fit in its struct_size ----------------- */
+typedef struct tvg__hopt {
+    int max_iter;
+    double f0;
+    double tol;
+    int fns_init;
+} tvg__hopt;
+int tvg__homography_options_read(const tvg_homography_options *opt, tvg__hopt *out);
+int tvg__homography_result_check(const tvg_homography_result *res);
+void tvg__homography_result_write(tvg_homography_result *res, int iterations, double rms);
+
+/* ---- linalg.c: LAPACKE calls on small dense matrices (column-major; symmetric inputs need only
+   their upper triangle in column-major order) ------------------------------------------------- */
+/* All eigenpairs of a symmetric 9x9 matrix: w ascending, eigenvector j in Z[9*j .. 9*j+8]. */
+int tvg__sym9_eig(const double A[81], double w[9], double Z[81]);
+/* The unit eigenvector of the smallest eigenvalue of a symmetric 9x9 matrix. */
+int tvg__sym9_smallest(const double A[81], double *lambda, double z[9]);
+/* N h = mu M h with M positive definite (dsygv): unit h of the largest |mu|. Returns TVG_ELAPACK
+   when M is not positive definite to rounding, so that the caller can fall back. */
+int tvg__sygv9_largest(const double N[81], const double M[81], double h[9]);
+/* M h = lambda N h by the QZ algorithm (dggev): unit h of the smallest |lambda|. */
+int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
+/* Unit right singular vector of the smallest singular value of the m x 9 column-major A. */
+int tvg__svd_smallest_right9(double *A, size_t m, double h[9]);
+
+/* ---- sym3.c ----------------------------------------------------------------------------------- */
+/* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (row-major, full),
+   i.e. V with its smallest eigenvalue dropped. Returns 0, or -1 (W zeroed) when V has rank < 2. */
+int tvg__sym3_pinv2(const double V[9], double W[9]);
+
+/* ---- hyperls.c / hyperls_table.c -------------------------------------------------------------- */
+#define TVG__NMOMENTS 144
+struct tvg__moment_term {
+    unsigned char o, m; /* upper-triangle output entry, moment */
+    signed char c;
+};
+struct tvg__correction_term {
+    unsigned char o, g, m; /* upper-triangle output entry, entry of M^-, moment */
+    signed char c;
+};
+extern const struct tvg__moment_term tvg__hyperls_m[];
+extern const struct tvg__moment_term tvg__hyperls_nt[];
+extern const struct tvg__correction_term tvg__hyperls_correction[];
+extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_len;
+
+/* Moments of the f0-normalised points, in the order of tools/gen_hyperls.py. */
+void tvg__moments(const double *p1, const double *p2, size_t n, double f0,
+                  double mom[TVG__NMOMENTS]);
+/* Sum over the points, from the moments: full symmetric 9x9 matrices (column- = row-major). */
+void tvg__moments_m(const double mom[TVG__NMOMENTS], double M[81]);
+void tvg__moments_nt(const double mom[TVG__NMOMENTS], double NT[81]);
+/* sum_a of the per-point bracket of eq. 41 for the symmetric G (full 9x9). */
+void tvg__moments_correction(const double mom[TVG__NMOMENTS], const double G[81], double C[81]);
+/* LS, TAUBIN or HYPERLS: unit f0-normalised hn. */
+int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                   double hn[9]);
+
+/* ---- fns.c ------------------------------------------------------------------------------------ */
+/* Sum over the points of the FNS matrices for the unit normalised h: M (eq. of SPEC sec. 1), and
+   X = M - L when want_l. *sampson gets sum_a of the squared Sampson distances (normalised). */
+void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
+                         const double hn[9], int want_l, double X[81], double *sampson);
+/* Iterate FNS from hn (in place) for at most max_iter steps; tol < 0 means "exactly max_iter
+   steps, no convergence test". *iterations gets the steps taken. */
+int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
+             double hn[9], int *iterations);
+
+/* ---- dlt.c ------------------------------------------------------------------------------------ */
+int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9]);
+
+/* ---- homography.c ----------------------------------------------------------------------------- */
+/* Pixel H <-> f0-normalised hn (hn = D^-1 H D), both scaled to unit norm. */
+void tvg__h_to_normalised(const double H[9], double f0, double hn[9]);
+void tvg__h_to_pixels(const double hn[9], double f0, double H[9]);
+
+#endif /* TVG_INTERNAL_H */

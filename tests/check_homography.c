@@ -1,0 +1,563 @@
+/* SPDX-License-Identifier: MIT */
+/* Homography: exact recovery, each formula against an independent evaluation, bad input. */
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "tvg_internal.h"
+
+static const int METHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
+                              TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
+#define NMETHODS 6
+#define MAXN 400
+
+/* A random homography of moderate perspective and n points of [0, 800]^2 in front of both views. */
+static void random_geometry(sim_rng *r, size_t n, double *p1, double *p2, double H[9])
+{
+    size_t i;
+    H[0] = 1 + 0.4 * (sim_uniform(r) - 0.5);
+    H[1] = 0.4 * (sim_uniform(r) - 0.5);
+    H[2] = 200 * (sim_uniform(r) - 0.5);
+    H[3] = 0.4 * (sim_uniform(r) - 0.5);
+    H[4] = 1 + 0.4 * (sim_uniform(r) - 0.5);
+    H[5] = 200 * (sim_uniform(r) - 0.5);
+    H[6] = 8e-4 * (sim_uniform(r) - 0.5);
+    H[7] = 8e-4 * (sim_uniform(r) - 0.5);
+    H[8] = 1;
+    for (i = 0; i < n; i++) {
+        p1[2 * i] = 800 * sim_uniform(r);
+        p1[2 * i + 1] = 800 * sim_uniform(r);
+        sim_apply(H, p1[2 * i], p1[2 * i + 1], &p2[2 * i], &p2[2 * i + 1]);
+    }
+}
+
+static void check_recovery(const double *p1, const double *p2, size_t n, const double Ht[9],
+                           const char *what)
+{
+    double ct[9], ch[9], H[9], err;
+    int m;
+    canon_h(Ht, ct);
+    for (m = 0; m < NMETHODS; m++) {
+        const int st = tvg_homography_estimate(p1, p2, n, METHODS[m], NULL, H, NULL);
+        ck_assert_msg(st == TVG_OK, "%s: method %d status %d", what, METHODS[m], st);
+        canon_h(H, ch);
+        ck_assert_msg(max_abs_diff(ch, ct, 9) <= 1e-9, "%s: method %d off by %g", what,
+                      METHODS[m], max_abs_diff(ch, ct, 9));
+        ck_assert_int_eq(tvg_homography_error(H, Ht, SIM_F0, &err), TVG_OK);
+        ck_assert_msg(err <= 1e-9, "%s: method %d error %g", what, METHODS[m], err);
+    }
+}
+
+START_TEST(test_noise_free_config_a_c)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], H[9];
+    sim_config_A(p1, p2, H);
+    check_recovery(p1, p2, SIM_N, H, "config A");
+    sim_config_C(p1, p2, H);
+    check_recovery(p1, p2, SIM_N, H, "config C");
+}
+END_TEST
+
+START_TEST(test_noise_free_random)
+{
+    static const size_t sizes[] = {4, 5, 8, 30, 400};
+    double p1[2 * MAXN], p2[2 * MAXN], H[9];
+    sim_rng r;
+    int t, k;
+    sim_seed(&r, 11);
+    for (t = 0; t < 10; t++)
+        for (k = 0; k < 5; k++) {
+            random_geometry(&r, sizes[k], p1, p2, H);
+            check_recovery(p1, p2, sizes[k], H, "random");
+        }
+}
+END_TEST
+
+/* Relative difference of two matrices, scaled by the larger entry. */
+static double rel_diff(const double *a, const double *b, size_t n)
+{
+    return max_abs_diff(a, b, n) / fmax(max_abs(a, n), max_abs(b, n));
+}
+
+static void noisy_a(sim_rng *r, double *q1, double *q2, double sigma)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], H[9];
+    sim_config_A(p1, p2, H);
+    sim_noise(r, p1, q1, SIM_N, sigma);
+    sim_noise(r, p2, q2, SIM_N, sigma);
+}
+
+START_TEST(test_moment_tables_match_literal_formulas)
+{
+    const double f0 = SIM_F0, f2 = f0 * f0, f4 = f2 * f2;
+    double q1[2 * SIM_N], q2[2 * SIM_N], mom[TVG__NMOMENTS];
+    double M[81], Mr[81], NT[81], NTr[81], G[81], Gp[81], C[81], Cr[81];
+    sim_rng r;
+    int i, j, trial;
+    sim_seed(&r, 5);
+    for (trial = 0; trial < 3; trial++) {
+        if (trial < 2)
+            noisy_a(&r, q1, q2, trial == 0 ? 1.0 : 3.0);
+        else
+            random_geometry(&r, 50, q1, q2, G); /* G is reused below as scratch */
+        {
+            const size_t n = trial < 2 ? SIM_N : 50;
+            tvg__moments(q1, q2, n, f0, mom);
+            tvg__moments_m(mom, M);
+            tvg__moments_nt(mom, NT);
+            ref_m(q1, q2, n, f0, Mr);
+            ref_nt(q1, q2, n, f0, NTr);
+            for (i = 0; i < 81; i++) {
+                Mr[i] /= f4;
+                NTr[i] /= f2;
+            }
+            ck_assert_msg(rel_diff(M, Mr, 81) < 1e-13, "M: %g", rel_diff(M, Mr, 81));
+            ck_assert_msg(rel_diff(NT, NTr, 81) < 1e-13, "N_T: %g", rel_diff(NT, NTr, 81));
+            /* The correction is linear in G: any symmetric G tests every table entry. */
+            for (i = 0; i < 9; i++)
+                for (j = i; j < 9; j++)
+                    G[9 * i + j] = G[9 * j + i] = sim_uniform(&r) - 0.5;
+            for (i = 0; i < 81; i++)
+                Gp[i] = G[i] / f4;
+            tvg__moments_correction(mom, G, C);
+            ref_correction(q1, q2, n, f0, Gp, Cr);
+            for (i = 0; i < 81; i++)
+                Cr[i] /= f2;
+            ck_assert_msg(rel_diff(C, Cr, 81) < 1e-12, "correction: %g", rel_diff(C, Cr, 81));
+        }
+    }
+}
+END_TEST
+
+/* HyperLS and Taubin of the library against the same estimators assembled from the literal
+   matrices (pixel units), solved by LAPACK directly. */
+START_TEST(test_hyperls_taubin_against_literal)
+{
+    const double f0 = SIM_F0;
+    double q1[2 * SIM_N], q2[2 * SIM_N], M[81], NT[81], G[81], C[81], N[81], h[9], H[9], hl[9];
+    sim_rng r;
+    int i, m;
+    sim_seed(&r, 21);
+    noisy_a(&r, q1, q2, 2.0);
+    ref_m(q1, q2, SIM_N, f0, M);
+    ref_nt(q1, q2, SIM_N, f0, NT);
+    for (i = 0; i < 81; i++) {
+        M[i] /= SIM_N;
+        NT[i] /= SIM_N;
+    }
+    ref_pinv9(M, 8, G);
+    ref_correction(q1, q2, SIM_N, f0, G, C);
+    for (m = 0; m < 2; m++) {
+        const int method = m == 0 ? TVG_HOMOGRAPHY_TAUBIN : TVG_HOMOGRAPHY_HYPERLS;
+        double dot = 0;
+        for (i = 0; i < 81; i++)
+            N[i] = NT[i] - (m == 1 ? C[i] / ((double)SIM_N * SIM_N) : 0.0);
+        ck_assert_int_eq(tvg__sygv9_largest(N, M, h), TVG_OK);
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, method, NULL, H, NULL), TVG_OK);
+        tvg__h_to_normalised(H, f0, hl);
+        for (i = 0; i < 9; i++)
+            dot += h[i] * hl[i];
+        ck_assert_msg(fabs(fabs(dot) - 1) < 1e-12, "method %d: |dot| = %.17g", method, dot);
+    }
+}
+END_TEST
+
+/* 2 (M - L) h is the gradient of J (SPEC.md section 1): central differences of the literal J. */
+START_TEST(test_fns_gradient_finite_differences)
+{
+    const double f0 = SIM_F0, eps = 1e-6;
+    double q1[2 * SIM_N], q2[2 * SIM_N], H[9], h[9], X[81], Mr[81], Lr[81], Xr[81], g[9], gfd[9];
+    sim_rng r;
+    int i, j;
+    sim_seed(&r, 8);
+    noisy_a(&r, q1, q2, 1.0);
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_LS, NULL, H, NULL),
+                     TVG_OK);
+    tvg__h_to_normalised(H, f0, h);
+    for (i = 0; i < 9; i++) /* off the LS solution, so that the gradient is not small */
+        h[i] += 1e-3 * (sim_uniform(&r) - 0.5);
+    tvg__fns_accumulate(q1, q2, SIM_N, f0, h, 1, X, NULL);
+    ref_fns_ml(q1, q2, SIM_N, f0, h, Mr, Lr);
+    for (i = 0; i < 81; i++)
+        Xr[i] = (Mr[i] - Lr[i]) / (f0 * f0);
+    ck_assert_msg(rel_diff(X, Xr, 81) < 1e-10, "M - L: %g", rel_diff(X, Xr, 81));
+    for (i = 0; i < 9; i++) {
+        double hp[9], hm[9];
+        memcpy(hp, h, sizeof hp);
+        memcpy(hm, h, sizeof hm);
+        hp[i] += eps;
+        hm[i] -= eps;
+        gfd[i] = (ref_fns_j(q1, q2, SIM_N, f0, hp) - ref_fns_j(q1, q2, SIM_N, f0, hm)) /
+                 (2 * eps * f0 * f0);
+        g[i] = 0;
+        for (j = 0; j < 9; j++)
+            g[i] += 2 * X[9 * i + j] * h[j];
+    }
+    ck_assert_msg(rel_diff(g, gfd, 9) < 1e-6, "gradient: %g", rel_diff(g, gfd, 9));
+}
+END_TEST
+
+/* The KCR covariance equals the inverse Fisher information of the measurement model
+   (x, y, x', y') = (xb, yb, H(xb, yb)) + noise, with the true points as nuisance parameters,
+   computed here by numerical derivatives of the projection and a Schur complement. */
+static void measure(const double hn[9], const double q[2], double f0, double out[4])
+{
+    const double z[3] = {q[0] / f0, q[1] / f0, 1};
+    const double w = hn[6] * z[0] + hn[7] * z[1] + hn[8];
+    out[0] = q[0];
+    out[1] = q[1];
+    out[2] = f0 * (hn[0] * z[0] + hn[1] * z[1] + hn[2]) / w;
+    out[3] = f0 * (hn[3] * z[0] + hn[4] * z[1] + hn[5]) / w;
+}
+
+static void fisher_cov(const double *p1, size_t n, const double hn[9], double f0, double cov[81])
+{
+    double F[81] = {0};
+    size_t a;
+    int i, j, c;
+    for (a = 0; a < n; a++) {
+        double A[4][9], B[4][2], BtB[4], inv[4], m1[4], m2[4];
+        for (j = 0; j < 11; j++) {
+            double hp[9], hm[9], qp[2], qm[2];
+            const double step = j < 9 ? 1e-7 : 1e-4;
+            memcpy(hp, hn, sizeof hp);
+            memcpy(hm, hn, sizeof hm);
+            qp[0] = qm[0] = p1[2 * a];
+            qp[1] = qm[1] = p1[2 * a + 1];
+            if (j < 9) {
+                hp[j] += step;
+                hm[j] -= step;
+            } else {
+                qp[j - 9] += step;
+                qm[j - 9] -= step;
+            }
+            measure(hp, qp, f0, m1);
+            measure(hm, qm, f0, m2);
+            for (c = 0; c < 4; c++) {
+                const double d = (m1[c] - m2[c]) / (2 * step);
+                if (j < 9)
+                    A[c][j] = d;
+                else
+                    B[c][j - 9] = d;
+            }
+        }
+        for (i = 0; i < 2; i++)
+            for (j = 0; j < 2; j++) {
+                BtB[2 * i + j] = 0;
+                for (c = 0; c < 4; c++)
+                    BtB[2 * i + j] += B[c][i] * B[c][j];
+            }
+        {
+            const double det = BtB[0] * BtB[3] - BtB[1] * BtB[2];
+            inv[0] = BtB[3] / det;
+            inv[1] = -BtB[1] / det;
+            inv[2] = -BtB[2] / det;
+            inv[3] = BtB[0] / det;
+        }
+        for (i = 0; i < 9; i++)
+            for (j = 0; j < 9; j++) {
+                double s = 0, ab[2] = {0, 0}, ba[2] = {0, 0};
+                int k, l;
+                for (c = 0; c < 4; c++)
+                    s += A[c][i] * A[c][j];
+                for (k = 0; k < 2; k++)
+                    for (c = 0; c < 4; c++) {
+                        ab[k] += A[c][i] * B[c][k];
+                        ba[k] += B[c][k] * A[c][j];
+                    }
+                for (k = 0; k < 2; k++)
+                    for (l = 0; l < 2; l++)
+                        s -= ab[k] * inv[2 * k + l] * ba[l];
+                F[9 * i + j] += s;
+            }
+    }
+    ref_pinv9(F, 8, cov); /* h is in the null space: scaling h does not move the points */
+}
+
+START_TEST(test_kcr_is_inverse_fisher_information)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], H[9], hn[9], cov[81], covf[81], rms, tr = 0;
+    int cfg, i;
+    for (cfg = 0; cfg < 2; cfg++) {
+        if (cfg == 0)
+            sim_config_A(p1, p2, H);
+        else
+            sim_config_C(p1, p2, H);
+        ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, H, SIM_F0, &rms, cov), TVG_OK);
+        tvg__h_to_normalised(H, SIM_F0, hn);
+        fisher_cov(p1, SIM_N, hn, SIM_F0, covf);
+        ck_assert_msg(rel_diff(cov, covf, 81) < 1e-5, "config %d: %g", cfg,
+                      rel_diff(cov, covf, 81));
+        tr = 0;
+        for (i = 0; i < 9; i++)
+            tr += cov[10 * i];
+        ck_assert(fabs(rms - sqrt(tr)) <= 1e-12 * rms);
+    }
+}
+END_TEST
+
+START_TEST(test_residual_is_sampson_distance)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], p1[2 * SIM_N], p2[2 * SIM_N], H[9], hn[9];
+    tvg_homography_result res;
+    sim_rng r;
+    sim_seed(&r, 3);
+    noisy_a(&r, q1, q2, 1.5);
+    tvg_homography_result_init(&res);
+    ck_assert_int_eq(
+        tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, &res), TVG_OK);
+    tvg__h_to_normalised(H, SIM_F0, hn);
+    ck_assert(fabs(res.residual_rms - sqrt(ref_fns_j(q1, q2, SIM_N, SIM_F0, hn) / SIM_N)) <
+              1e-9 * res.residual_rms);
+    ck_assert_int_eq(res.iterations, 0);
+    /* Sampson distance of iid noise sigma on 4 coordinates against 2 constraints: ~ sigma sqrt 2 */
+    ck_assert(res.residual_rms > 1.5 * 1.2 && res.residual_rms < 1.5 * 1.6);
+    sim_config_A(p1, p2, H);
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_FNS, NULL, H, &res),
+                     TVG_OK);
+    ck_assert(res.residual_rms < 1e-9);
+    ck_assert_int_ge(res.iterations, 1);
+}
+END_TEST
+
+START_TEST(test_fns_options)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], H[9], H2[9];
+    tvg_homography_options o;
+    tvg_homography_result res;
+    sim_rng r;
+    int init;
+    sim_seed(&r, 4);
+    noisy_a(&r, q1, q2, 1.0);
+    tvg_homography_options_init(&o);
+    tvg_homography_result_init(&res);
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H, &res),
+                     TVG_OK);
+    /* Every start converges to the same ML solution. */
+    for (init = 0; init < 4; init++) {
+        double c1[9], c2[9];
+        o.fns_init = init;
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H2, NULL),
+                         TVG_OK);
+        canon_h(H, c1);
+        canon_h(H2, c2);
+        ck_assert_msg(max_abs_diff(c1, c2, 9) < 1e-9, "init %d", init);
+    }
+    o.fns_init = TVG_HOMOGRAPHY_FNS;
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H2, NULL),
+                     TVG_EINVAL);
+    /* max_iter = 1 cannot converge: ENOCONVERGE, and H and res hold the last iterate. */
+    tvg_homography_options_init(&o);
+    o.max_iter = 1;
+    o.tol = 0;
+    memset(H2, 0, sizeof H2);
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H2, &res),
+                     TVG_ENOCONVERGE);
+    ck_assert_int_eq(res.iterations, 1);
+    ck_assert(max_abs(H2, 9) > 0);
+    /* ONESTEP is that same single step, with no convergence test. */
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_ONESTEP, NULL, H, &res),
+                     TVG_OK);
+    ck_assert_int_eq(res.iterations, 1);
+    ck_assert(max_abs_diff(H, H2, 9) == 0);
+}
+END_TEST
+
+/* The two eigen-solvers of the generalised problem agree; the rank-2 pseudo-inverse agrees with
+   LAPACK's symmetric eigen-decomposition. */
+START_TEST(test_linalg_fallbacks)
+{
+    double A[81], B[81], R[81], h1[9], h2[9], dot = 0;
+    sim_rng r;
+    int i, j, k, t;
+    sim_seed(&r, 9);
+    for (i = 0; i < 81; i++)
+        R[i] = sim_uniform(&r) - 0.5;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++) {
+            B[9 * i + j] = (i == j) ? 0.5 : 0;
+            for (k = 0; k < 9; k++)
+                B[9 * i + j] += R[9 * i + k] * R[9 * j + k];
+            A[9 * i + j] = A[9 * j + i] = sim_uniform(&r) - 0.5;
+        }
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < i; j++)
+            A[9 * i + j] = A[9 * j + i];
+    ck_assert_int_eq(tvg__sygv9_largest(A, B, h1), TVG_OK);
+    ck_assert_int_eq(tvg__ggev9_smallest(B, A, h2), TVG_OK);
+    for (i = 0; i < 9; i++)
+        dot += h1[i] * h2[i];
+    ck_assert(fabs(fabs(dot) - 1) < 1e-10);
+    for (t = 0; t < 200; t++) {
+        double g[4][3], V[9] = {0}, W[9], Wr[9];
+        const double third = t % 3 == 0 ? 0 : pow(10, -(double)(t % 12)); /* rank 2 .. 3 */
+        for (k = 0; k < 4; k++)
+            for (i = 0; i < 3; i++)
+                g[k][i] = sim_uniform(&r) - 0.5;
+        for (i = 0; i < 3; i++) /* the third vector mostly along the plane of the first two */
+            g[2][i] = third * g[2][i] + g[0][i] - g[1][i];
+        for (k = 0; k < 3; k++)
+            for (i = 0; i < 3; i++)
+                for (j = 0; j < 3; j++)
+                    V[3 * i + j] += g[k][i] * g[k][j];
+        ck_assert_int_eq(tvg__sym3_pinv2(V, W), 0);
+        ref_pinv2(V, Wr);
+        ck_assert_msg(rel_diff(W, Wr, 9) < 1e-9, "t %d: %g", t, rel_diff(W, Wr, 9));
+    }
+}
+END_TEST
+
+/* ---- bad input: its status, and nothing written ------------------------------------------------ */
+static void fill_sentinel(double *H, tvg_homography_result *res)
+{
+    int i;
+    for (i = 0; i < 9; i++)
+        H[i] = 12345.0;
+    tvg_homography_result_init(res);
+    res->iterations = -7;
+    res->residual_rms = -7;
+}
+
+static void expect_status(const double *p1, const double *p2, size_t n, int method,
+                          const tvg_homography_options *o, int want, const char *what)
+{
+    double H[9];
+    tvg_homography_result res;
+    int i;
+    fill_sentinel(H, &res);
+    i = tvg_homography_estimate(p1, p2, n, method, o, H, &res);
+    ck_assert_msg(i == want, "%s: status %d, want %d", what, i, want);
+    for (i = 0; i < 9; i++)
+        ck_assert_msg(H[i] == 12345.0, "%s: H written", what);
+    ck_assert_msg(res.iterations == -7 && res.residual_rms == -7, "%s: result written", what);
+}
+
+START_TEST(test_bad_input)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], H[9], q[2 * SIM_N], rms = -1, err = -1;
+    tvg_homography_options o;
+    tvg_homography_result res;
+    int m, i;
+    sim_config_A(p1, p2, H);
+    for (m = 0; m < NMETHODS; m++) {
+        expect_status(NULL, p2, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NULL p1");
+        expect_status(p1, NULL, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NULL p2");
+        expect_status(p1, p2, 3, METHODS[m], NULL, TVG_EINVAL, "n = 3");
+        expect_status(p1, p2, 0, METHODS[m], NULL, TVG_EINVAL, "n = 0");
+        memcpy(q, p1, sizeof q);
+        q[17] = NAN;
+        expect_status(q, p2, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NaN");
+        q[17] = -INFINITY;
+        expect_status(p2, q, SIM_N, METHODS[m], NULL, TVG_EINVAL, "Inf");
+        /* collinear in image 1, then in image 2 */
+        for (i = 0; i < SIM_N; i++) {
+            q[2 * i] = 3.0 * i;
+            q[2 * i + 1] = 10.0 + 0.5 * i;
+        }
+        expect_status(q, p2, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "collinear 1");
+        expect_status(p1, q, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "collinear 2");
+        /* all points coincide */
+        for (i = 0; i < SIM_N; i++) {
+            q[2 * i] = 5;
+            q[2 * i + 1] = 7;
+        }
+        expect_status(q, q, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "coincident");
+        /* only three distinct correspondences (not collinear): h is not determined */
+        {
+            double a1[2 * 12], a2[2 * 12];
+            for (i = 0; i < 12; i++) {
+                memcpy(a1 + 2 * i, p1 + 2 * (i % 3) * 13, 2 * sizeof(double));
+                memcpy(a2 + 2 * i, p2 + 2 * (i % 3) * 13, 2 * sizeof(double));
+            }
+            expect_status(a1, a2, 12, METHODS[m], NULL, TVG_EDEGENERATE, "3 distinct");
+        }
+        tvg_homography_options_init(&o);
+        o.struct_size = 8;
+        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_ESIZE, "struct_size");
+        tvg_homography_options_init(&o);
+        o.f0 = 0;
+        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "f0 = 0");
+        o.f0 = NAN;
+        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "f0 = NaN");
+        tvg_homography_options_init(&o);
+        o.max_iter = 0;
+        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "max_iter = 0");
+        tvg_homography_options_init(&o);
+        o.tol = -1;
+        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "tol < 0");
+    }
+    expect_status(p1, p2, SIM_N, 6, NULL, TVG_EINVAL, "unknown method");
+    expect_status(p1, p2, SIM_N, -1, NULL, TVG_EINVAL, "negative method");
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 3, NULL, NULL, NULL), TVG_EINVAL);
+    tvg_homography_result_init(&res);
+    res.struct_size = 4;
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 3, NULL, H, &res), TVG_ESIZE);
+    /* A caller built against the first layout (no fns_init) is accepted. */
+    tvg_homography_options_init(&o);
+    o.struct_size = (uint32_t)(offsetof(tvg_homography_options, tol) + sizeof(double));
+    o.fns_init = 99;
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 4, &o, H, NULL), TVG_OK);
+
+    /* tvg_homography_kcr and tvg_homography_error */
+    ck_assert_int_eq(tvg_homography_kcr(NULL, p2, SIM_N, H, 600, &rms, NULL), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_kcr(p1, p2, 3, H, 600, &rms, NULL), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, H, 0, &rms, NULL), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, H, 600, NULL, NULL), TVG_EINVAL);
+    memset(q, 0, 9 * sizeof *q);
+    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, q, 600, &rms, NULL), TVG_EINVAL);
+    ck_assert(rms == -1);
+    ck_assert_int_eq(tvg_homography_error(H, q, 600, &err), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_error(q, H, 600, &err), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_error(H, H, -1, &err), TVG_EINVAL);
+    ck_assert_int_eq(tvg_homography_error(H, H, 600, NULL), TVG_EINVAL);
+    q[0] = NAN;
+    ck_assert_int_eq(tvg_homography_error(H, q, 600, &err), TVG_EINVAL);
+    ck_assert(err == -1);
+    ck_assert_int_eq(tvg_homography_error(H, H, 600, &err), TVG_OK);
+    ck_assert(err < 1e-15);
+}
+END_TEST
+
+START_TEST(test_error_measure)
+{
+    /* err = ||(I - hb hb^T) h|| on normalised unit vectors: independent of scale and sign, and
+       equal to sin of the angle between h and hb. */
+    double H[9], Ht[9], hn[9], hb[9], err, err2, dot = 0;
+    int i;
+    sim_h_pixels(SIM_HN, SIM_F0, Ht);
+    for (i = 0; i < 9; i++)
+        H[i] = Ht[i] * (1 + 1e-3 * (i - 4));
+    ck_assert_int_eq(tvg_homography_error(H, Ht, SIM_F0, &err), TVG_OK);
+    for (i = 0; i < 9; i++)
+        H[i] *= -3.5;
+    ck_assert_int_eq(tvg_homography_error(H, Ht, SIM_F0, &err2), TVG_OK);
+    ck_assert(fabs(err - err2) < 1e-15);
+    tvg__h_to_normalised(H, SIM_F0, hn);
+    tvg__h_to_normalised(Ht, SIM_F0, hb);
+    for (i = 0; i < 9; i++)
+        dot += hn[i] * hb[i];
+    ck_assert(fabs(err - sqrt(1 - dot * dot)) < 1e-12);
+    ck_assert(err > 1e-4);
+}
+END_TEST
+
+Suite *homography_suite(void)
+{
+    Suite *s = suite_create("homography");
+    TCase *tc = tcase_create("homography");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_noise_free_config_a_c);
+    tcase_add_test(tc, test_noise_free_random);
+    tcase_add_test(tc, test_moment_tables_match_literal_formulas);
+    tcase_add_test(tc, test_hyperls_taubin_against_literal);
+    tcase_add_test(tc, test_fns_gradient_finite_differences);
+    tcase_add_test(tc, test_kcr_is_inverse_fisher_information);
+    tcase_add_test(tc, test_residual_is_sampson_distance);
+    tcase_add_test(tc, test_fns_options);
+    tcase_add_test(tc, test_linalg_fallbacks);
+    tcase_add_test(tc, test_bad_input);
+    tcase_add_test(tc, test_error_measure);
+    suite_add_tcase(s, tc);
+    return s;
+}

@@ -1,0 +1,16 @@
+/* SPDX-License-Identifier: MIT */
+#include <stdlib.h>
+
+#include "testutil.h"
+
+int main(void)
+{
+    SRunner *sr = srunner_create(core_suite());
+    int failed;
+    srunner_add_suite(sr, homography_suite());
+    srunner_add_suite(sr, homography_stats_suite());
+    srunner_run_all(sr, CK_NORMAL);
+    failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -1,0 +1,40 @@
+/* SPDX-License-Identifier: MIT */
+#ifndef TVG_TESTUTIL_H
+#define TVG_TESTUTIL_H
+
+#include <check.h>
+#include <stddef.h>
+
+#include "sim.h"
+#include "tvg.h"
+
+Suite *core_suite(void);
+Suite *homography_suite(void);
+Suite *homography_stats_suite(void);
+
+/* ---- ref_homography.c: the literal 9x9 formulas of SPEC.md section 1, in pixels with f0 ----- */
+void ref_xi(const double p[4], double f0, double xi[3][9]);
+void ref_jacobian(const double p[4], double f0, double T[3][9][4]);
+/* V0^(kl) = T_k T_l^T, 9x9 row-major. */
+void ref_v0(double T[3][9][4], int k, int l, double V[81]);
+/* Sums over the n correspondences (not divided by n): M (eq. 11), N_T (eq. 37) and the bracket of
+   eq. 41 for a given symmetric G. */
+void ref_m(const double *p1, const double *p2, size_t n, double f0, double M[81]);
+void ref_nt(const double *p1, const double *p2, size_t n, double f0, double NT[81]);
+void ref_correction(const double *p1, const double *p2, size_t n, double f0, const double G[81],
+                    double C[81]);
+/* FNS quantities for the unit h: J = sum_a sum_kl W^(kl) (xi_k, h)(xi_l, h) and the sums M, L. */
+double ref_fns_j(const double *p1, const double *p2, size_t n, double f0, const double h[9]);
+void ref_fns_ml(const double *p1, const double *p2, size_t n, double f0, const double h[9],
+                double M[81], double L[81]);
+/* Rank-2 pseudo-inverse of a symmetric 3x3 by LAPACK dsyev (independent of src/sym3.c). */
+void ref_pinv2(const double V[9], double W[9]);
+/* Rank-r pseudo-inverse of a symmetric 9x9 by LAPACK dsyev: drops the 9 - r smallest. */
+void ref_pinv9(const double A[81], int r, double P[81]);
+
+double max_abs_diff(const double *a, const double *b, size_t n);
+double max_abs(const double *a, size_t n);
+/* Canonical form of a pixel H (unit norm, H[8] > 0) for comparisons. */
+void canon_h(const double H[9], double out[9]);
+
+#endif
