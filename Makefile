@@ -87,9 +87,9 @@ test check: deps
 	$(TEST_BIN)
 
 # ---- demo and bench -----------------------------------------------------------------------------
-$(B)/demo/fig3: demo/fig3.c demo/sim.h $(STATIC)
+$(B)/demo/fig3: demo/fig3.c tests/sim.h $(STATIC)
 	@mkdir -p $(dir $@)
-	$(CC) -std=c99 -Iinclude -Idemo $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) demo/fig3.c \
+	$(CC) -std=c99 -Iinclude -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) demo/fig3.c \
 	  -o $@ $(STATIC) $(LAPACK_LIBS) $(LDFLAGS)
 
 demo: deps
@@ -98,9 +98,9 @@ demo: deps
 	cd $(B)/demo && gnuplot ../../demo/fig3.gp
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png"
 
-$(B)/bench/bench_homography: bench/bench_homography.cpp demo/sim.h $(STATIC)
+$(B)/bench/bench_homography: bench/bench_homography.cpp tests/sim.h $(STATIC)
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++17 -Iinclude -Idemo $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
+	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
 	  bench/bench_homography.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
 
 bench: deps

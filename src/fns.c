@@ -19,38 +19,42 @@ static void cross3(const double a[3], const double b[3], double c[3])
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-static void add_outer3(double S[9], const double a[3], double s)
-{
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            S[3 * i + j] += s * a[i] * a[j];
-}
-
 /* Index of the pair (i, j), i <= j, of a symmetric 3x3 matrix. */
 static const int PAIR[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-static const int PAIR_I[6] = {0, 0, 0, 1, 1, 2}, PAIR_J[6] = {0, 1, 2, 1, 2, 2};
 
-/* S = [w]x^T W [w]x for the symmetric W. */
-static void skew_congruence(const double W[9], const double w[3], double S[9])
+/* (g g^T) of the cross-product rows of a vector y: [y]x^T P [y]x = [y]x P [y]x^T, symmetric. */
+static void add_cross_gram(const double y[3], double s, double V[6])
 {
-    const double A[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
-    double Q[9];
-    int i, j, k;
+    V[0] += s * y[2] * y[2];
+    V[2] -= s * y[0] * y[2];
+    V[3] += s * y[2] * y[2];
+    V[4] -= s * y[1] * y[2];
+    V[5] += s * (y[0] * y[0] + y[1] * y[1]);
+}
+
+static void add_outer_sym(const double g[3], double V[6])
+{
+    V[0] += g[0] * g[0];
+    V[1] += g[0] * g[1];
+    V[2] += g[0] * g[2];
+    V[3] += g[1] * g[1];
+    V[4] += g[1] * g[2];
+    V[5] += g[2] * g[2];
+}
+
+/* S = [w]x^T W [w]x (symmetric, 6 entries) for the symmetric W: S_ij = c_i^T W c_j with
+   c_j = w x e_j. */
+static void skew_congruence(const double W[9], const double w[3], double S[6])
+{
+    const double c[3][3] = {{0, w[2], -w[1]}, {-w[2], 0, w[0]}, {w[1], -w[0], 0}};
+    double Wc[3][3];
+    int i, j;
+    for (j = 0; j < 3; j++)
+        for (i = 0; i < 3; i++)
+            Wc[j][i] = W[3 * i] * c[j][0] + W[3 * i + 1] * c[j][1] + W[3 * i + 2] * c[j][2];
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 3; k++)
-                s += W[3 * i + k] * A[3 * k + j];
-            Q[3 * i + j] = s;
-        }
-    for (i = 0; i < 3; i++)
-        for (j = i; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 3; k++)
-                s += A[3 * k + i] * Q[3 * k + j];
-            S[3 * i + j] = S[3 * j + i] = s;
-        }
+        for (j = i; j < 3; j++)
+            S[PAIR[i][j]] = c[i][0] * Wc[j][0] + c[i][1] * Wc[j][1] + c[i][2] * Wc[j][2];
 }
 
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
@@ -69,15 +73,19 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         const double y[3] = {hn[0] * z[0] + hn[1] * z[1] + hn[2], hn[3] * z[0] + hn[4] * z[1] + hn[5],
                              hn[6] * z[0] + hn[7] * z[1] + hn[8]};
         const double zz[6] = {z[0] * z[0], z[0] * z[1], z[0], z[1] * z[1], z[1], 1};
-        const double ry1[3] = {0, -y[2], y[1]}, ry2[3] = {y[2], 0, -y[0]};
-        double e[3], g[3], V[9] = {0}, W[9], v[3], S[9];
+        double e[3], g[3], V6[6] = {0}, V[9], W[9], v[3], S[6];
         cross3(w, y, e);
         cross3(w, c0, g);
-        add_outer3(V, g, 1);
+        add_outer_sym(g, V6);
         cross3(w, c1, g);
-        add_outer3(V, g, 1);
-        add_outer3(V, ry1, 1);
-        add_outer3(V, ry2, 1);
+        add_outer_sym(g, V6);
+        add_cross_gram(y, 1, V6);
+        V[0] = V6[0];
+        V[1] = V[3] = V6[1];
+        V[2] = V[6] = V6[2];
+        V[4] = V6[3];
+        V[5] = V[7] = V6[4];
+        V[8] = V6[5];
         tvg__sym3_pinv2(V, W); /* rank < 2 only for a degenerate H: the point then weighs 0 */
         v[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
         v[1] = W[3] * e[0] + W[4] * e[1] + W[5] * e[2];
@@ -85,16 +93,13 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         sum_d2 += e[0] * v[0] + e[1] * v[1] + e[2] * v[2];
         skew_congruence(W, w, S);
         if (want_l) {
-            const double ve1[3] = {0, v[2], -v[1]}, ve2[3] = {-v[2], 0, v[0]};
             double rv[3];
-            add_outer3(S, ve1, -1);
-            add_outer3(S, ve2, -1);
+            add_cross_gram(v, -1, S);
             cross3(v, w, rv); /* A^T v */
-            for (p = 0; p < 6; p++)
-                accr[p] += rv[PAIR_I[p]] * rv[PAIR_J[p]];
+            add_outer_sym(rv, accr);
         }
         for (p = 0; p < 6; p++) {
-            const double sp = S[3 * PAIR_I[p] + PAIR_J[p]];
+            const double sp = S[p];
             for (q = 0; q < 6; q++)
                 acc[p][q] += sp * zz[q];
         }

@@ -72,7 +72,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
                             tvg_homography_result *res)
 {
     tvg__hopt o;
-    double hn[9], d2;
+    double hn[9], d2 = 0;
     int st, iters = 0;
     if (!p1 || !p2 || !H || n < 4 || !is_method(method))
         return TVG_EINVAL;
@@ -105,13 +105,13 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
         return st;
     if (!tvg__all_finite(hn, 9))
         return TVG_EDEGENERATE;
-    {
+    tvg__h_to_normalised(hn, 1.0, hn); /* unit norm, as the Sampson distance assumes */
+    if (res) { /* one more pass over the points: only when asked for */
         double X[81];
-        tvg__h_to_normalised(hn, 1.0, hn); /* unit norm, as the Sampson distance assumes */
         tvg__fns_accumulate(p1, p2, n, o.f0, hn, 0, X, &d2);
+        tvg__homography_result_write(res, iters, o.f0 * sqrt(fmax(d2, 0.0) / (double)n));
     }
     tvg__h_to_pixels(hn, o.f0, H);
-    tvg__homography_result_write(res, iters, o.f0 * sqrt(fmax(d2, 0.0) / (double)n));
     return st;
 }
 

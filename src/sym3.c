@@ -8,37 +8,6 @@
 
 #include "tvg_internal.h"
 
-static void adjugate3(const double a[9], double c[9])
-{
-    c[0] = a[4] * a[8] - a[5] * a[7];
-    c[1] = a[2] * a[7] - a[1] * a[8];
-    c[2] = a[1] * a[5] - a[2] * a[4];
-    c[3] = a[5] * a[6] - a[3] * a[8];
-    c[4] = a[0] * a[8] - a[2] * a[6];
-    c[5] = a[2] * a[3] - a[0] * a[5];
-    c[6] = a[3] * a[7] - a[4] * a[6];
-    c[7] = a[1] * a[6] - a[0] * a[7];
-    c[8] = a[0] * a[4] - a[1] * a[3];
-}
-
-static void matvec3(const double a[9], const double x[3], double y[3])
-{
-    y[0] = a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
-    y[1] = a[3] * x[0] + a[4] * x[1] + a[5] * x[2];
-    y[2] = a[6] * x[0] + a[7] * x[1] + a[8] * x[2];
-}
-
-static double normalise3(double x[3])
-{
-    const double s = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (s > 0) {
-        x[0] /= s;
-        x[1] /= s;
-        x[2] /= s;
-    }
-    return s;
-}
-
 /* Cyclic Jacobi: eigenvalues d, eigenvectors in the columns of e (row-major). */
 static void jacobi3(const double V[9], double d[3], double e[9])
 {
@@ -108,53 +77,85 @@ static int pinv2_jacobi(const double V[9], double W[9])
     return 0;
 }
 
+/* Adjugate of the symmetric s = (s00, s01, s02, s11, s12, s22); symmetric too. */
+static void adjugate_sym(const double s[6], double c[6])
+{
+    c[0] = s[3] * s[5] - s[4] * s[4];
+    c[1] = s[2] * s[4] - s[1] * s[5];
+    c[2] = s[1] * s[4] - s[2] * s[3];
+    c[3] = s[0] * s[5] - s[2] * s[2];
+    c[4] = s[1] * s[2] - s[0] * s[4];
+    c[5] = s[0] * s[3] - s[1] * s[1];
+}
+
+static void matvec_sym(const double s[6], const double x[3], double y[3])
+{
+    y[0] = s[0] * x[0] + s[1] * x[1] + s[2] * x[2];
+    y[1] = s[1] * x[0] + s[3] * x[1] + s[4] * x[2];
+    y[2] = s[2] * x[0] + s[4] * x[1] + s[5] * x[2];
+}
+
 int tvg__sym3_pinv2(const double V[9], double W[9])
 {
-    double c[9], n[3], vn[3], k[9], kinv[9], lambda, t, det, r2;
-    int i, j, it, best = 0;
-    t = V[0] + V[4] + V[8];
+    static const int col[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    const double v[6] = {V[0], V[1], V[2], V[4], V[5], V[8]};
+    double c[6], k[6], kc[6], n[3], vn[3], nn, lambda, t, det, r2, a, b;
+    int i, it, best = 0;
+    t = v[0] + v[3] + v[5];
     if (!(t > 0) || !isfinite(t)) {
         memset(W, 0, 9 * sizeof *W);
         return -1;
     }
-    adjugate3(V, c);
-    for (i = 1; i < 3; i++)
-        if (c[4 * i] > c[4 * best])
-            best = i;
-    n[0] = c[best];
-    n[1] = c[3 + best];
-    n[2] = c[6 + best];
-    if (normalise3(n) <= 1e-24 * t * t)
+    adjugate_sym(v, c);
+    if (c[3] > c[best])
+        best = 3;
+    if (c[5] > c[best])
+        best = 5;
+    best = best == 0 ? 0 : best == 3 ? 1 : 2;
+    for (i = 0; i < 3; i++)
+        n[i] = c[col[best][i]];
+    nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if (!(nn > 1e-48 * t * t * t * t))
         return pinv2_jacobi(V, W); /* adjugate ~ 0: rank < 2, or a cluster of small eigenvalues */
     /* Power steps on the adjugate converge as (lambda_3 / lambda_2)^k: one or two for the usual
-       nearly rank-2 V, exact at once for noise-free data (lambda_3 = 0). */
+       nearly rank-2 V, none for noise-free data (lambda_3 = 0). n is kept unnormalised; every
+       test below is scaled by nn = |n|^2. */
     for (it = 0;; it++) {
-        matvec3(V, n, vn);
-        lambda = n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2];
+        matvec_sym(v, n, vn);
+        lambda = (n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2]) / nn;
         r2 = 0;
         for (i = 0; i < 3; i++)
             r2 += (vn[i] - lambda * n[i]) * (vn[i] - lambda * n[i]);
-        if (r2 <= 1e-24 * t * t)
+        if (r2 <= 1e-20 * t * t * nn) /* n to ~1e-10: far below any noise the weights see */
             break;
         if (it == 8)
             return pinv2_jacobi(V, W); /* lambda_3 close to lambda_2: slow convergence */
-        matvec3(c, n, vn);
-        n[0] = vn[0];
-        n[1] = vn[1];
-        n[2] = vn[2];
-        normalise3(n);
+        matvec_sym(c, n, vn);
+        a = 1.0 / sqrt(vn[0] * vn[0] + vn[1] * vn[1] + vn[2] * vn[2]);
+        for (i = 0; i < 3; i++)
+            n[i] = vn[i] * a;
+        nn = 1;
     }
     /* K = V + (t - lambda) n n^T keeps V's other eigenpairs and moves lambda to t, so
        K^-1 - n n^T / t is the pseudo-inverse with lambda dropped. */
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            k[3 * i + j] = V[3 * i + j] + (t - lambda) * n[i] * n[j];
-    adjugate3(k, kinv);
-    det = k[0] * kinv[0] + k[1] * kinv[3] + k[2] * kinv[6];
+    a = (t - lambda) / nn;
+    k[0] = v[0] + a * n[0] * n[0];
+    k[1] = v[1] + a * n[0] * n[1];
+    k[2] = v[2] + a * n[0] * n[2];
+    k[3] = v[3] + a * n[1] * n[1];
+    k[4] = v[4] + a * n[1] * n[2];
+    k[5] = v[5] + a * n[2] * n[2];
+    adjugate_sym(k, kc);
+    det = k[0] * kc[0] + k[1] * kc[1] + k[2] * kc[2];
     if (!(det > 1e-14 * t * t * t))
         return pinv2_jacobi(V, W);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            W[3 * i + j] = kinv[3 * i + j] / det - n[i] * n[j] / t;
+    a = 1.0 / det;
+    b = 1.0 / (t * nn);
+    W[0] = kc[0] * a - b * n[0] * n[0];
+    W[1] = W[3] = kc[1] * a - b * n[0] * n[1];
+    W[2] = W[6] = kc[2] * a - b * n[0] * n[2];
+    W[4] = kc[3] * a - b * n[1] * n[1];
+    W[5] = W[7] = kc[4] * a - b * n[1] * n[2];
+    W[8] = kc[5] * a - b * n[2] * n[2];
     return 0;
 }

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// make bench: microseconds per call of every tvg homography method and of OpenCV's
+// cv::findHomography(src, dst, 0) on the same data in the same run, N = 100 and N = 1000.
+// Data: the plane of SPEC configuration A (image 1 grid region [400, 780]^2 sampled at random),
+// sigma = 1 px. Each figure is the median of 7 batches of repeated calls.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+
+#include "sim.h"
+#include "tvg.h"
+
+namespace {
+
+template <class F> double us_per_call(F f)
+{
+    using clock = std::chrono::steady_clock;
+    int reps = 1;
+    for (;;) { // calibrate a batch to ~20 ms
+        const auto t0 = clock::now();
+        for (int i = 0; i < reps; i++)
+            f();
+        const double s = std::chrono::duration<double>(clock::now() - t0).count();
+        if (s > 0.02)
+            break;
+        reps *= 2;
+    }
+    std::vector<double> t;
+    for (int b = 0; b < 7; b++) {
+        const auto t0 = clock::now();
+        for (int i = 0; i < reps; i++)
+            f();
+        t.push_back(std::chrono::duration<double>(clock::now() - t0).count() * 1e6 / reps);
+    }
+    std::sort(t.begin(), t.end());
+    return t[3];
+}
+
+struct Method {
+    const char *name;
+    int id;
+};
+
+} // namespace
+
+int main()
+{
+    const Method methods[] = {{"LS", TVG_HOMOGRAPHY_LS},         {"DLT", TVG_HOMOGRAPHY_DLT},
+                              {"Taubin", TVG_HOMOGRAPHY_TAUBIN}, {"HyperLS", TVG_HOMOGRAPHY_HYPERLS},
+                              {"FNS", TVG_HOMOGRAPHY_FNS},       {"ONESTEP", TVG_HOMOGRAPHY_ONESTEP}};
+    std::printf("tvg %s homography benchmark: us per call (median of 7 batches), sigma = 1 px\n",
+                tvg_version_string());
+    std::printf("%-22s %12s %12s\n", "method", "N = 100", "N = 1000");
+    double H[9], Ht[9];
+    sim_h_pixels(SIM_HN, SIM_F0, Ht);
+    std::vector<double> times[2];
+    double cv_time[2];
+    std::vector<int> iters[2];
+    const size_t sizes[2] = {100, 1000};
+    std::vector<double> p1s[2], p2s[2];
+    for (int s = 0; s < 2; s++) {
+        const size_t n = sizes[s];
+        sim_rng r;
+        sim_seed(&r, 42 + (uint64_t)s);
+        std::vector<double> p1(2 * n), p2(2 * n);
+        for (size_t i = 0; i < n; i++) {
+            double x = 400 + 380 * sim_uniform(&r), y = 400 + 380 * sim_uniform(&r), u, v;
+            sim_apply(Ht, x, y, &u, &v);
+            p1[2 * i] = x + sim_gauss(&r);
+            p1[2 * i + 1] = y + sim_gauss(&r);
+            p2[2 * i] = u + sim_gauss(&r);
+            p2[2 * i + 1] = v + sim_gauss(&r);
+        }
+        for (const Method &m : methods) {
+            tvg_homography_result res;
+            tvg_homography_result_init(&res);
+            if (tvg_homography_estimate(p1.data(), p2.data(), n, m.id, nullptr, H, &res) != TVG_OK) {
+                std::fprintf(stderr, "%s failed\n", m.name);
+                return 1;
+            }
+            iters[s].push_back(res.iterations);
+            times[s].push_back(us_per_call([&] {
+                tvg_homography_estimate(p1.data(), p2.data(), n, m.id, nullptr, H, nullptr);
+            }));
+        }
+        // OpenCV takes the same interleaved doubles as Point2d vectors (the API layout).
+        std::vector<cv::Point2d> c1(n), c2(n);
+        for (size_t i = 0; i < n; i++) {
+            c1[i] = cv::Point2d(p1[2 * i], p1[2 * i + 1]);
+            c2[i] = cv::Point2d(p2[2 * i], p2[2 * i + 1]);
+        }
+        cv_time[s] = us_per_call([&] { cv::Mat h = cv::findHomography(c1, c2, 0); });
+    }
+    for (size_t k = 0; k < sizeof methods / sizeof *methods; k++) {
+        char label[64];
+        std::snprintf(label, sizeof label, "tvg %s%s", methods[k].name,
+                      methods[k].id == TVG_HOMOGRAPHY_FNS ? " (iter)" : "");
+        if (methods[k].id == TVG_HOMOGRAPHY_FNS)
+            std::snprintf(label, sizeof label, "tvg FNS (%d/%d it)", iters[0][k], iters[1][k]);
+        std::printf("%-22s %12.1f %12.1f\n", label, times[0][k], times[1][k]);
+    }
+    std::printf("%-22s %12.1f %12.1f\n", "OpenCV findHomography", cv_time[0], cv_time[1]);
+    std::printf("\nratio tvg / OpenCV findHomography(0)   (goal: HyperLS <= 0.5, FNS <= 1.0)\n");
+    for (size_t k = 0; k < sizeof methods / sizeof *methods; k++)
+        std::printf("%-22s %12.2f %12.2f\n", methods[k].name, times[0][k] / cv_time[0],
+                    times[1][k] / cv_time[1]);
+    return 0;
+}
