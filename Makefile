@@ -38,9 +38,10 @@ SHARED := $(B)/libtvg.so.$(VERSION)
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c
 TEST_BIN := $(B)/tests/check_tvg
 
-# Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
+# Debian packages: the compiler, LAPACK/BLAS (serial OpenBLAS: the threaded build adds ~10 us of
+# locking to every 9x9 LAPACK call), Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots).
-DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-dev check libopencv-dev \
+DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-serial-dev check libopencv-dev \
                 libceres-dev gnuplot-nox
 
 .PHONY: all deps test check demo bench install uninstall clean regen
@@ -57,7 +58,7 @@ deps:
 	  $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y $$missing; \
 	fi
 
-$(B)/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h
+$(B)/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h
 	@mkdir -p $(dir $@)
 	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 

@@ -12,17 +12,10 @@
 
 #include "tvg_internal.h"
 
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* Index of the pair (i, j), i <= j, of a symmetric 3x3 matrix. */
 static const int PAIR[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-/* (g g^T) of the cross-product rows of a vector y: [y]x^T P [y]x = [y]x P [y]x^T, symmetric. */
+/* Adds s [y]x^T P [y]x (packed symmetric): the Gram matrix of the first two rows of [y]x. */
 static void add_cross_gram(const double y[3], double s, double V[6])
 {
     V[0] += s * y[2] * y[2];
@@ -42,25 +35,23 @@ static void add_outer_sym(const double g[3], double V[6])
     V[5] += g[2] * g[2];
 }
 
-/* S = [w]x^T W [w]x (symmetric, 6 entries) for the symmetric W: S_ij = c_i^T W c_j with
-   c_j = w x e_j. */
-static void skew_congruence(const double W[9], const double w[3], double S[6])
+/* S = [w]x^T W [w]x for w = (u, v, 1) and the packed symmetric W, written out: S_ij = c_i^T W c_j
+   with c_0 = (0, 1, -v), c_1 = (-1, 0, u), c_2 = (v, -u, 0). */
+static void skew_congruence(const double W[6], double u, double v, double S[6])
 {
-    const double c[3][3] = {{0, w[2], -w[1]}, {-w[2], 0, w[0]}, {w[1], -w[0], 0}};
-    double Wc[3][3];
-    int i, j;
-    for (j = 0; j < 3; j++)
-        for (i = 0; i < 3; i++)
-            Wc[j][i] = W[3 * i] * c[j][0] + W[3 * i + 1] * c[j][1] + W[3 * i + 2] * c[j][2];
-    for (i = 0; i < 3; i++)
-        for (j = i; j < 3; j++)
-            S[PAIR[i][j]] = c[i][0] * Wc[j][0] + c[i][1] * Wc[j][1] + c[i][2] * Wc[j][2];
+    const double w00 = W[0], w01 = W[1], w02 = W[2], w11 = W[3], w12 = W[4], w22 = W[5];
+    const double uv = u * v;
+    S[0] = w11 - 2 * v * w12 + v * v * w22;
+    S[1] = -w01 + u * w12 + v * w02 - uv * w22;
+    S[2] = v * w01 - u * w11 - v * v * w02 + uv * w12;
+    S[3] = w00 - 2 * u * w02 + u * u * w22;
+    S[4] = -v * w00 + u * w01 + uv * w02 - u * u * w12;
+    S[5] = v * v * w00 - 2 * uv * w01 + u * u * w11;
 }
 
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
                          const double hn[9], int want_l, double X[81], double *sampson)
 {
-    const double c0[3] = {hn[0], hn[3], hn[6]}, c1[3] = {hn[1], hn[4], hn[7]};
     double acc[6][6], accr[6], sum_d2 = 0;
     const double s = 1.0 / f0;
     size_t a;
@@ -68,50 +59,45 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
     memset(acc, 0, sizeof acc);
     memset(accr, 0, sizeof accr);
     for (a = 0; a < n; a++) {
-        const double z[3] = {p1[2 * a] * s, p1[2 * a + 1] * s, 1};
-        const double w[3] = {p2[2 * a] * s, p2[2 * a + 1] * s, 1};
-        const double y[3] = {hn[0] * z[0] + hn[1] * z[1] + hn[2], hn[3] * z[0] + hn[4] * z[1] + hn[5],
-                             hn[6] * z[0] + hn[7] * z[1] + hn[8]};
-        const double zz[6] = {z[0] * z[0], z[0] * z[1], z[0], z[1] * z[1], z[1], 1};
-        double e[3], g[3], V6[6] = {0}, V[9], W[9], v[3], S[6];
-        cross3(w, y, e);
-        cross3(w, c0, g);
-        add_outer_sym(g, V6);
-        cross3(w, c1, g);
-        add_outer_sym(g, V6);
-        add_cross_gram(y, 1, V6);
-        V[0] = V6[0];
-        V[1] = V[3] = V6[1];
-        V[2] = V[6] = V6[2];
-        V[4] = V6[3];
-        V[5] = V[7] = V6[4];
-        V[8] = V6[5];
+        const double x = p1[2 * a] * s, y = p1[2 * a + 1] * s;
+        const double u = p2[2 * a] * s, v = p2[2 * a + 1] * s;
+        const double zz[6] = {x * x, x * y, x, y * y, y, 1};
+        const double hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
+                              hn[6] * x + hn[7] * y + hn[8]};
+        /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
+        const double e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
+        const double g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
+        const double g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
+        double V[6] = {0}, W[6], vw[3], S[6];
+        add_outer_sym(g0, V);
+        add_outer_sym(g1, V);
+        add_cross_gram(hz, 1, V);
         tvg__sym3_pinv2(V, W); /* rank < 2 only for a degenerate H: the point then weighs 0 */
-        v[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
-        v[1] = W[3] * e[0] + W[4] * e[1] + W[5] * e[2];
-        v[2] = W[6] * e[0] + W[7] * e[1] + W[8] * e[2];
-        sum_d2 += e[0] * v[0] + e[1] * v[1] + e[2] * v[2];
-        skew_congruence(W, w, S);
+        vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
+        vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
+        vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
+        sum_d2 += e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2];
+        skew_congruence(W, u, v, S);
         if (want_l) {
-            double rv[3];
-            add_cross_gram(v, -1, S);
-            cross3(v, w, rv); /* A^T v */
-            add_outer_sym(rv, accr);
+            const double rv[3] = {vw[1] - vw[2] * v, vw[2] * u - vw[0], vw[0] * v - vw[1] * u};
+            add_cross_gram(vw, -1, S);
+            add_outer_sym(rv, accr); /* rv = A^T v = v x w */
         }
         for (p = 0; p < 6; p++) {
             const double sp = S[p];
-            for (q = 0; q < 6; q++)
+            for (q = 0; q < 5; q++)
                 acc[p][q] += sp * zz[q];
+            acc[p][5] += sp;
         }
     }
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (r = 0; r < 3; r++)
                 for (t = 0; t < 3; t++) {
-                    double x = acc[PAIR[i][j]][PAIR[r][t]];
+                    double xv = acc[PAIR[i][j]][PAIR[r][t]];
                     if (want_l && r == t && r < 2)
-                        x -= accr[PAIR[i][j]];
-                    X[9 * (3 * i + r) + 3 * j + t] = x;
+                        xv -= accr[PAIR[i][j]];
+                    X[9 * (3 * i + r) + 3 * j + t] = xv;
                 }
     if (sampson)
         *sampson = sum_d2;

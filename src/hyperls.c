@@ -44,15 +44,16 @@ void tvg__moments(const double *p1, const double *p2, size_t n, double f0,
     int i, j;
     memset(mom, 0, TVG__NMOMENTS * sizeof *mom);
     for (a = 0; a < n; a++) {
-        double mx[15], mu[15];
+        double mx[15], mu[16];
         monomials4(p1[2 * a] * s, p1[2 * a + 1] * s, mx);
         monomials4(p2[2 * a] * s, p2[2 * a + 1] * s, mu);
+        mu[15] = 0; /* padding: rows of 16 vectorise */
         for (i = 0; i < 6; i++)
-            for (j = 0; j < 15; j++)
-                mom[15 * i + j] += mx[i] * mu[j];
+            for (j = 0; j < 16; j++)
+                mom[16 * i + j] += mx[i] * mu[j];
         for (i = 6; i < 15; i++)
             for (j = 0; j < 6; j++)
-                mom[90 + 6 * (i - 6) + j] += mx[i] * mu[j];
+                mom[96 + 6 * (i - 6) + j] += mx[i] * mu[j];
     }
 }
 
@@ -85,14 +86,17 @@ void tvg__moments_nt(const double mom[TVG__NMOMENTS], double NT[81])
 
 void tvg__moments_correction(const double mom[TVG__NMOMENTS], const double G[81], double C[81])
 {
-    double g[45], u[45] = {0};
+    double u[45] = {0};
     const struct tvg__correction_term *t = tvg__hyperls_correction;
     size_t k;
-    int o;
-    for (o = 0; o < 45; o++)
-        g[o] = G[9 * UT_ROW[o] + UT_COL[o]];
-    for (k = 0; k < tvg__hyperls_correction_len; k++)
-        u[t[k].o] += t[k].c * g[t[k].g] * mom[t[k].m];
+    for (k = 0; k < tvg__hyperls_correction_groups_len; k++) {
+        const struct tvg__correction_group *gr = &tvg__hyperls_correction_groups[k];
+        double sum = 0;
+        unsigned c;
+        for (c = 0; c < gr->count; c++, t++)
+            sum += t->c * mom[t->m];
+        u[gr->o] += G[9 * UT_ROW[gr->g] + UT_COL[gr->g]] * sum;
+    }
     expand_upper(u, C);
 }
 

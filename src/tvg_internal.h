@@ -39,25 +39,29 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
 /* Unit right singular vector of the smallest singular value of the m x 9 column-major A. */
 int tvg__svd_smallest_right9(double *A, size_t m, double h[9]);
 
-/* ---- sym3.c ----------------------------------------------------------------------------------- */
-/* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (row-major, full),
-   i.e. V with its smallest eigenvalue dropped. Returns 0, or -1 (W zeroed) when V has rank < 2. */
-int tvg__sym3_pinv2(const double V[9], double W[9]);
+/* ---- sym3.h / sym3.c: tvg__sym3_pinv2, the rank-2 pseudo-inverse of a symmetric 3x3 ---------- */
+#include "sym3.h"
 
 /* ---- hyperls.c / hyperls_table.c -------------------------------------------------------------- */
-#define TVG__NMOMENTS 144
+#define TVG__NMOMENTS 150 /* 144 distinct monomial moments; rows padded for vectorisation */
 struct tvg__moment_term {
     unsigned char o, m; /* upper-triangle output entry, moment */
     signed char c;
 };
+struct tvg__correction_group {
+    unsigned char o, g; /* upper-triangle output entry, entry of M^- */
+    unsigned short count; /* consecutive terms of tvg__hyperls_correction */
+};
 struct tvg__correction_term {
-    unsigned char o, g, m; /* upper-triangle output entry, entry of M^-, moment */
+    unsigned char m; /* moment */
     signed char c;
 };
 extern const struct tvg__moment_term tvg__hyperls_m[];
 extern const struct tvg__moment_term tvg__hyperls_nt[];
+extern const struct tvg__correction_group tvg__hyperls_correction_groups[];
 extern const struct tvg__correction_term tvg__hyperls_correction[];
-extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_len;
+extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_groups_len,
+    tvg__hyperls_correction_len;
 
 /* Moments of the f0-normalised points, in the order of tools/gen_hyperls.py. */
 void tvg__moments(const double *p1, const double *p2, size_t n, double f0,

@@ -401,7 +401,17 @@ START_TEST(test_linalg_fallbacks)
             for (i = 0; i < 3; i++)
                 for (j = 0; j < 3; j++)
                     V[3 * i + j] += g[k][i] * g[k][j];
-        ck_assert_int_eq(tvg__sym3_pinv2(V, W), 0);
+        {
+            const double Vp[6] = {V[0], V[1], V[2], V[4], V[5], V[8]};
+            double Wp[6];
+            ck_assert_int_eq(tvg__sym3_pinv2(Vp, Wp), 0);
+            W[0] = Wp[0];
+            W[1] = W[3] = Wp[1];
+            W[2] = W[6] = Wp[2];
+            W[4] = Wp[3];
+            W[5] = W[7] = Wp[4];
+            W[8] = Wp[5];
+        }
         ref_pinv2(V, Wr);
         ck_assert_msg(rel_diff(W, Wr, 9) < 1e-9, "t %d: %g", t, rel_diff(W, Wr, 9));
     }

@@ -4,7 +4,7 @@
 Every per-point term of M (eq. 11), N_T (eq. 37) and the second-order correction of eq. 41 is a
 polynomial in the f0-normalised coordinates (x, y, x', y') with coefficients that are constant (M,
 N_T) or linear in the entries of M^- (the correction). Summing over the points therefore reduces to
-144 monomial moments  sum_a x^i y^j x'^k y'^l  (degree <= 2 in one image and <= 4 in the other),
+144 monomial moments (stored in 150 slots, see moment_index)  sum_a x^i y^j x'^k y'^l  (degree <= 2 in one image and <= 4 in the other),
 accumulated in one pass, and a fixed contraction of those moments with M^-. This script expands
 the literal 9x9 formulas of SPEC.md section 1 symbolically (exact integer arithmetic, no external
 packages) and writes the contraction as tables.
@@ -171,13 +171,15 @@ MONO2 = [(i - j, j) for i in range(5) for j in range(i + 1)]  # 1, x, y, x2, xy,
 
 
 def moment_index(mono):
+    """Block A: (x, y)-monomial i of degree <= 2 times (x', y')-monomial j of degree <= 4, rows
+    padded to 16 so that the accumulation loop vectorises; block B: degree 3-4 times <= 2."""
     a, b, c, d = mono
     i = MONO2.index((a, b))
     j = MONO2.index((c, d))
     if i < 6:
-        return i * 15 + j
+        return i * 16 + j
     assert j < 6, mono
-    return 90 + (i - 6) * 6 + j
+    return 96 + (i - 6) * 6 + j
 
 
 def emit_const(name, mat):
@@ -195,17 +197,27 @@ def emit_const(name, mat):
 
 
 def emit_correction(mat):
-    rows = []
+    """Terms grouped by (output entry o, entry g of M^-): u[o] += G[g] * sum_k c_k mom[m_k]."""
+    groups = {}
     for a in range(9):
         for b in range(a, 9):
-            for (mono, g), c in sorted(mat[a][b].items(), key=lambda t: (t[0][1], t[0][0])):
+            for (mono, g), c in mat[a][b].items():
                 assert Fraction(c).denominator == 1
-                rows.append((GIDX[(a, b)], g, moment_index(mono), int(c)))
-    print("const struct tvg__correction_term tvg__hyperls_correction[%d] = {" % len(rows))
-    for o, g, m, c in rows:
-        print("    {%d, %d, %d, %d}," % (o, g, m, c))
+                groups.setdefault((GIDX[(a, b)], g), []).append((moment_index(mono), int(c)))
+    keys = sorted(groups)
+    print("const struct tvg__correction_group tvg__hyperls_correction_groups[%d] = {" % len(keys))
+    start = 0
+    for o, g in keys:
+        print("    {%d, %d, %d}," % (o, g, len(groups[(o, g)])))
+        start += len(groups[(o, g)])
     print("};")
-    return len(rows)
+    print()
+    print("const struct tvg__correction_term tvg__hyperls_correction[%d] = {" % start)
+    for key in keys:
+        for m, c in sorted(groups[key]):
+            print("    {%d, %d}," % (m, c))
+    print("};")
+    return len(keys), start
 
 
 def main():
@@ -223,10 +235,11 @@ def main():
     print()
     nn = emit_const("tvg__hyperls_nt", NT)
     print()
-    nc = emit_correction(C)
+    ng, nc = emit_correction(C)
     print()
     print("const size_t tvg__hyperls_m_len = %d;" % nm)
     print("const size_t tvg__hyperls_nt_len = %d;" % nn)
+    print("const size_t tvg__hyperls_correction_groups_len = %d;" % ng)
     print("const size_t tvg__hyperls_correction_len = %d;" % nc)
 
 
