@@ -44,7 +44,7 @@ TEST_BIN := $(B)/tests/check_tvg
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-serial-dev check libopencv-dev \
                 libceres-dev gnuplot-nox
 
-.PHONY: all deps test check demo bench install uninstall clean regen
+.PHONY: all deps test check demo bench install uninstall clean regen install-check
 
 all: $(STATIC) $(SHARED)
 
@@ -86,6 +86,21 @@ $(TEST_BIN): $(TEST_SRC) tests/testutil.h tests/sim.h $(STATIC)
 test check: deps
 	$(MAKE) all $(TEST_BIN)
 	$(TEST_BIN)
+	bash tests/check_exports.sh $(SHARED)
+	$(MAKE) install-check
+
+# Stage an install, then build and run the examples against it through pkg-config only.
+STAGE := $(abspath $(B)/stage)
+install-check: all
+	rm -rf $(STAGE)
+	$(MAKE) install DESTDIR=$(STAGE) PREFIX=/usr/local
+	@mkdir -p $(B)/examples
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	  sh -c '$(CC) -std=c99 -Wall -Wextra -Werror examples/homography.c -o $(B)/examples/homography \
+	  $$(pkg-config --cflags --libs tvg)'
+	LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/homography
+	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
+	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 
 # ---- demo and bench -----------------------------------------------------------------------------
 $(B)/demo/fig3: demo/fig3.c tests/sim.h $(STATIC)

@@ -2,10 +2,12 @@
 // make bench: microseconds per call of every tvg homography method and of OpenCV's
 // cv::findHomography(src, dst, 0) on the same data in the same run, N = 100 and N = 1000.
 // Data: the plane of SPEC configuration A (image 1 grid region [400, 780]^2 sampled at random),
-// sigma = 1 px. Each figure is the median of 7 batches of repeated calls.
+// sigma = 1 px. Each figure is the median of 21 rounds; every round times a batch of each
+// candidate in turn.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -15,29 +17,51 @@
 
 namespace {
 
-template <class F> double us_per_call(F f)
-{
-    using clock = std::chrono::steady_clock;
-    int reps = 1;
-    for (;;) { // calibrate a batch to ~20 ms
-        const auto t0 = clock::now();
-        for (int i = 0; i < reps; i++)
-            f();
-        const double s = std::chrono::duration<double>(clock::now() - t0).count();
-        if (s > 0.02)
-            break;
-        reps *= 2;
+using Clock = std::chrono::steady_clock;
+
+// Interleaved timing: every round times one batch of each candidate in turn, so that a slow
+// phase of the machine hits all of them alike; the figure is the median over the rounds.
+struct Timer {
+    std::vector<std::function<void()>> fns;
+    std::vector<int> reps;
+    std::vector<std::vector<double>> samples;
+
+    size_t add(std::function<void()> f)
+    {
+        int r = 1;
+        for (;;) { // a batch of ~5 ms
+            const auto t0 = Clock::now();
+            for (int i = 0; i < r; i++)
+                f();
+            if (std::chrono::duration<double>(Clock::now() - t0).count() > 0.005)
+                break;
+            r *= 2;
+        }
+        fns.push_back(std::move(f));
+        reps.push_back(r);
+        samples.emplace_back();
+        return fns.size() - 1;
     }
-    std::vector<double> t;
-    for (int b = 0; b < 7; b++) {
-        const auto t0 = clock::now();
-        for (int i = 0; i < reps; i++)
-            f();
-        t.push_back(std::chrono::duration<double>(clock::now() - t0).count() * 1e6 / reps);
+
+    void run(int rounds)
+    {
+        for (int k = 0; k < rounds; k++)
+            for (size_t j = 0; j < fns.size(); j++) {
+                const auto t0 = Clock::now();
+                for (int i = 0; i < reps[j]; i++)
+                    fns[j]();
+                samples[j].push_back(std::chrono::duration<double>(Clock::now() - t0).count() *
+                                     1e6 / reps[j]);
+            }
     }
-    std::sort(t.begin(), t.end());
-    return t[3];
-}
+
+    double median_us(size_t j) const
+    {
+        std::vector<double> t = samples[j];
+        std::sort(t.begin(), t.end());
+        return t[t.size() / 2];
+    }
+};
 
 struct Method {
     const char *name;
@@ -51,7 +75,7 @@ int main()
     const Method methods[] = {{"LS", TVG_HOMOGRAPHY_LS},         {"DLT", TVG_HOMOGRAPHY_DLT},
                               {"Taubin", TVG_HOMOGRAPHY_TAUBIN}, {"HyperLS", TVG_HOMOGRAPHY_HYPERLS},
                               {"FNS", TVG_HOMOGRAPHY_FNS},       {"ONESTEP", TVG_HOMOGRAPHY_ONESTEP}};
-    std::printf("tvg %s homography benchmark: us per call (median of 7 batches), sigma = 1 px\n",
+    std::printf("tvg %s homography benchmark: us per call (median of 21 interleaved rounds), sigma = 1 px\n",
                 tvg_version_string());
     std::printf("%-22s %12s %12s\n", "method", "N = 100", "N = 1000");
     double H[9], Ht[9];
@@ -74,6 +98,7 @@ int main()
             p2[2 * i] = u + sim_gauss(&r);
             p2[2 * i + 1] = v + sim_gauss(&r);
         }
+        Timer timer;
         for (const Method &m : methods) {
             tvg_homography_result res;
             tvg_homography_result_init(&res);
@@ -82,9 +107,9 @@ int main()
                 return 1;
             }
             iters[s].push_back(res.iterations);
-            times[s].push_back(us_per_call([&] {
-                tvg_homography_estimate(p1.data(), p2.data(), n, m.id, nullptr, H, nullptr);
-            }));
+            const double *a = p1.data(), *b = p2.data();
+            const int id = m.id;
+            timer.add([a, b, n, id, &H] { tvg_homography_estimate(a, b, n, id, nullptr, H, nullptr); });
         }
         // OpenCV takes the same interleaved doubles as Point2d vectors (the API layout).
         std::vector<cv::Point2d> c1(n), c2(n);
@@ -92,7 +117,11 @@ int main()
             c1[i] = cv::Point2d(p1[2 * i], p1[2 * i + 1]);
             c2[i] = cv::Point2d(p2[2 * i], p2[2 * i + 1]);
         }
-        cv_time[s] = us_per_call([&] { cv::Mat h = cv::findHomography(c1, c2, 0); });
+        const size_t cv_slot = timer.add([&c1, &c2] { cv::Mat h = cv::findHomography(c1, c2, 0); });
+        timer.run(21);
+        for (size_t k = 0; k < cv_slot; k++)
+            times[s].push_back(timer.median_us(k));
+        cv_time[s] = timer.median_us(cv_slot);
     }
     for (size_t k = 0; k < sizeof methods / sizeof *methods; k++) {
         char label[64];

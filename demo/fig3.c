@@ -82,7 +82,7 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
         printf("%5.2f %7.3f", sigma, 1e3 * kcr * sigma);
         fprintf(f, "%g %g", sigma, kcr * sigma);
         for (m = 0; m < NM; m++) {
-            E[m] = fail[m] < TRIALS ? sqrt(sum[m] / (TRIALS - fail[m])) : NAN;
+            E[m] = fail[m] < TRIALS ? sqrt(sum[m] / (TRIALS - fail[m])) : (double)NAN;
             if (fail[m])
                 printf(" %6.3f %4.2f f%-3d", 1e3 * E[m], E[m] / (kcr * sigma), fail[m]);
             else

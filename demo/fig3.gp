@@ -6,6 +6,8 @@ set ylabel "E (eq. 46)"
 set grid
 do for [c in "A C"] {
     set output sprintf("fig3_%s.png", c)
+    # C spans three decades (LS breaks down): a log scale keeps the bound readable.
+    if (c eq "C") { set logscale y; set key right bottom } else { unset logscale y; set key left top }
     set title sprintf("Configuration %s: RMS error of h against the KCR lower bound (1000 trials)", c)
     plot sprintf("fig3_%s.dat", c) u 1:2 w l lw 3 lc "black" t "KCR bound", \
          "" u 1:3 w lp pt 4 t "LS", \
