@@ -16,7 +16,7 @@
 static const int PAIR[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
 /* Adds s [y]x^T P [y]x (packed symmetric): the Gram matrix of the first two rows of [y]x. */
-static void add_cross_gram(const double y[3], double s, double V[6])
+static inline void add_cross_gram(const tvg__vec y[3], double s, tvg__vec V[6])
 {
     V[0] += s * y[2] * y[2];
     V[2] -= s * y[0] * y[2];
@@ -25,7 +25,7 @@ static void add_cross_gram(const double y[3], double s, double V[6])
     V[5] += s * (y[0] * y[0] + y[1] * y[1]);
 }
 
-static void add_outer_sym(const double g[3], double V[6])
+static inline void add_outer_sym(const tvg__vec g[3], tvg__vec V[6])
 {
     V[0] += g[0] * g[0];
     V[1] += g[0] * g[1];
@@ -37,54 +37,83 @@ static void add_outer_sym(const double g[3], double V[6])
 
 /* S = [w]x^T W [w]x for w = (u, v, 1) and the packed symmetric W, written out: S_ij = c_i^T W c_j
    with c_0 = (0, 1, -v), c_1 = (-1, 0, u), c_2 = (v, -u, 0). */
-static void skew_congruence(const double W[6], double u, double v, double S[6])
+static inline void skew_congruence(const tvg__vec W[6], tvg__vec u, tvg__vec v, tvg__vec S[6])
 {
-    const double w00 = W[0], w01 = W[1], w02 = W[2], w11 = W[3], w12 = W[4], w22 = W[5];
-    const double uv = u * v;
-    S[0] = w11 - 2 * v * w12 + v * v * w22;
-    S[1] = -w01 + u * w12 + v * w02 - uv * w22;
-    S[2] = v * w01 - u * w11 - v * v * w02 + uv * w12;
-    S[3] = w00 - 2 * u * w02 + u * u * w22;
-    S[4] = -v * w00 + u * w01 + uv * w02 - u * u * w12;
-    S[5] = v * v * w00 - 2 * uv * w01 + u * u * w11;
+    const tvg__vec uv = u * v;
+    S[0] = W[3] - 2 * v * W[4] + v * v * W[5];
+    S[1] = -W[1] + u * W[4] + v * W[2] - uv * W[5];
+    S[2] = v * W[1] - u * W[3] - v * v * W[2] + uv * W[4];
+    S[3] = W[0] - 2 * u * W[2] + u * u * W[5];
+    S[4] = -v * W[0] + u * W[1] + uv * W[2] - u * u * W[4];
+    S[5] = v * v * W[0] - 2 * uv * W[1] + u * u * W[3];
+}
+
+/* Redo the lanes the fast pseudo-inverse flagged, one matrix at a time. */
+static void pinv2_fix_lanes(const tvg__vec V[6], tvg__vec W[6], tvg__mask bad)
+{
+    int lane, i;
+    for (lane = 0; lane < TVG__LANES; lane++) {
+        double v1[6], w1[6];
+        if (!TVG__LANE(bad, lane))
+            continue;
+        for (i = 0; i < 6; i++)
+            v1[i] = TVG__LANE(V[i], lane);
+        tvg__sym3_pinv2(v1, w1); /* rank < 2 only for a degenerate H: the point weighs 0 */
+        for (i = 0; i < 6; i++)
+            TVG__LANE(W[i], lane) = w1[i];
+    }
 }
 
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
                          const double hn[9], int want_l, double X[81], double *sampson)
 {
-    double acc[6][6], accr[6], sum_d2 = 0;
+    tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
     const double s = 1.0 / f0;
     size_t a;
     int p, q, i, j, r, t;
-    memset(acc, 0, sizeof acc);
-    memset(accr, 0, sizeof accr);
-    for (a = 0; a < n; a++) {
-        const double x = p1[2 * a] * s, y = p1[2 * a + 1] * s;
-        const double u = p2[2 * a] * s, v = p2[2 * a + 1] * s;
-        const double zz[6] = {x * x, x * y, x, y * y, y, 1};
-        const double hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
-                              hn[6] * x + hn[7] * y + hn[8]};
+    for (p = 0; p < 6; p++) {
+        accr[p] = TVG__VDUP(0.0);
+        for (q = 0; q < 6; q++)
+            acc[p][q] = TVG__VDUP(0.0);
+    }
+    for (a = 0; a < n; a += TVG__LANES) {
+        /* An odd last point fills both lanes and counts once. */
+        const size_t b = (a + 1 < n) ? a + 1 : a;
+        const tvg__vec wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
+        const tvg__vec x = tvg__vset(p1[2 * a], p1[2 * b]) * s;
+        const tvg__vec y = tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s;
+        const tvg__vec u = tvg__vset(p2[2 * a], p2[2 * b]) * s;
+        const tvg__vec v = tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s;
+        const tvg__vec zz[5] = {x * x, x * y, x, y * y, y};
+        const tvg__vec hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
+                                hn[6] * x + hn[7] * y + hn[8]};
         /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
-        const double e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
-        const double g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
-        const double g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
-        double V[6] = {0}, W[6], vw[3], S[6];
+        const tvg__vec e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
+        const tvg__vec g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
+        const tvg__vec g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
+        tvg__vec V[6], W[6], vw[3], S[6];
+        tvg__mask bad;
+        for (i = 0; i < 6; i++)
+            V[i] = TVG__VDUP(0.0);
         add_outer_sym(g0, V);
         add_outer_sym(g1, V);
         add_cross_gram(hz, 1, V);
-        tvg__sym3_pinv2(V, W); /* rank < 2 only for a degenerate H: the point then weighs 0 */
+        bad = tvg__sym3_pinv2_fast(V, W);
+        if (TVG__ANY(bad))
+            pinv2_fix_lanes(V, W, bad);
         vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
         vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
         vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
-        sum_d2 += e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2];
+        d2 += wt * (e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2]);
         skew_congruence(W, u, v, S);
         if (want_l) {
-            const double rv[3] = {vw[1] - vw[2] * v, vw[2] * u - vw[0], vw[0] * v - vw[1] * u};
+            const tvg__vec rv[3] = {wt * (vw[1] - vw[2] * v), wt * (vw[2] * u - vw[0]),
+                                    wt * (vw[0] * v - vw[1] * u)}; /* A^T v = v x w */
             add_cross_gram(vw, -1, S);
-            add_outer_sym(rv, accr); /* rv = A^T v = v x w */
+            add_outer_sym(rv, accr);
         }
         for (p = 0; p < 6; p++) {
-            const double sp = S[p];
+            const tvg__vec sp = wt * S[p];
             for (q = 0; q < 5; q++)
                 acc[p][q] += sp * zz[q];
             acc[p][5] += sp;
@@ -94,13 +123,23 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         for (j = 0; j < 3; j++)
             for (r = 0; r < 3; r++)
                 for (t = 0; t < 3; t++) {
-                    double xv = acc[PAIR[i][j]][PAIR[r][t]];
-                    if (want_l && r == t && r < 2)
-                        xv -= accr[PAIR[i][j]];
+                    const int pi = PAIR[i][j], pr = PAIR[r][t];
+                    double xv = 0;
+                    int lane;
+                    for (lane = 0; lane < TVG__LANES; lane++) {
+                        xv += TVG__LANE(acc[pi][pr], lane);
+                        if (want_l && r == t && r < 2)
+                            xv -= TVG__LANE(accr[pi], lane);
+                    }
                     X[9 * (3 * i + r) + 3 * j + t] = xv;
                 }
-    if (sampson)
-        *sampson = sum_d2;
+    if (sampson) {
+        double sum = 0;
+        int lane;
+        for (lane = 0; lane < TVG__LANES; lane++)
+            sum += TVG__LANE(d2, lane);
+        *sampson = sum;
+    }
 }
 
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,

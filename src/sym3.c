@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* Jacobi fallback of the rank-2 pseudo-inverse (src/sym3.h has the fast path and the why). */
+/* The rank-2 pseudo-inverse for one matrix: the fast path of src/sym3.h, else cyclic Jacobi. */
 #include <math.h>
 #include <string.h>
 
@@ -51,7 +51,7 @@ static void jacobi3(const double V[9], double d[3], double e[9])
     d[2] = a[8];
 }
 
-int tvg__sym3_pinv2_jacobi(const double v[6], double W[6])
+static int pinv2_jacobi(const double v[6], double W[6])
 {
     const double V[9] = {v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]};
     static const int row[6] = {0, 0, 0, 1, 1, 2}, col[6] = {0, 1, 2, 1, 2, 2};
@@ -75,3 +75,16 @@ int tvg__sym3_pinv2_jacobi(const double v[6], double W[6])
     return 0;
 }
 
+
+int tvg__sym3_pinv2(const double v[6], double W[6])
+{
+    tvg__vec vv[6], ww[6];
+    int i;
+    for (i = 0; i < 6; i++)
+        vv[i] = TVG__VDUP(v[i]);
+    if (TVG__ANY(tvg__sym3_pinv2_fast(vv, ww)))
+        return pinv2_jacobi(v, W);
+    for (i = 0; i < 6; i++)
+        W[i] = TVG__LANE(ww[i], 0);
+    return 0;
+}

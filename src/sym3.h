@@ -1,20 +1,16 @@
 /* SPDX-License-Identifier: MIT */
 /* The rank-2 pseudo-inverse of the 3x3 covariance of a point's three homography constraints
    (FNS weights, SPEC.md section 1). It runs once per point per FNS iteration, so the usual case
-   is inline and takes a cheap path: V is nearly rank 2, its adjugate is nearly rank 1, and the
-   adjugate's dominant direction is the null direction n. A Jacobi eigen-decomposition
-   (src/sym3.c) covers the rest. Packed symmetric layout (s00, s01, s02, s11, s12, s22). */
+   is inline, branch-free over two points at a time (src/simd.h) and cheap: no square root, no
+   eigenvector iteration, a few divisions. Lanes it cannot settle are flagged and redone by the
+   Jacobi method of src/sym3.c. Packed symmetric layout (s00, s01, s02, s11, s12, s22). */
 #ifndef TVG_SYM3_H
 #define TVG_SYM3_H
 
-#include <math.h>
-#include <string.h>
+#include "simd.h"
 
-/* Jacobi fallback: W = V^-_2; returns -1 (W zeroed) when V has rank < 2. */
-int tvg__sym3_pinv2_jacobi(const double v[6], double W[6]);
-
-/* Adjugate of the symmetric s = (s00, s01, s02, s11, s12, s22); symmetric too. */
-static inline void tvg__adjugate_sym(const double s[6], double c[6])
+/* Adjugate of the packed symmetric s; symmetric too. */
+static inline void tvg__adjugate_sym(const tvg__vec s[6], tvg__vec c[6])
 {
     c[0] = s[3] * s[5] - s[4] * s[4];
     c[1] = s[2] * s[4] - s[1] * s[5];
@@ -24,75 +20,53 @@ static inline void tvg__adjugate_sym(const double s[6], double c[6])
     c[5] = s[0] * s[3] - s[1] * s[1];
 }
 
-static inline void tvg__matvec_sym(const double s[6], const double x[3], double y[3])
+/* W = V^-_2 for each lane; returns the lanes that need the exact fallback. */
+static inline tvg__mask tvg__sym3_pinv2_fast(const tvg__vec v[6], tvg__vec W[6])
 {
-    y[0] = s[0] * x[0] + s[1] * x[1] + s[2] * x[2];
-    y[1] = s[1] * x[0] + s[3] * x[1] + s[4] * x[2];
-    y[2] = s[2] * x[0] + s[4] * x[1] + s[5] * x[2];
-}
-
-static inline int tvg__sym3_pinv2(const double v[6], double W[6])
-{
-    static const int col[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-    double c[6], k[6], kc[6], n[3], vn[3], nn, lambda, t, det, r2, a, b;
-    int i, it, best = 0;
-    t = v[0] + v[3] + v[5];
-    if (!(t > 0) || !isfinite(t)) {
-        memset(W, 0, 6 * sizeof *W);
-        return -1;
-    }
+    const tvg__vec t = v[0] + v[3] + v[5];
+    tvg__vec c[6], A[6], k[6], kc[6], c0, c1, lambda, step, tau, det, s, a, b;
+    tvg__mask bad;
+    int i;
+    /* The smallest eigenvalue lambda_3 by Newton's method on the characteristic polynomial
+       p(l) = c0 - c1 l + t l^2 - l^3 from l = 0, which approaches the smallest root monotonically
+       (all roots are real and >= 0). The convergence is quadratic at rate lambda_3 / lambda_2:
+       three steps settle the nearly rank-2 V of real data; a lane still moving is flagged. */
     tvg__adjugate_sym(v, c);
-    if (c[3] > c[best])
-        best = 3;
-    if (c[5] > c[best])
-        best = 5;
-    best = best == 0 ? 0 : best == 3 ? 1 : 2;
-    for (i = 0; i < 3; i++)
-        n[i] = c[col[best][i]];
-    nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    if (!(nn > 1e-48 * t * t * t * t))
-        return tvg__sym3_pinv2_jacobi(v, W); /* adjugate ~ 0: rank < 2, or a cluster of small eigenvalues */
-    /* Power steps on the adjugate converge as (lambda_3 / lambda_2)^k: one or two for the usual
-       nearly rank-2 V, none for noise-free data (lambda_3 = 0). n is kept unnormalised; every
-       test below is scaled by nn = |n|^2. */
-    for (it = 0;; it++) {
-        tvg__matvec_sym(v, n, vn);
-        lambda = (n[0] * vn[0] + n[1] * vn[1] + n[2] * vn[2]) / nn;
-        r2 = 0;
-        for (i = 0; i < 3; i++)
-            r2 += (vn[i] - lambda * n[i]) * (vn[i] - lambda * n[i]);
-        if (r2 <= 1e-20 * t * t * nn) /* n to ~1e-10: far below any noise the weights see */
-            break;
-        if (it == 8)
-            return tvg__sym3_pinv2_jacobi(v, W); /* lambda_3 close to lambda_2: slow convergence */
-        tvg__matvec_sym(c, n, vn);
-        a = 1.0 / sqrt(vn[0] * vn[0] + vn[1] * vn[1] + vn[2] * vn[2]);
-        for (i = 0; i < 3; i++)
-            n[i] = vn[i] * a;
-        nn = 1;
+    c0 = v[0] * c[0] + v[1] * c[1] + v[2] * c[2];
+    c1 = c[0] + c[3] + c[5];
+    bad = TVG__NOT_GT(t, TVG__VDUP(0.0)) | TVG__NOT_GT(c1, 1e-20 * t * t);
+    lambda = TVG__VDUP(0.0);
+    step = lambda;
+    for (i = 0; i < 3; i++) {
+        const tvg__vec p = c0 - lambda * (c1 - lambda * (t - lambda));
+        const tvg__vec dp = lambda * (2 * t - 3 * lambda) - c1;
+        step = p / dp;
+        lambda -= step;
     }
+    bad |= TVG__NOT_GT(1e-12 * t, tvg__vabs(step));
+    /* adj(V - lambda_3 I) = (lambda_1 - lambda_3)(lambda_2 - lambda_3) n n^T for the unit
+       eigenvector n of lambda_3, and its trace tau is that product. */
+    for (i = 0; i < 6; i++)
+        k[i] = v[i];
+    k[0] -= lambda;
+    k[3] -= lambda;
+    k[5] -= lambda;
+    tvg__adjugate_sym(k, A);
+    tau = A[0] + A[3] + A[5];
+    bad |= TVG__NOT_GT(tau, 1e-12 * t * t);
     /* K = V + (t - lambda) n n^T keeps V's other eigenpairs and moves lambda to t, so
        K^-1 - n n^T / t is the pseudo-inverse with lambda dropped. */
-    a = (t - lambda) / nn;
-    k[0] = v[0] + a * n[0] * n[0];
-    k[1] = v[1] + a * n[0] * n[1];
-    k[2] = v[2] + a * n[0] * n[2];
-    k[3] = v[3] + a * n[1] * n[1];
-    k[4] = v[4] + a * n[1] * n[2];
-    k[5] = v[5] + a * n[2] * n[2];
+    s = (t - lambda) / tau;
+    for (i = 0; i < 6; i++)
+        k[i] = v[i] + s * A[i];
     tvg__adjugate_sym(k, kc);
     det = k[0] * kc[0] + k[1] * kc[1] + k[2] * kc[2];
-    if (!(det > 1e-14 * t * t * t))
-        return tvg__sym3_pinv2_jacobi(v, W);
+    bad |= TVG__NOT_GT(det, 1e-14 * t * t * t);
     a = 1.0 / det;
-    b = 1.0 / (t * nn);
-    W[0] = kc[0] * a - b * n[0] * n[0];
-    W[1] = kc[1] * a - b * n[0] * n[1];
-    W[2] = kc[2] * a - b * n[0] * n[2];
-    W[3] = kc[3] * a - b * n[1] * n[1];
-    W[4] = kc[4] * a - b * n[1] * n[2];
-    W[5] = kc[5] * a - b * n[2] * n[2];
-    return 0;
+    b = 1.0 / (t * tau);
+    for (i = 0; i < 6; i++)
+        W[i] = kc[i] * a - A[i] * b;
+    return bad;
 }
 
 #endif /* TVG_SYM3_H */

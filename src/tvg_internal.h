@@ -39,8 +39,12 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
 /* Unit right singular vector of the smallest singular value of the m x 9 column-major A. */
 int tvg__svd_smallest_right9(double *A, size_t m, double h[9]);
 
-/* ---- sym3.h / sym3.c: tvg__sym3_pinv2, the rank-2 pseudo-inverse of a symmetric 3x3 ---------- */
+/* ---- sym3.h / sym3.c --------------------------------------------------------------------------- */
 #include "sym3.h"
+/* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (V with its smallest
+   eigenvalue dropped), both packed as (s00, s01, s02, s11, s12, s22). Returns 0, or -1 (W zeroed)
+   when V has rank < 2. */
+int tvg__sym3_pinv2(const double V[6], double W[6]);
 
 /* ---- hyperls.c / hyperls_table.c -------------------------------------------------------------- */
 #define TVG__NMOMENTS 150 /* 144 distinct monomial moments; rows padded for vectorisation */
