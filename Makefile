@@ -95,10 +95,12 @@ install-check: all
 	rm -rf $(STAGE)
 	$(MAKE) install DESTDIR=$(STAGE) PREFIX=/usr/local
 	@mkdir -p $(B)/examples
-	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
-	  sh -c '$(CC) -std=c99 -Wall -Wextra -Werror examples/homography.c -o $(B)/examples/homography \
-	  $$(pkg-config --cflags --libs tvg)'
-	LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/homography
+	for ex in readme homography; do \
+	  PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	    sh -c "$(CC) -std=c99 -Wall -Wextra -Werror examples/$$ex.c -o $(B)/examples/$$ex \
+	    \$$(pkg-config --cflags --libs tvg)" && \
+	  LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
+	done
 	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
 	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 

@@ -6,6 +6,7 @@
 // candidate in turn.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <vector>
@@ -136,5 +137,47 @@ int main()
     for (size_t k = 0; k < sizeof methods / sizeof *methods; k++)
         std::printf("%-22s %12.2f %12.2f\n", methods[k].name, times[0][k] / cv_time[0],
                     times[1][k] / cv_time[1]);
+
+    // Accuracy on the same data: E (eq. 46) / KCR over 300 trials, SPEC configurations A and C.
+    std::printf("\naccuracy, E/KCR over 300 trials (1.00 = the bound)\n");
+    std::printf("%-8s %6s %10s %10s %10s %10s\n", "config", "sigma", "OpenCV", "HyperLS", "ONESTEP",
+                "FNS");
+    for (int c = 0; c < 2; c++) {
+        double q1[2 * SIM_N], q2[2 * SIM_N], r1[2 * SIM_N], r2[2 * SIM_N], Hc[9], kcr, err;
+        if (c == 0)
+            sim_config_A(q1, q2, Hc);
+        else
+            sim_config_C(q1, q2, Hc);
+        tvg_homography_kcr(q1, q2, SIM_N, Hc, SIM_F0, &kcr, nullptr);
+        const double sigma = c == 0 ? 1.0 : 0.5;
+        const int ids[3] = {TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_ONESTEP, TVG_HOMOGRAPHY_FNS};
+        double sum[4] = {0, 0, 0, 0};
+        sim_rng r;
+        sim_seed(&r, 7 + (uint64_t)c);
+        for (int t = 0; t < 300; t++) {
+            sim_noise(&r, q1, r1, SIM_N, sigma);
+            sim_noise(&r, q2, r2, SIM_N, sigma);
+            std::vector<cv::Point2d> c1(SIM_N), c2(SIM_N);
+            for (int i = 0; i < SIM_N; i++) {
+                c1[i] = cv::Point2d(r1[2 * i], r1[2 * i + 1]);
+                c2[i] = cv::Point2d(r2[2 * i], r2[2 * i + 1]);
+            }
+            cv::Mat h = cv::findHomography(c1, c2, 0);
+            double Hcv[9];
+            for (int i = 0; i < 9; i++)
+                Hcv[i] = h.at<double>(i / 3, i % 3);
+            tvg_homography_error(Hcv, Hc, SIM_F0, &err);
+            sum[0] += err * err;
+            for (int k = 0; k < 3; k++) {
+                tvg_homography_estimate(r1, r2, SIM_N, ids[k], nullptr, H, nullptr);
+                tvg_homography_error(H, Hc, SIM_F0, &err);
+                sum[k + 1] += err * err;
+            }
+        }
+        std::printf("%-8s %6.1f", c == 0 ? "A" : "C", sigma);
+        for (int k = 0; k < 4; k++)
+            std::printf(" %10.2f", std::sqrt(sum[k] / 300) / (kcr * sigma));
+        std::printf("\n");
+    }
     return 0;
 }

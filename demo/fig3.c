@@ -55,8 +55,10 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
            TRIALS, SIM_N);
     printf("%5s %7s", "sigma", "KCR");
     for (m = 0; m < NM; m++)
-        printf(" %15s", METHODS[m].name);
+        printf(" %17s", METHODS[m].name);
     printf("\n");
+    double ratio_sum[NM] = {0};
+    int fail_total[NM] = {0};
     for (k = 0; k < ns; k++) {
         double sum[NM] = {0}, E[NM];
         int fail[NM] = {0};
@@ -82,11 +84,13 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
         printf("%5.2f %7.3f", sigma, 1e3 * kcr * sigma);
         fprintf(f, "%g %g", sigma, kcr * sigma);
         for (m = 0; m < NM; m++) {
+            fail_total[m] += fail[m];
             E[m] = fail[m] < TRIALS ? sqrt(sum[m] / (TRIALS - fail[m])) : (double)NAN;
             if (fail[m])
-                printf(" %6.3f %4.2f f%-3d", 1e3 * E[m], E[m] / (kcr * sigma), fail[m]);
+                printf(" %7.3f %5.2f f%-3d", 1e3 * E[m], E[m] / (kcr * sigma), fail[m]);
             else
-                printf(" %6.3f %4.2f     ", 1e3 * E[m], E[m] / (kcr * sigma));
+                printf(" %7.3f %5.2f     ", 1e3 * E[m], E[m] / (kcr * sigma));
+            ratio_sum[m] += E[m] / (kcr * sigma);
             /* A method that failed in some trials is plotted only where it always converged. */
             if (fail[m])
                 fprintf(f, " NaN");
@@ -99,6 +103,18 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
     fclose(f);
     printf("(fN: FNS did not converge in N of %d trials; E is then over the converged ones)\n",
            TRIALS);
+    printf("mean E/KCR over sigma:");
+    for (m = 0; m < NM; m++)
+        printf(" %s %.2f%s", METHODS[m].name, ratio_sum[m] / ns,
+               fail_total[m] ? " (non-converged trials excluded)" : "");
+    printf("\n");
+    if (ratio_sum[3] / ns < 1.10)
+        printf("=> %s: HyperLS reaches the KCR bound (within %.0f%%), without iterations.\n",
+               name, 100 * (ratio_sum[3] / ns - 1));
+    else
+        printf("=> %s: HyperLS stays at %.1fx the KCR bound (strong perspective, unequal noise "
+               "weights); only FNS and ONESTEP reach it (%.2f, %.2f).\n",
+               name, ratio_sum[3] / ns, ratio_sum[5] / ns, ratio_sum[6] / ns);
     return 0;
 }
 
