@@ -29,24 +29,26 @@ static void canonical_scale(double H[9])
         H[i] /= s;
 }
 
-void tvg__h_to_normalised(const double H[9], double f0, double hn[9])
+/* out = D^-1 in D with D = diag(d, d, 1), canonically scaled: d = f0 takes a pixel H to the
+   normalised hn, d = 1/f0 takes hn back to pixels. */
+static void conjugate_diag(const double in[9], double d, double out[9])
 {
-    const double d[3] = {f0, f0, 1};
+    const double dd[3] = {d, d, 1};
     int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            hn[3 * i + j] = H[3 * i + j] * d[j] / d[i];
-    canonical_scale(hn);
+            out[3 * i + j] = in[3 * i + j] * dd[j] / dd[i];
+    canonical_scale(out);
+}
+
+void tvg__h_to_normalised(const double H[9], double f0, double hn[9])
+{
+    conjugate_diag(H, f0, hn);
 }
 
 void tvg__h_to_pixels(const double hn[9], double f0, double H[9])
 {
-    const double d[3] = {f0, f0, 1};
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            H[3 * i + j] = hn[3 * i + j] * d[i] / d[j];
-    canonical_scale(H);
+    conjugate_diag(hn, 1.0 / f0, H);
 }
 
 static int is_method(int m)
