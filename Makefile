@@ -35,7 +35,7 @@ SRC := $(wildcard src/*.c)
 OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(SRC))
 STATIC := $(B)/libtvg.a
 SHARED := $(B)/libtvg.so.$(VERSION)
-TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c
+TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c
 TEST_BIN := $(B)/tests/check_tvg
 
 # Debian packages: the compiler, LAPACK/BLAS (serial OpenBLAS: the threaded build adds ~10 us of

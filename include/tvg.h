@@ -5,14 +5,21 @@
  * Homographies from point correspondences by the estimators of Niitsuma, Rangarajan and Kanatani,
  * "High Accuracy Homography Computation without Iterations" (LS, Taubin, HyperLS), with Hartley's
  * normalised DLT, multi-constraint FNS (maximum likelihood) and the KCR lower bound.
+ * Triangulation from two views by Kanatani, Sugaya and Niitsuma, "Triangulation from Two Views:
+ * Hartley-Sturm vs. Optimal Correction": optimal correction to the epipolar constraint (first
+ * order, and iterated to the exact minimum of the reprojection error), the Hartley-Sturm sextic
+ * method, and 3-D points.
  *
  * Conventions (all functions):
  *  - A point list is `const double *p` holding n points interleaved: p[2*i] = x, p[2*i+1] = y, in
  *    pixels. This is the layout of a C-contiguous n x 2 array and of std::vector<cv::Point2d>.
- *  - Matrices are row-major double arrays: 3x3 is double[9].
+ *  - Matrices are row-major double arrays: 3x3 is double[9], 3x4 is double[12].
  *  - H maps image 1 to image 2 in pixel homogeneous coordinates, (x2, y2, 1) ~ H (x1, y1, 1), the
  *    convention of cv::findHomography(p1, p2). A returned H has unit Frobenius norm and H[8] >= 0
  *    (if H[8] == 0, its first nonzero entry is positive).
+ *  - F satisfies (x2, y2, 1) F (x1, y1, 1)^T = 0, the convention of OpenCV and Hartley-Zisserman
+ *    (the paper uses the transpose; the library converts inside). Camera matrices P are 3x4 with
+ *    x ~ P X. Homogeneous 3-D points are double[4] per point, unit norm, last coordinate >= 0.
  *  - f0 is the papers' scale constant in pixels (default 600, about the image size). Computations
  *    are done in f0-normalised coordinates (x/f0, y/f0, 1) and results returned in pixels.
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
@@ -88,6 +95,9 @@ TVG_API const char *tvg_strerror(int status);
 
 /* ---- sizes ------------------------------------------------------------------------------------ */
 #define TVG_HOMOGRAPHY_LEN 9 /* doubles in H */
+#define TVG_FUNDAMENTAL_LEN 9 /* doubles in F */
+#define TVG_CAMERA_LEN 12     /* doubles in a 3x4 camera matrix P */
+#define TVG_POINT3_LEN 4      /* doubles per homogeneous 3-D point */
 
 /* ---- homography ------------------------------------------------------------------------------- */
 enum tvg_homography_method {
@@ -183,6 +193,111 @@ TVG_API int tvg_homography_kcr(const double *p1, const double *p2, size_t n, con
  */
 TVG_API int tvg_homography_error(const double H[9], const double H_true[9], double f0,
                                  double *err);
+
+/* ---- correction to the epipolar constraint and triangulation --------------------------------- */
+enum tvg_correct_method {
+    TVG_CORRECT_OPTIMAL = 0,      /* optimal correction iterated to the exact minimum (sec. 5-6) */
+    TVG_CORRECT_FIRST_ORDER = 1,  /* one pass: Kanatani's first approximation */
+    TVG_CORRECT_HARTLEY_STURM = 2 /* sextic method (appendix), roots by companion-matrix
+                                     eigenvalues */
+};
+
+/** Options of tvg_correct_matches and tvg_triangulate_optimal. Fill with
+    tvg_correct_options_init(). */
+typedef struct tvg_correct_options {
+    uint32_t struct_size; /* sizeof(tvg_correct_options), set by the init function */
+    int32_t max_iter;     /* OPTIMAL iteration limit per point, >= 1; default 100 */
+    double f0;            /* scale constant in pixels, finite and > 0; default 600 */
+    double tol;           /* OPTIMAL stops when the corrected points move less than tol pixels in
+                             an iteration, >= 0; default 1e-9 (a test on E alone stalls at
+                             rounding) */
+} tvg_correct_options;
+
+/** Fill opt with the defaults and set opt->struct_size. Since 0.1. */
+TVG_API void tvg_correct_options_init(tvg_correct_options *opt);
+
+/** Optional summary of a tvg_correct_matches call. */
+typedef struct tvg_correct_result {
+    uint32_t struct_size;   /* sizeof(tvg_correct_result), set by the init function */
+    int32_t max_iterations; /* the largest iteration count over the points (OPTIMAL; 1 for
+                               FIRST_ORDER, 0 for HARTLEY_STURM) */
+    uint64_t n_failed;      /* points whose status is not TVG_OK */
+    /* Since 0.1, after the fields of API.md: */
+    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 20
+                               passes: grossly mismatched pairs in flat minima) and that were
+                               finished exactly by the sextic method */
+} tvg_correct_result;
+
+/** Fill res with zeros and set res->struct_size. Since 0.1. */
+TVG_API void tvg_correct_result_init(tvg_correct_result *res);
+
+/**
+ * Move each pair (p1[i], p2[i]) the least distance (the sum of squared pixel displacements in both
+ * images, the reprojection error) onto the epipolar constraint of F.
+ *
+ * @param[in]  F      9 doubles, row-major, (x2, y2, 1) F (x1, y1, 1)^T = 0, rank 2, any scale.
+ * @param[in]  p1,p2  n points each, interleaved x, y, pixels; finite.
+ * @param[in]  n      number of pairs; 0 is valid (TVG_OK, nothing to do, res zeroed).
+ * @param[in]  method a tvg_correct_method.
+ * @param[in]  opt    options, or NULL for the defaults.
+ * @param[out] q1,q2  2n doubles each: the corrected points, pixels. They may be the same arrays as
+ *                    p1/p2 (in place); any other overlap with the inputs is TVG_EINVAL.
+ * @param[out] sq_err n doubles or NULL: |p1-q1|^2 + |p2-q2|^2 per point, pixels^2.
+ * @param[out] point_status n ints or NULL: each point's status.
+ * @param[out] res    summary, or NULL.
+ * @return TVG_OK when every point was corrected. A point that cannot be corrected keeps q = p
+ *         (sq_err 0) and its status says why: TVG_EDEGENERATE (HARTLEY_STURM: a point at its
+ *         epipole, where the method's rotation is undefined; OPTIMAL has no such singularity),
+ *         TVG_ENOCONVERGE, TVG_ELAPACK; the call then returns the first such status, having still
+ *         processed every point. Before any point is processed: TVG_EINVAL for NULL F/p1/p2/q1/q2,
+ *         NaN/Inf in F or the points, an F that is zero or of rank 3 (enforce rank 2 first), an
+ *         unknown method, bad options or overlapping buffers; TVG_ESIZE; then nothing is written.
+ * @note Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
+                                int method, const tvg_correct_options *opt, double *q1,
+                                double *q2, double *sq_err, int *point_status,
+                                tvg_correct_result *res);
+
+/**
+ * Linear (DLT) triangulation: for each pair, the homogeneous X minimising the algebraic error of
+ * x1 ~ P1 X, x2 ~ P2 X (rows normalised; smallest singular vector). Exact when the rays meet, e.g.
+ * on points corrected by tvg_correct_matches.
+ *
+ * @param[in]  P1,P2  12 doubles each, row-major 3x4, x ~ P X, rank 3.
+ * @param[in]  p1,p2  n points each, interleaved, pixels.
+ * @param[out] X      4n doubles: unit-norm homogeneous points, X[4i+3] >= 0 (0 = at infinity).
+ * @return TVG_OK; TVG_EINVAL (NULL, NaN/Inf); TVG_EDEGENERATE (a camera of rank < 3).
+ *         n = 0 is TVG_OK. Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *p1,
+                                const double *p2, size_t n, double *TVG_RESTRICT X);
+
+/**
+ * Optimal triangulation: F from P1, P2 (tvg_fundamental_from_cameras), then tvg_correct_matches
+ * with method, then DLT on the corrected points (which is then exact).
+ *
+ * @param[out] X      4n doubles as in tvg_triangulate_dlt. A point whose correction failed is
+ *                    triangulated from its uncorrected pair; its point_status says why.
+ * @param[out] sq_err, point_status  as in tvg_correct_matches (may be NULL).
+ * @return as tvg_correct_matches, plus TVG_EDEGENERATE for cameras of rank < 3 or with the same
+ *         centre, TVG_ENOMEM. Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_triangulate_optimal(const double P1[12], const double P2[12], const double *p1,
+                                    const double *p2, size_t n, int method,
+                                    const tvg_correct_options *opt, double *TVG_RESTRICT X,
+                                    double *TVG_RESTRICT sq_err, int *TVG_RESTRICT point_status);
+
+/**
+ * The fundamental matrix of two cameras, F = [e2]x P2 P1^+ with e2 = P2 C1 (C1 the centre of P1),
+ * so that (x2, y2, 1) F (x1, y1, 1)^T = 0; unit Frobenius norm, sign such that the entry of
+ * largest magnitude is positive.
+ *
+ * @return TVG_OK; TVG_EINVAL (NULL, NaN/Inf); TVG_EDEGENERATE (a camera of rank < 3, or both
+ *         centres equal so that F vanishes). Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_fundamental_from_cameras(const double P1[12], const double P2[12],
+                                         double F[9]);
 
 #ifdef __cplusplus
 }

@@ -118,3 +118,44 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9])
     normalise9(h);
     return TVG_OK;
 }
+
+int tvg__poly_roots(const double *a, int deg, double *re, double *im)
+{
+    double c[36], scale[6], work[LWORK], z[1];
+    lapack_int ilo = 1, ihi = deg, info;
+    int j;
+    if (deg < 1 || deg > 6)
+        return TVG_EINVAL;
+    memset(c, 0, sizeof c);
+    for (j = 0; j < deg; j++) /* first row: -a[deg-1-j] / a[deg] (column-major) */
+        c[deg * j] = -a[deg - 1 - j] / a[deg];
+    for (j = 1; j < deg; j++)
+        c[j + deg * (j - 1)] = 1;
+    /* Scaling only ('S'): a permutation could break the Hessenberg form dhseqr needs. Without
+       balancing, roots were off by up to 0.1 px in the forward-motion configuration (SPEC 4). */
+    info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', deg, c, deg, &ilo, &ihi, scale);
+    if (info != 0)
+        return TVG_ELAPACK;
+    info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', deg, ilo, ihi, c, deg, re, im, z, 1,
+                               work, LWORK);
+    return info == 0 ? TVG_OK : TVG_ELAPACK;
+}
+
+int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
+{
+    double a[16], v[16], u[1], work[LWORK];
+    lapack_int info;
+    int i, j;
+    if (m < 1 || k < 1 || m > 4 || k > 4)
+        return TVG_EINVAL;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < k; j++)
+            a[i + m * j] = A[k * i + j];
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', m, k, a, m, s, u, 1, v, k, work, LWORK);
+    if (info != 0)
+        return TVG_ELAPACK;
+    for (i = 0; i < k; i++)
+        for (j = 0; j < k; j++)
+            vt[k * i + j] = v[i + k * j];
+    return TVG_OK;
+}

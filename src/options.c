@@ -72,3 +72,59 @@ void tvg__homography_result_write(tvg_homography_result *res, int iterations, do
     res->iterations = iterations;
     res->residual_rms = rms;
 }
+
+#define COPT_V1_SIZE (offsetof(tvg_correct_options, tol) + sizeof(double))
+#define CRES_V1_SIZE (offsetof(tvg_correct_result, n_failed) + sizeof(uint64_t))
+
+void tvg_correct_options_init(tvg_correct_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->struct_size = (uint32_t)sizeof *opt;
+    opt->max_iter = 100;
+    opt->f0 = 600.0;
+    opt->tol = 1e-9;
+}
+
+void tvg_correct_result_init(tvg_correct_result *res)
+{
+    if (!res)
+        return;
+    memset(res, 0, sizeof *res);
+    res->struct_size = (uint32_t)sizeof *res;
+}
+
+int tvg__correct_options_read(const tvg_correct_options *opt, tvg__copt *out)
+{
+    out->max_iter = 100;
+    out->f0 = 600.0;
+    out->tol = 1e-9;
+    if (!opt)
+        return TVG_OK;
+    if (opt->struct_size < COPT_V1_SIZE)
+        return TVG_ESIZE;
+    if (opt->max_iter < 1 || !isfinite(opt->f0) || !(opt->f0 > 0) || !(opt->tol >= 0) ||
+        !isfinite(opt->tol))
+        return TVG_EINVAL;
+    out->max_iter = opt->max_iter;
+    out->f0 = opt->f0;
+    out->tol = opt->tol;
+    return TVG_OK;
+}
+
+int tvg__correct_result_check(const tvg_correct_result *res)
+{
+    return (!res || res->struct_size >= CRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+}
+
+void tvg__correct_result_write(tvg_correct_result *res, int max_iterations, uint64_t n_failed,
+                               uint64_t n_exact)
+{
+    if (!res)
+        return;
+    res->max_iterations = max_iterations;
+    res->n_failed = n_failed;
+    if (FITS(res->struct_size, tvg_correct_result, n_exact))
+        res->n_exact = n_exact;
+}

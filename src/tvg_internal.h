@@ -25,6 +25,16 @@ int tvg__homography_options_read(const tvg_homography_options *opt, tvg__hopt *o
 int tvg__homography_result_check(const tvg_homography_result *res);
 void tvg__homography_result_write(tvg_homography_result *res, int iterations, double rms);
 
+typedef struct tvg__copt {
+    int max_iter;
+    double f0;
+    double tol;
+} tvg__copt;
+int tvg__correct_options_read(const tvg_correct_options *opt, tvg__copt *out);
+int tvg__correct_result_check(const tvg_correct_result *res);
+void tvg__correct_result_write(tvg_correct_result *res, int max_iterations, uint64_t n_failed,
+                               uint64_t n_exact);
+
 /* ---- linalg.c: LAPACKE calls on small dense matrices (column-major; symmetric inputs need only
    their upper triangle in column-major order) ------------------------------------------------- */
 /* All eigenpairs of a symmetric 9x9 matrix: w ascending, eigenvector j in Z[9*j .. 9*j+8]. */
@@ -38,6 +48,13 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9]);
 int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
 /* Unit right singular vector of the smallest singular value of the m x 9 column-major A. */
 int tvg__svd_smallest_right9(double *A, size_t m, double h[9]);
+
+/* Real parts of the roots of sum_k a[k] t^k (degree deg >= 1, a[deg] != 0): the eigenvalues of
+   the companion matrix, balanced (dgebal) and reduced by the QR algorithm (dhseqr). */
+int tvg__poly_roots(const double *a, int deg, double *re, double *im);
+/* Singular values (descending) and right singular vectors (rows of vt, row-major) of the m x k
+   row-major A, m, k <= 4. */
+int tvg__svd_small(const double *A, int m, int k, double *s, double *vt);
 
 /* ---- sym3.h / sym3.c --------------------------------------------------------------------------- */
 #include "sym3.h"
@@ -88,6 +105,23 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
    steps, no convergence test". *iterations gets the steps taken. */
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
              double hn[9], int *iterations);
+
+/* ---- epipolar.c, correct.c, sextic.c: all in f0-normalised coordinates ---------------------- */
+typedef struct tvg__epipolar {
+    double F[9];           /* xn2^T F xn1 = 0, unit Frobenius norm, row-major */
+    double e1[3], e2[3];   /* unit null vectors: F e1 = 0, F^T e2 = 0 */
+    double e1f[3], e2f[3]; /* the finite epipoles as (x, y, 1), or zero */
+    int e1_finite, e2_finite;
+} tvg__epipolar;
+/* TVG_EINVAL for NaN/Inf, zero F, rank 3 or rank 1. */
+int tvg__epipolar_init(const double F[9], double f0, tvg__epipolar *ep);
+/* Hartley-Sturm for one pair x1, x2 (normalised): the corrected q1, q2. TVG_EDEGENERATE when a
+   point is at its epipole. */
+int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double x2[2],
+                       double q1[2], double q2[2]);
+/* The sextic g(t) of the appendix (eq. 53-54, a4 corrected) for the rotated F's a, b, c, d and
+   the epipole coordinates f, f': a[0..6], lowest degree first. */
+void tvg__hs_sextic(double a, double b, double c, double d, double f, double fp, double g[7]);
 
 /* ---- dlt.c ------------------------------------------------------------------------------------ */
 int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9]);

@@ -135,4 +135,73 @@ static inline void sim_noise(sim_rng *r, const double *p, double *q, size_t n, d
         q[i] = p[i] + sigma * sim_gauss(r);
 }
 
+/* ---- paper 001 (SPEC.md section 6): two cameras viewing a planar 11x11 grid ------------------ */
+/* 400x400 images, focal length 1200 px, principal point at the centre (200, 200), pixel origin at
+   the top-left corner; camera 1 at the origin looking along +Z; the grid on the plane
+   Z = 10 + 0.1 X, X, Y in [-1.2, 1.2]. P = K R [I | -C]:
+   SIM_LATERAL: camera 2 at C = (2, 0.2, 0.3), turned 11 degrees about Y towards the grid: both
+   epipoles far outside the images ("stable").
+   SIM_FORWARD: camera 2 at C = (0.2, 0.1, 2), turned 1 degree about Y: both epipoles inside the
+   grid ("unstable"). */
+enum { SIM_LATERAL = 0, SIM_FORWARD = 1 };
+#define SIM_STEREO_F0 600.0
+
+typedef struct sim_stereo {
+    double P1[12], P2[12];
+    double K[9], R[9], C[3]; /* camera 2 */
+    double X[4 * SIM_N];     /* true homogeneous points, X[4i+3] = 1 */
+    double p1[2 * SIM_N], p2[2 * SIM_N]; /* their projections, pixels */
+    double e1[2], e2[2];     /* epipoles in pixels (images of the other centre) */
+} sim_stereo;
+
+static inline void sim_project(const double P[12], const double X[4], double x[2])
+{
+    const double w = P[8] * X[0] + P[9] * X[1] + P[10] * X[2] + P[11] * X[3];
+    x[0] = (P[0] * X[0] + P[1] * X[1] + P[2] * X[2] + P[3] * X[3]) / w;
+    x[1] = (P[4] * X[0] + P[5] * X[1] + P[6] * X[2] + P[7] * X[3]) / w;
+}
+
+static inline void sim_stereo_config(int which, sim_stereo *s)
+{
+    const double ang = (which == SIM_LATERAL ? -11.0 : -1.0) * 3.141592653589793 / 180.0;
+    const double C2[3] = {which == SIM_LATERAL ? 2.0 : 0.2, which == SIM_LATERAL ? 0.2 : 0.1,
+                          which == SIM_LATERAL ? 0.3 : 2.0};
+    const double K[9] = {1200, 0, 200, 0, 1200, 200, 0, 0, 1};
+    const double R[9] = {cos(ang), 0, -sin(ang), 0, 1, 0, sin(ang), 0, cos(ang)};
+    const double c1[4] = {0, 0, 0, 1}, c2[4] = {C2[0], C2[1], C2[2], 1};
+    int i, j, k;
+    for (i = 0; i < 9; i++) {
+        s->K[i] = K[i];
+        s->R[i] = R[i];
+    }
+    for (i = 0; i < 3; i++)
+        s->C[i] = C2[i];
+    for (i = 0; i < 3; i++) {
+        double mc = 0;
+        for (j = 0; j < 3; j++) {
+            double m = 0;
+            for (k = 0; k < 3; k++)
+                m += K[3 * i + k] * R[3 * k + j];
+            s->P1[4 * i + j] = K[3 * i + j];
+            s->P2[4 * i + j] = m; /* K R */
+            mc += m * C2[j];
+        }
+        s->P1[4 * i + 3] = 0;
+        s->P2[4 * i + 3] = -mc; /* -K R C */
+    }
+    for (i = 0; i < SIM_GRID; i++)
+        for (j = 0; j < SIM_GRID; j++) {
+            const int n = SIM_GRID * i + j;
+            double *X = s->X + 4 * n;
+            X[0] = -1.2 + 0.24 * j;
+            X[1] = -1.2 + 0.24 * i;
+            X[2] = 10 + 0.1 * X[0];
+            X[3] = 1;
+            sim_project(s->P1, X, s->p1 + 2 * n);
+            sim_project(s->P2, X, s->p2 + 2 * n);
+        }
+    sim_project(s->P1, c2, s->e1);
+    sim_project(s->P2, c1, s->e2);
+}
+
 #endif /* TVG_SIM_H */

@@ -11,6 +11,7 @@
 Suite *core_suite(void);
 Suite *homography_suite(void);
 Suite *homography_stats_suite(void);
+Suite *correct_suite(void);
 
 /* ---- ref_homography.c: the literal 9x9 formulas of SPEC.md section 1, in pixels with f0 ----- */
 void ref_xi(const double p[4], double f0, double xi[3][9]);
@@ -31,6 +32,12 @@ void ref_fns_ml(const double *p1, const double *p2, size_t n, double f0, const d
 void ref_pinv2(const double V[9], double W[9]);
 /* Rank-r pseudo-inverse of a symmetric 9x9 by LAPACK dsyev: drops the 9 - r smallest. */
 void ref_pinv9(const double A[81], int r, double P[81]);
+
+/* ---- ref_correct.c: SPEC.md section 3, literally (9x9 V0, paper convention) ---------------- */
+/* `passes` passes of steps 2-5 (stopping early once the points move < 1e-12 px when passes > 1);
+   returns the passes made. */
+int ref_correct(const double F[9], double f0, const double p1[2], const double p2[2], int passes,
+                double q1[2], double q2[2]);
 
 double max_abs_diff(const double *a, const double *b, size_t n);
 double max_abs(const double *a, size_t n);

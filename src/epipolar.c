@@ -1,0 +1,50 @@
+/* SPDX-License-Identifier: MIT */
+/* The f0-normalised fundamental matrix and its epipoles, shared by all points of a call
+   (SPEC.md section 0: convert once at entry). */
+#include <math.h>
+#include <string.h>
+
+#include "tvg_internal.h"
+
+int tvg__epipolar_init(const double F[9], double f0, tvg__epipolar *ep)
+{
+    const double d[3] = {f0, f0, 1};
+    double s[3], vt[9], Ft[9], norm = 0;
+    int i, j, st;
+    if (!tvg__all_finite(F, 9))
+        return TVG_EINVAL;
+    /* x2^T F x1 = 0 in pixels with x = D xn gives xn2^T (D F D) xn1 = 0. */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            ep->F[3 * i + j] = F[3 * i + j] * d[i] * d[j];
+    for (i = 0; i < 9; i++)
+        norm += ep->F[i] * ep->F[i];
+    if (!(norm > 0) || !isfinite(norm))
+        return TVG_EINVAL;
+    norm = sqrt(norm);
+    for (i = 0; i < 9; i++)
+        ep->F[i] /= norm;
+    st = tvg__svd_small(ep->F, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    /* A fundamental matrix has rank 2 exactly; an estimate that was never projected onto rank 2
+       has no epipoles and no consistent correction. */
+    if (s[2] > 1e-10 * s[0] || !(s[1] > 1e-12 * s[0]))
+        return TVG_EINVAL;
+    memcpy(ep->e1, vt + 6, 3 * sizeof *ep->e1); /* F e1 = 0 */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            Ft[3 * i + j] = ep->F[3 * j + i];
+    st = tvg__svd_small(Ft, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    memcpy(ep->e2, vt + 6, 3 * sizeof *ep->e2); /* F^T e2 = 0 */
+    /* Finite epipoles as (x, y, 1), for the subtraction that keeps F x accurate near them. */
+    ep->e1_finite = fabs(ep->e1[2]) > 1e-10;
+    ep->e2_finite = fabs(ep->e2[2]) > 1e-10;
+    for (i = 0; i < 3; i++) {
+        ep->e1f[i] = ep->e1_finite ? ep->e1[i] / ep->e1[2] : 0;
+        ep->e2f[i] = ep->e2_finite ? ep->e2[i] / ep->e2[2] : 0;
+    }
+    return TVG_OK;
+}

@@ -1,0 +1,201 @@
+/* SPDX-License-Identifier: MIT */
+/* 3-D points from two views (SPEC.md section 5): linear (DLT) triangulation, the fundamental
+   matrix of two cameras, and optimal triangulation (correction, then DLT, which is then exact). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tvg_internal.h"
+
+/* 3x3 determinant of the columns a, b, c of the 3x4 row-major P. */
+static double det3_cols(const double P[12], int a, int b, int c)
+{
+    return P[a] * (P[4 + b] * P[8 + c] - P[4 + c] * P[8 + b]) -
+           P[b] * (P[4 + a] * P[8 + c] - P[4 + c] * P[8 + a]) +
+           P[c] * (P[4 + a] * P[8 + b] - P[4 + b] * P[8 + a]);
+}
+
+/* The centre C of P (P C = 0) by cofactors; zero when P has rank < 3. */
+static void camera_centre(const double P[12], double C[4])
+{
+    C[0] = det3_cols(P, 1, 2, 3);
+    C[1] = -det3_cols(P, 0, 2, 3);
+    C[2] = det3_cols(P, 0, 1, 3);
+    C[3] = -det3_cols(P, 0, 1, 2);
+}
+
+/* Rank 3 to working accuracy (and finite). */
+static int camera_ok(const double P[12])
+{
+    double s[3], vt[16];
+    if (!tvg__all_finite(P, 12))
+        return TVG_EINVAL;
+    if (tvg__svd_small(P, 3, 4, s, vt) != TVG_OK)
+        return TVG_ELAPACK;
+    return (s[2] > 1e-12 * s[0]) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9])
+{
+    double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn;
+    int i, j, k, st;
+    if (!P1 || !P2 || !F)
+        return TVG_EINVAL;
+    st = camera_ok(P1);
+    if (st == TVG_OK)
+        st = camera_ok(P2);
+    if (st != TVG_OK)
+        return st;
+    camera_centre(P1, C);
+    /* e2 = P2 C1, the epipole in image 2. */
+    for (i = 0; i < 3; i++)
+        e[i] = P2[4 * i] * C[0] + P2[4 * i + 1] * C[1] + P2[4 * i + 2] * C[2] + P2[4 * i + 3] * C[3];
+    /* P1^+ = P1^T (P1 P1^T)^-1 */
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double s = 0;
+            for (k = 0; k < 4; k++)
+                s += P1[4 * i + k] * P1[4 * j + k];
+            PPt[3 * i + j] = s;
+        }
+    {
+        const double c0 = PPt[4] * PPt[8] - PPt[5] * PPt[7], c1 = PPt[5] * PPt[6] - PPt[3] * PPt[8],
+                     c2 = PPt[3] * PPt[7] - PPt[4] * PPt[6];
+        const double det = PPt[0] * c0 + PPt[1] * c1 + PPt[2] * c2;
+        inv[0] = c0 / det;
+        inv[1] = (PPt[2] * PPt[7] - PPt[1] * PPt[8]) / det;
+        inv[2] = (PPt[1] * PPt[5] - PPt[2] * PPt[4]) / det;
+        inv[3] = c1 / det;
+        inv[4] = (PPt[0] * PPt[8] - PPt[2] * PPt[6]) / det;
+        inv[5] = (PPt[2] * PPt[3] - PPt[0] * PPt[5]) / det;
+        inv[6] = c2 / det;
+        inv[7] = (PPt[1] * PPt[6] - PPt[0] * PPt[7]) / det;
+        inv[8] = (PPt[0] * PPt[4] - PPt[1] * PPt[3]) / det;
+    }
+    for (i = 0; i < 4; i++) /* Pp = P1^+, 4x3 */
+        for (j = 0; j < 3; j++)
+            Pp[3 * i + j] = P1[i] * inv[j] + P1[4 + i] * inv[3 + j] + P1[8 + i] * inv[6 + j];
+    for (i = 0; i < 3; i++) /* G = P2 P1^+ */
+        for (j = 0; j < 3; j++) {
+            double s = 0;
+            for (k = 0; k < 4; k++)
+                s += P2[4 * i + k] * Pp[3 * k + j];
+            G[3 * i + j] = s;
+        }
+    /* F = [e]x G */
+    for (j = 0; j < 3; j++) {
+        M[j] = e[1] * G[6 + j] - e[2] * G[3 + j];
+        M[3 + j] = e[2] * G[j] - e[0] * G[6 + j];
+        M[6 + j] = e[0] * G[3 + j] - e[1] * G[j];
+    }
+    for (i = 0; i < 9; i++) {
+        norm += M[i] * M[i];
+        if (fabs(M[i]) > fabs(big))
+            big = M[i];
+    }
+    /* Same centres: e = P2 C1 = 0 and F vanishes. |F| <~ |e| <= |P2| |C1|, so compare with that. */
+    {
+        double sc = 0, cn = 0;
+        for (i = 0; i < 12; i++)
+            sc = fmax(sc, fabs(P2[i]));
+        for (i = 0; i < 4; i++)
+            cn += C[i] * C[i];
+        if (!(sqrt(norm) > 1e-12 * sc * sqrt(cn)) || !isfinite(norm))
+            return TVG_EDEGENERATE;
+    }
+    sgn = big < 0 ? -1 : 1;
+    norm = sqrt(norm);
+    for (i = 0; i < 9; i++)
+        F[i] = sgn * M[i] / norm;
+    return TVG_OK;
+}
+
+/* One point: the smallest right singular vector of the 4x4 system, rows normalised. */
+static int dlt_point(const double P1[12], const double P2[12], const double x1[2],
+                     const double x2[2], double X[4])
+{
+    double A[16], s[4], vt[16], n = 0;
+    int r, k, st;
+    const double *P[2] = {P1, P2}, *x[2] = {x1, x2};
+    for (r = 0; r < 4; r++) {
+        const double *Pc = P[r / 2], c = x[r / 2][r % 2];
+        double rn = 0;
+        for (k = 0; k < 4; k++) {
+            A[4 * r + k] = c * Pc[8 + k] - Pc[4 * (r % 2) + k];
+            rn += A[4 * r + k] * A[4 * r + k];
+        }
+        rn = sqrt(rn);
+        if (rn > 0)
+            for (k = 0; k < 4; k++)
+                A[4 * r + k] /= rn;
+    }
+    st = tvg__svd_small(A, 4, 4, s, vt);
+    if (st != TVG_OK)
+        return st;
+    for (k = 0; k < 4; k++)
+        n += vt[12 + k] * vt[12 + k];
+    n = sqrt(n);
+    if (vt[15] < 0)
+        n = -n;
+    for (k = 0; k < 4; k++)
+        X[k] = vt[12 + k] / n;
+    return TVG_OK;
+}
+
+static int check_cameras(const double P1[12], const double P2[12])
+{
+    const int st = camera_ok(P1);
+    return st == TVG_OK ? camera_ok(P2) : st;
+}
+
+int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *p1,
+                        const double *p2, size_t n, double *TVG_RESTRICT X)
+{
+    size_t i;
+    int st;
+    if (!P1 || !P2 || !p1 || !p2 || !X || n > SIZE_MAX / 32)
+        return TVG_EINVAL;
+    st = check_cameras(P1, P2);
+    if (st != TVG_OK)
+        return st;
+    if (!tvg__all_finite(p1, 2 * n) || !tvg__all_finite(p2, 2 * n))
+        return TVG_EINVAL;
+    for (i = 0; i < n; i++) {
+        st = dlt_point(P1, P2, p1 + 2 * i, p2 + 2 * i, X + 4 * i);
+        if (st != TVG_OK)
+            return st;
+    }
+    return TVG_OK;
+}
+
+int tvg_triangulate_optimal(const double P1[12], const double P2[12], const double *p1,
+                            const double *p2, size_t n, int method,
+                            const tvg_correct_options *opt, double *TVG_RESTRICT X,
+                            double *TVG_RESTRICT sq_err, int *TVG_RESTRICT point_status)
+{
+    double F[9], *q;
+    int st, first;
+    size_t i;
+    if (!P1 || !P2 || !p1 || !p2 || !X || n > SIZE_MAX / 32)
+        return TVG_EINVAL;
+    st = tvg_fundamental_from_cameras(P1, P2, F);
+    if (st != TVG_OK)
+        return st;
+    q = malloc((4 * n + 1) * sizeof *q);
+    if (!q)
+        return TVG_ENOMEM;
+    first = tvg_correct_matches(F, p1, p2, n, method, opt, q, q + 2 * n, sq_err, point_status,
+                                NULL);
+    if (first != TVG_OK && first != TVG_EDEGENERATE && first != TVG_ENOCONVERGE &&
+        first != TVG_ELAPACK) {
+        free(q);
+        return first; /* an argument error: nothing was written */
+    }
+    for (i = 0; i < n; i++) {
+        st = dlt_point(P1, P2, q + 2 * i, q + 2 * n + 2 * i, X + 4 * i);
+        if (st != TVG_OK && first == TVG_OK)
+            first = st;
+    }
+    free(q);
+    return first;
+}
