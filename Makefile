@@ -83,9 +83,16 @@ $(TEST_BIN): $(TEST_SRC) tests/testutil.h tests/sim.h $(STATIC)
 	$(CC) -std=c99 -Iinclude -Isrc -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) \
 	  $(TEST_SRC) -o $@ $(STATIC) $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
 
+CERES_BIN := $(B)/tests/ceres_check
+$(CERES_BIN): tests/ceres_check.cpp tests/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude -Itests -I/usr/include/eigen3 $(CPPFLAGS) $(CXXFLAGS) \
+	  tests/ceres_check.cpp -o $@ $(STATIC) -lceres -lglog -lgflags $(LAPACK_LIBS) $(LDFLAGS)
+
 test check: deps
-	$(MAKE) all $(TEST_BIN)
+	$(MAKE) all $(TEST_BIN) $(CERES_BIN)
 	$(TEST_BIN)
+	$(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
 	$(MAKE) install-check
 
@@ -121,9 +128,16 @@ $(B)/bench/bench_homography: bench/bench_homography.cpp tests/sim.h $(STATIC)
 	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
 	  bench/bench_homography.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
 
+$(B)/bench/bench_triangulation: bench/bench_triangulation.cpp tests/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
+	  bench/bench_triangulation.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
+
 bench: deps
-	$(MAKE) $(B)/bench/bench_homography
+	$(MAKE) $(B)/bench/bench_homography $(B)/bench/bench_triangulation
 	$(B)/bench/bench_homography
+	@echo
+	$(B)/bench/bench_triangulation
 
 # ---- install ------------------------------------------------------------------------------------
 $(B)/tvg.pc: tvg.pc.in include/tvg.h
