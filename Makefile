@@ -117,11 +117,19 @@ $(B)/demo/fig3: demo/fig3.c tests/sim.h $(STATIC)
 	$(CC) -std=c99 -Iinclude -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) demo/fig3.c \
 	  -o $@ $(STATIC) $(LAPACK_LIBS) $(LDFLAGS)
 
+$(B)/demo/triangulation: demo/triangulation.cpp tests/sim.h $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
+	  demo/triangulation.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
+
 demo: deps
-	$(MAKE) $(B)/demo/fig3
+	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation
 	$(B)/demo/fig3 $(B)/demo
 	cd $(B)/demo && gnuplot ../../demo/fig3.gp
-	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png"
+	cd $(B)/demo && ./triangulation
+	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
+	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
+	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png"
 
 $(B)/bench/bench_homography: bench/bench_homography.cpp tests/sim.h $(STATIC)
 	@mkdir -p $(dir $@)

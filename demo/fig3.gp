@@ -1,5 +1,5 @@
 # Plots of build/demo/fig3_{A,C}.dat (run from build/demo by make demo).
-set terminal pngcairo size 900,640 font "sans,11"
+set terminal pngcairo size 900,640 font "sans,11" noenhanced
 set key left top
 set xlabel "sigma (pixels)"
 set ylabel "E (eq. 46)"
