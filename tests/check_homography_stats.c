@@ -72,6 +72,30 @@ START_TEST(test_config_c_fns_from_hyperls_converges)
 }
 END_TEST
 
+/* ONESTEP (HyperLS + one FNS step) against converged FNS on the same trials, and the bound. */
+static void check_onestep(config_fn cfg, double sigma, const char *name, uint64_t seed)
+{
+    const int methods[3] = {TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_ONESTEP, TVG_HOMOGRAPHY_FNS};
+    double E[3], kcr;
+    int nc[3];
+    run(cfg, sigma, methods, 3, E, nc, &kcr, seed);
+    printf("config %s, sigma %.1f, %d trials: E/KCR HyperLS %.3f ONESTEP %.3f FNS %.3f\n", name,
+           sigma, TRIALS, E[0] / kcr, E[1] / kcr, E[2] / kcr);
+    ck_assert_int_eq(nc[0] + nc[1] + nc[2], 0);
+    ck_assert_msg(fabs(E[1] - E[2]) <= 0.03 * E[2], "%s %.1f: ONESTEP %g vs FNS %g", name, sigma,
+                  E[1], E[2]);
+    ck_assert_msg(E[1] <= 1.08 * kcr, "%s %.1f: ONESTEP %g KCR", name, sigma, E[1] / kcr);
+}
+
+START_TEST(test_onestep_at_the_bound)
+{
+    check_onestep(sim_config_C, 0.5, "C", 501);
+    check_onestep(sim_config_C, 1.5, "C", 502);
+    check_onestep(sim_config_A, 1.0, "A", 503);
+    check_onestep(sim_config_A, 3.0, "A", 504);
+}
+END_TEST
+
 Suite *homography_stats_suite(void)
 {
     Suite *s = suite_create("homography statistics");
@@ -79,6 +103,7 @@ Suite *homography_stats_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_config_a_sigma1_bounds);
     tcase_add_test(tc, test_config_c_fns_from_hyperls_converges);
+    tcase_add_test(tc, test_onestep_at_the_bound);
     suite_add_tcase(s, tc);
     return s;
 }
