@@ -40,11 +40,13 @@ TEST_BIN := $(B)/tests/check_tvg
 
 # Debian packages: the compiler, LAPACK/BLAS (serial OpenBLAS: the threaded build adds ~10 us of
 # locking to every 9x9 LAPACK call), Check, OpenCV (bench, demo), Ceres (tests of the
-# triangulation), gnuplot (the demo's PNG plots).
+# triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
+# bindings' tests), abigail-tools (the ABI check).
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-serial-dev check libopencv-dev \
-                libceres-dev gnuplot-nox
+                libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
+                python3-setuptools abigail-tools
 
-.PHONY: all deps test check demo bench install uninstall clean regen install-check
+.PHONY: all deps test check demo bench install uninstall clean regen install-check python-test
 
 all: $(STATIC) $(SHARED)
 
@@ -94,7 +96,17 @@ test check: deps
 	$(TEST_BIN)
 	$(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
-	$(MAKE) install-check
+	$(MAKE) install-check python-test
+
+# The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
+# packages from make deps), run against the freshly built library.
+VENV := $(B)/venv
+python-test: all
+	test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/python -m pip install --quiet --no-build-isolation --no-deps --no-index \
+	  --force-reinstall ./bindings/python
+	cd $(B) && TVG_LIBRARY=$(abspath $(B))/libtvg.so.$(MAJOR) $(abspath $(VENV))/bin/python -m \
+	  pytest -q -p no:cacheprovider $(abspath bindings/python/tests)
 
 # Stage an install, then build and run the examples against it through pkg-config only.
 STAGE := $(abspath $(B)/stage)

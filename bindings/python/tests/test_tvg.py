@@ -1,0 +1,164 @@
+# SPDX-License-Identifier: MIT
+"""pytest for the ctypes bindings: the same numbers as the raw C calls, the mathematics on
+noise-free data, bad input, and a prototype for every exported symbol."""
+import ctypes
+import subprocess
+
+import numpy as np
+import pytest
+
+import tvg
+from tvg import _lib
+
+HN = np.array([[0.431, 0.260, -0.433], [0.260, 0.431, -0.433], [0.209, 0.209, -0.178]])
+F0 = 600.0
+
+
+def config_a():
+    """SPEC configuration A: an 11x11 grid on [400, 780]^2 and its image under the true H."""
+    D = np.diag([F0, F0, 1.0])
+    H = D @ HN @ np.linalg.inv(D)
+    g = np.arange(11) * 38.0 + 400.0
+    p1 = np.array([(x, y) for y in g for x in g])
+    h = np.c_[p1, np.ones(len(p1))] @ H.T
+    return p1, h[:, :2] / h[:, 2:], H
+
+
+def stereo():
+    """Two cameras (lateral motion) and a grid of 3-D points."""
+    K = np.array([[1200.0, 0, 200], [0, 1200, 200], [0, 0, 1]])
+    a = np.radians(-11)
+    R = np.array([[np.cos(a), 0, -np.sin(a)], [0, 1, 0], [np.sin(a), 0, np.cos(a)]])
+    C = np.array([2.0, 0.2, 0.3])
+    P1 = np.c_[K, np.zeros(3)]
+    P2 = K @ R @ np.c_[np.eye(3), -C]
+    g = np.linspace(-1.2, 1.2, 11)
+    X = np.array([(x, y, 10 + 0.1 * x, 1.0) for y in g for x in g])
+    x1, x2 = X @ P1.T, X @ P2.T
+    return P1, P2, X, x1[:, :2] / x1[:, 2:], x2[:, :2] / x2[:, 2:]
+
+
+def canon(H):
+    H = H / np.linalg.norm(H)
+    return H if H[2, 2] >= 0 else -H
+
+
+def test_version_and_structs():
+    assert tvg.version() == tvg.__version__
+    assert _lib.lib.tvg_version_number() // 10000 == _lib.MAJOR
+    for make, struct in [(_lib.homography_options, _lib.HomographyOptions),
+                         (_lib.homography_result, _lib.HomographyResult),
+                         (_lib.correct_options, _lib.CorrectOptions),
+                         (_lib.correct_result, _lib.CorrectResult)]:
+        assert make().struct_size == ctypes.sizeof(struct)
+    assert _lib.homography_options().f0 == 600.0
+
+
+def test_every_exported_symbol_has_a_prototype():
+    out = subprocess.run(["nm", "-D", "--defined-only", _lib.path], capture_output=True,
+                         text=True, check=True).stdout
+    exported = {line.split()[-1] for line in out.splitlines()
+                if len(line.split()) == 3 and line.split()[1] in "TDBRV"}
+    assert exported == set(_lib.PROTOTYPES)
+
+
+@pytest.mark.parametrize("method", list(tvg.HOMOGRAPHY_METHODS))
+def test_homography_same_numbers_as_c(method):
+    p1, p2, _ = config_a()
+    rng = np.random.default_rng(1)
+    q1, q2 = p1 + rng.normal(0, 1, p1.shape), p2 + rng.normal(0, 1, p2.shape)
+    H_raw = np.empty((3, 3))
+    st = _lib.lib.tvg_homography_estimate(np.ascontiguousarray(q1), np.ascontiguousarray(q2),
+                                          len(q1), tvg.HOMOGRAPHY_METHODS[method], None, H_raw,
+                                          None)
+    assert st == 0
+    H, iters, rms = tvg.homography(q1, q2, method=method, full_output=True)
+    assert np.array_equal(H, H_raw)
+    assert rms > 0 and iters >= 0
+    # lists and float32 are converted
+    assert np.allclose(tvg.homography(q1.tolist(), q2.astype(np.float32), method=method), H,
+                       atol=1e-5)
+
+
+@pytest.mark.parametrize("method", list(tvg.HOMOGRAPHY_METHODS))
+def test_homography_noise_free(method):
+    p1, p2, H = config_a()
+    assert np.abs(canon(tvg.homography(p1, p2, method=method)) - canon(H)).max() < 1e-9
+    assert tvg.homography_error(tvg.homography(p1, p2, method=method), H) < 1e-9
+
+
+def test_kcr():
+    p1, p2, H = config_a()
+    rms, cov = tvg.homography_kcr(p1, p2, H, cov=True)
+    assert rms == tvg.homography_kcr(p1, p2, H)
+    assert abs(rms - np.sqrt(np.trace(cov))) < 1e-12 * rms
+    assert np.allclose(cov, cov.T)
+
+
+@pytest.mark.parametrize("method", list(tvg.CORRECT_METHODS))
+def test_correct_same_numbers_as_c(method):
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    rng = np.random.default_rng(2)
+    p1, p2 = x1 + rng.normal(0, 1, x1.shape), x2 + rng.normal(0, 1, x2.shape)
+    q1r, q2r, er = np.empty_like(p1), np.empty_like(p2), np.empty(len(p1))
+    st = _lib.lib.tvg_correct_matches(F, p1, p2, len(p1), tvg.CORRECT_METHODS[method], None, q1r,
+                                      q2r, er.ctypes.data_as(_lib._d), None, None)
+    assert st == 0
+    q1, q2, e = tvg.correct_matches(F, p1, p2, method=method)
+    assert np.array_equal(q1, q1r) and np.array_equal(q2, q2r) and np.array_equal(e, er)
+    if method != "first_order":
+        h1 = np.c_[q1, np.ones(len(q1))]
+        h2 = np.c_[q2, np.ones(len(q2))]
+        assert np.abs(np.einsum("ij,jk,ik->i", h2, F, h1)).max() < 1e-9
+
+
+def test_fundamental_and_triangulate():
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    h1, h2 = np.c_[x1, np.ones(len(x1))], np.c_[x2, np.ones(len(x2))]
+    assert np.abs(np.einsum("ij,jk,ik->i", h2, F, h1)).max() < 1e-12
+    Xn = X / np.linalg.norm(X, axis=1, keepdims=True)
+    for method in ["dlt", "optimal", "first_order", "hartley_sturm"]:
+        Y = tvg.triangulate(P1, P2, x1, x2, method=method)
+        assert Y.shape == (len(X), 4) and np.abs(Y - Xn).max() < 1e-9
+
+
+def test_bad_input_raises():
+    p1, p2, H = config_a()
+    with pytest.raises(ValueError):
+        tvg.homography(p1[:, :1], p2)
+    with pytest.raises(ValueError):
+        tvg.homography(p1, p2[:-1])
+    with pytest.raises(ValueError):
+        tvg.homography(p1, p2, method="magic")
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(p1[:3], p2[:3])
+    assert e.value.status == 1 and "invalid" in str(e.value)
+    bad = p1.copy()
+    bad[3, 0] = np.nan
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(bad, p2)
+    assert e.value.status == 1
+    line = np.c_[np.arange(20.0), 2 * np.arange(20.0)]
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(line, line)
+    assert e.value.status == 3
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.correct_matches(F + np.eye(3), x1, x2)  # rank 3
+    assert e.value.status == 1
+    with pytest.raises(ValueError):
+        tvg.correct_matches(F[:2], x1, x2)
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.fundamental_from_cameras(P1, P1)
+    assert e.value.status == 3
+    # a point at its epipole: Hartley-Sturm reports it, the others are still corrected
+    e1 = P1 @ np.r_[np.linalg.svd(P2)[2][-1]]
+    p = x1.copy()
+    p[0] = e1[:2] / e1[2]
+    q1, q2, err, status = tvg.correct_matches(F, p, x2, method="hartley_sturm", full_output=True)
+    assert status[0] == 3 and (status[1:] == 0).all() and np.array_equal(q1[0], p[0])
+    with pytest.raises(tvg.TvgError):
+        tvg.correct_matches(F, p, x2, method="hartley_sturm")

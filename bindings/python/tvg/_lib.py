@@ -1,0 +1,135 @@
+# SPDX-License-Identifier: MIT
+"""Loading libtvg and the ctypes prototype of every exported function, in one place."""
+import ctypes
+import ctypes.util
+import os
+import pathlib
+
+import numpy as np
+
+MAJOR = 0  # the major version these bindings speak; checked against the library at load
+
+
+class HomographyOptions(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_iter", ctypes.c_int32),
+                ("f0", ctypes.c_double), ("tol", ctypes.c_double),
+                ("fns_init", ctypes.c_int32), ("reserved", ctypes.c_int32)]
+
+
+class HomographyResult(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("iterations", ctypes.c_int32),
+                ("residual_rms", ctypes.c_double)]
+
+
+class CorrectOptions(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_iter", ctypes.c_int32),
+                ("f0", ctypes.c_double), ("tol", ctypes.c_double)]
+
+
+class CorrectResult(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_iterations", ctypes.c_int32),
+                ("n_failed", ctypes.c_uint64), ("n_exact", ctypes.c_uint64)]
+
+
+def _candidates():
+    env = os.environ.get("TVG_LIBRARY")
+    if env:
+        yield env
+        return
+    here = pathlib.Path(__file__).resolve().parent
+    for name in ("libtvg.so.%d" % MAJOR, "libtvg.so", "libtvg.dylib", "tvg.dll"):
+        if (here / name).exists():
+            yield str(here / name)
+    found = ctypes.util.find_library("tvg")
+    if found:
+        yield found
+    yield "libtvg.so.%d" % MAJOR
+
+
+def _load():
+    errors = []
+    for path in _candidates():
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError as e:
+            errors.append("%s: %s" % (path, e))
+            continue
+        lib.tvg_version_number.restype = ctypes.c_uint
+        lib.tvg_version_number.argtypes = []
+        major = lib.tvg_version_number() // 10000
+        if major != MAJOR:
+            raise OSError("tvg: %s has major version %d, these bindings need %d"
+                          % (path, major, MAJOR))
+        return lib, path
+    raise OSError("tvg: cannot load libtvg (set TVG_LIBRARY to its path): " + "; ".join(errors))
+
+
+lib, path = _load()
+
+_d = ctypes.POINTER(ctypes.c_double)
+_i = ctypes.POINTER(ctypes.c_int)
+_sz = ctypes.c_size_t
+
+
+def _arr(ndim):
+    return np.ctypeslib.ndpointer(np.float64, ndim=ndim, flags="C_CONTIGUOUS")
+
+
+def _out(ndim):
+    return np.ctypeslib.ndpointer(np.float64, ndim=ndim, flags="C_CONTIGUOUS,WRITEABLE")
+
+
+# name: (restype, argtypes). Outputs that may be NULL are plain pointers (None passes NULL).
+PROTOTYPES = {
+    "tvg_version_number": (ctypes.c_uint, []),
+    "tvg_version_string": (ctypes.c_char_p, []),
+    "tvg_strerror": (ctypes.c_char_p, [ctypes.c_int]),
+    "tvg_homography_options_init": (None, [ctypes.POINTER(HomographyOptions)]),
+    "tvg_homography_result_init": (None, [ctypes.POINTER(HomographyResult)]),
+    "tvg_homography_estimate": (ctypes.c_int, [_arr(2), _arr(2), _sz, ctypes.c_int,
+                                               ctypes.POINTER(HomographyOptions), _out(2),
+                                               ctypes.POINTER(HomographyResult)]),
+    "tvg_homography_kcr": (ctypes.c_int, [_arr(2), _arr(2), _sz, _arr(2), ctypes.c_double, _d,
+                                          _d]),
+    "tvg_homography_error": (ctypes.c_int, [_arr(2), _arr(2), ctypes.c_double, _d]),
+    "tvg_correct_options_init": (None, [ctypes.POINTER(CorrectOptions)]),
+    "tvg_correct_result_init": (None, [ctypes.POINTER(CorrectResult)]),
+    "tvg_correct_matches": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _sz, ctypes.c_int,
+                                           ctypes.POINTER(CorrectOptions), _out(2), _out(2), _d,
+                                           _i, ctypes.POINTER(CorrectResult)]),
+    "tvg_triangulate_dlt": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _arr(2), _sz, _out(2)]),
+    "tvg_triangulate_optimal": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _arr(2), _sz,
+                                               ctypes.c_int, ctypes.POINTER(CorrectOptions),
+                                               _out(2), _d, _i]),
+    "tvg_fundamental_from_cameras": (ctypes.c_int, [_arr(2), _arr(2), _out(2)]),
+}
+
+for _name, (_res, _args) in PROTOTYPES.items():
+    _f = getattr(lib, _name)
+    _f.restype = _res
+    _f.argtypes = _args
+
+
+def _checked(struct, init):
+    s = struct()
+    init(ctypes.byref(s))
+    if s.struct_size != ctypes.sizeof(struct):
+        raise OSError("tvg: %s layout differs from the library's (struct_size %d, binding %d)"
+                      % (struct.__name__, s.struct_size, ctypes.sizeof(struct)))
+    return s
+
+
+def homography_options():
+    return _checked(HomographyOptions, lib.tvg_homography_options_init)
+
+
+def homography_result():
+    return _checked(HomographyResult, lib.tvg_homography_result_init)
+
+
+def correct_options():
+    return _checked(CorrectOptions, lib.tvg_correct_options_init)
+
+
+def correct_result():
+    return _checked(CorrectResult, lib.tvg_correct_result_init)

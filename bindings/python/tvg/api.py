@@ -1,0 +1,149 @@
+# SPDX-License-Identifier: MIT
+"""The Python API of tvg: numpy arrays in and out, TvgError on any status but TVG_OK."""
+import ctypes
+
+import numpy as np
+
+from . import _lib
+
+HOMOGRAPHY_METHODS = {"ls": 0, "dlt": 1, "taubin": 2, "hyperls": 3, "fns": 4, "onestep": 5}
+CORRECT_METHODS = {"optimal": 0, "first_order": 1, "hartley_sturm": 2}
+
+OK, EINVAL, ESIZE, EDEGENERATE, ENOCONVERGE, ELAPACK, ENOMEM = range(7)
+
+
+class TvgError(Exception):
+    """A tvg status other than TVG_OK: .status holds the code, str() the tvg_strerror text."""
+
+    def __init__(self, status):
+        self.status = int(status)
+        super().__init__(_lib.lib.tvg_strerror(self.status).decode())
+
+
+def _check(status):
+    if status != OK:
+        raise TvgError(status)
+
+
+def _points(p, name):
+    a = np.ascontiguousarray(p, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 2:
+        raise ValueError("%s must have shape (n, 2), got %s" % (name, a.shape))
+    return a
+
+
+def _matrix(m, shape, name):
+    a = np.ascontiguousarray(m, dtype=np.float64)
+    if a.shape != shape:
+        raise ValueError("%s must have shape %s, got %s" % (name, shape, a.shape))
+    return a
+
+
+def _method(table, method):
+    try:
+        return table[method]
+    except KeyError:
+        raise ValueError("unknown method %r; one of %s" % (method, ", ".join(table))) from None
+
+
+def _pair(p1, p2):
+    a, b = _points(p1, "p1"), _points(p2, "p2")
+    if a.shape != b.shape:
+        raise ValueError("p1 and p2 must have the same shape, got %s and %s" % (a.shape, b.shape))
+    return a, b
+
+
+def version():
+    return _lib.lib.tvg_version_string().decode()
+
+
+def homography(p1, p2, method="hyperls", f0=600.0, max_iter=None, tol=None, fns_init=None,
+               full_output=False):
+    """H (3, 3), (x2, y2, 1) ~ H (x1, y1, 1), unit norm, H[2, 2] >= 0, from (n, 2) point arrays.
+    With full_output, returns (H, iterations, residual_rms)."""
+    a, b = _pair(p1, p2)
+    opt = _lib.homography_options()
+    opt.f0 = f0
+    if max_iter is not None:
+        opt.max_iter = max_iter
+    if tol is not None:
+        opt.tol = tol
+    if fns_init is not None:
+        opt.fns_init = _method(HOMOGRAPHY_METHODS, fns_init)
+    res = _lib.homography_result()
+    H = np.empty((3, 3))
+    st = _lib.lib.tvg_homography_estimate(a, b, a.shape[0], _method(HOMOGRAPHY_METHODS, method),
+                                          ctypes.byref(opt), H, ctypes.byref(res))
+    _check(st)
+    return (H, res.iterations, res.residual_rms) if full_output else H
+
+
+def homography_kcr(p1, p2, H, f0=600.0, cov=False):
+    """KCR bound per unit pixel sigma for TRUE points and TRUE H (float); with cov, also the 9x9
+    bound covariance per unit sigma^2."""
+    a, b = _pair(p1, p2)
+    Hm = _matrix(H, (3, 3), "H")
+    rms = ctypes.c_double()
+    c = np.empty((9, 9)) if cov else None
+    st = _lib.lib.tvg_homography_kcr(a, b, a.shape[0], Hm, f0, ctypes.byref(rms),
+                                     c.ctypes.data_as(_lib._d) if cov else None)
+    _check(st)
+    return (rms.value, c) if cov else rms.value
+
+
+def homography_error(H, H_true, f0=600.0):
+    """The paper's error measure (eq. 45) between an estimate and the truth."""
+    err = ctypes.c_double()
+    _check(_lib.lib.tvg_homography_error(_matrix(H, (3, 3), "H"),
+                                         _matrix(H_true, (3, 3), "H_true"), f0,
+                                         ctypes.byref(err)))
+    return err.value
+
+
+def correct_matches(F, p1, p2, method="optimal", f0=600.0, max_iter=None, tol=None,
+                    full_output=False):
+    """Moves each pair the least distance onto x2^T F x1 = 0. Returns (q1, q2, sq_err); with
+    full_output also the per-point status array. Raises TvgError if any point failed (unless
+    full_output, which reports the statuses instead)."""
+    Fm = _matrix(F, (3, 3), "F")
+    a, b = _pair(p1, p2)
+    n = a.shape[0]
+    opt = _lib.correct_options()
+    opt.f0 = f0
+    if max_iter is not None:
+        opt.max_iter = max_iter
+    if tol is not None:
+        opt.tol = tol
+    q1, q2, e = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
+    ps = np.empty(n, dtype=np.intc)
+    st = _lib.lib.tvg_correct_matches(Fm, a, b, n, _method(CORRECT_METHODS, method),
+                                      ctypes.byref(opt), q1, q2, e.ctypes.data_as(_lib._d),
+                                      ps.ctypes.data_as(_lib._i), None)
+    if full_output and st in (OK, EDEGENERATE, ENOCONVERGE, ELAPACK):
+        return q1, q2, e, ps
+    _check(st)
+    return q1, q2, e
+
+
+def fundamental_from_cameras(P1, P2):
+    F = np.empty((3, 3))
+    _check(_lib.lib.tvg_fundamental_from_cameras(_matrix(P1, (3, 4), "P1"),
+                                                 _matrix(P2, (3, 4), "P2"), F))
+    return F
+
+
+def triangulate(P1, P2, p1, p2, method="optimal", f0=600.0):
+    """Homogeneous 3-D points (n, 4), unit norm, last coordinate >= 0. method: "dlt" or one of
+    the correction methods ("optimal", "first_order", "hartley_sturm")."""
+    A, B = _matrix(P1, (3, 4), "P1"), _matrix(P2, (3, 4), "P2")
+    a, b = _pair(p1, p2)
+    n = a.shape[0]
+    X = np.empty((n, 4))
+    if method == "dlt":
+        _check(_lib.lib.tvg_triangulate_dlt(A, B, a, b, n, X))
+        return X
+    opt = _lib.correct_options()
+    opt.f0 = f0
+    _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CORRECT_METHODS, method),
+                                            ctypes.byref(opt), X, None, None))
+    return X
