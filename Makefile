@@ -46,7 +46,8 @@ DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-serial-dev
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools
 
-.PHONY: all deps test check demo bench install uninstall clean regen install-check python-test
+.PHONY: all deps test check demo bench install uninstall clean regen install-check python-test \
+        abi-check abi-update
 
 all: $(STATIC) $(SHARED)
 
@@ -96,7 +97,7 @@ test check: deps
 	$(TEST_BIN)
 	$(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
-	$(MAKE) install-check python-test
+	$(MAKE) install-check python-test abi-check
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), run against the freshly built library.
@@ -120,6 +121,10 @@ install-check: all
 	    \$$(pkg-config --cflags --libs tvg)" && \
 	  LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
 	done
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/opencv.cpp -o $(B)/examples/opencv \
+	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
+	LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/opencv
 	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
 	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 
@@ -158,6 +163,22 @@ bench: deps
 	$(B)/bench/bench_homography
 	@echo
 	$(B)/bench/bench_triangulation
+
+# ---- ABI guard ----------------------------------------------------------------------------------
+# abi/libtvg.abi (abidw) and abi/libtvg.symbols are the committed baseline: any difference of the
+# built library fails, so an ABI change must update the baseline in the same commit (make
+# abi-update) and say why. abidiff's exit status is a bit field; every non-zero bit fails here.
+abi-check: all
+	@abidiff --headers-dir1 include --headers-dir2 include abi/libtvg.abi $(SHARED) || \
+	  { echo "abi-check: the ABI differs from abi/libtvg.abi (make abi-update if intended)"; exit 1; }
+	@nm -D --defined-only $(SHARED) | awk '$$2 ~ /^[TDBRV]$$/ {print $$3}' | sort | \
+	  diff -u abi/libtvg.symbols - || \
+	  { echo "abi-check: exported symbols differ from abi/libtvg.symbols"; exit 1; }
+	@echo "abi-check: ABI and exported symbols equal the baseline in abi/"
+
+abi-update: all
+	abidw --headers-dir include --no-corpus-path $(SHARED) > abi/libtvg.abi
+	nm -D --defined-only $(SHARED) | awk '$$2 ~ /^[TDBRV]$$/ {print $$3}' | sort > abi/libtvg.symbols
 
 # ---- install ------------------------------------------------------------------------------------
 $(B)/tvg.pc: tvg.pc.in include/tvg.h
