@@ -35,19 +35,20 @@ SRC := $(wildcard src/*.c)
 OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(SRC))
 STATIC := $(B)/libtvg.a
 SHARED := $(B)/libtvg.so.$(VERSION)
-TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c
+TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
 TEST_BIN := $(B)/tests/check_tvg
 
-# Debian packages: the compiler, LAPACK/BLAS (serial OpenBLAS: the threaded build adds ~10 us of
-# locking to every 9x9 LAPACK call), Check, OpenCV (bench, demo), Ceres (tests of the
+# Debian packages: the compiler, LAPACK/BLAS (ATLAS, which Ceres needs anyway: Debian's serial
+# OpenBLAS races when called from several threads at once, and the threaded one adds ~10 us of
+# locking to every 9x9 call), Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
 # bindings' tests), abigail-tools (the ABI check).
-DEB_PACKAGES := build-essential pkg-config liblapacke-dev libopenblas-serial-dev check libopencv-dev \
+DEB_PACKAGES := build-essential pkg-config liblapacke-dev libatlas-base-dev check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools
 
 .PHONY: all deps test check demo bench install uninstall clean regen install-check python-test \
-        abi-check abi-update
+        abi-check abi-update sanitize asan ubsan tsan valgrind
 
 all: $(STATIC) $(SHARED)
 
@@ -81,7 +82,7 @@ regen:
 
 # ---- tests --------------------------------------------------------------------------------------
 # The Check suites link the static library, so that they can test internal formulas directly.
-$(TEST_BIN): $(TEST_SRC) tests/testutil.h tests/sim.h $(STATIC)
+$(TEST_BIN): $(TEST_SRC) tests/testutil.h tests/sim.h tests/threads.h $(STATIC)
 	@mkdir -p $(dir $@)
 	$(CC) -std=c99 -Iinclude -Isrc -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS) \
 	  $(TEST_SRC) -o $@ $(STATIC) $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
@@ -97,7 +98,7 @@ test check: deps
 	$(TEST_BIN)
 	$(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
-	$(MAKE) install-check python-test abi-check
+	$(MAKE) install-check python-test abi-check sanitize tsan valgrind
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), run against the freshly built library.
@@ -163,6 +164,43 @@ bench: deps
 	$(B)/bench/bench_homography
 	@echo
 	$(B)/bench/bench_triangulation
+
+# ---- sanitizers and valgrind --------------------------------------------------------------------
+# The whole Check suite under AddressSanitizer + UndefinedBehaviorSanitizer (a report fails the run),
+# the concurrency check under ThreadSanitizer, and the suite once under valgrind memcheck.
+SAN_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+TSAN_FLAGS := -O1 -g -fsanitize=thread
+SAN_OBJ := $(patsubst src/%.c,$(B)/san/obj/%.o,$(SRC))
+TSAN_OBJ := $(patsubst src/%.c,$(B)/tsan/obj/%.o,$(SRC))
+
+$(B)/san/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h src/simd.h
+	@mkdir -p $(dir $@)
+	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(SAN_FLAGS) -c $< -o $@
+
+$(B)/tsan/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h src/simd.h
+	@mkdir -p $(dir $@)
+	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(TSAN_FLAGS) -c $< -o $@
+
+$(B)/san/check_tvg: $(TEST_SRC) tests/testutil.h tests/sim.h tests/threads.h $(SAN_OBJ)
+	$(CC) -std=c99 -Iinclude -Isrc -Itests $(CPPFLAGS) $(SAN_FLAGS) $(TEST_SRC) $(SAN_OBJ) -o $@ \
+	  $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
+
+$(B)/tsan/threads: tests/tsan_main.c tests/threads.c tests/threads.h tests/sim.h $(TSAN_OBJ)
+	$(CC) -std=c99 -Iinclude -Isrc -Itests $(CPPFLAGS) $(TSAN_FLAGS) tests/tsan_main.c \
+	  tests/threads.c $(TSAN_OBJ) -o $@ $(LAPACK_LIBS) -pthread $(LDFLAGS)
+
+sanitize asan ubsan: $(B)/san/check_tvg
+	CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  $(B)/san/check_tvg
+
+tsan: $(B)/tsan/threads
+	TSAN_OPTIONS=halt_on_error=1 $(B)/tsan/threads
+
+valgrind: $(TEST_BIN)
+	CK_FORK=no valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
+	@tail -1 $(B)/valgrind.log
+	@echo "valgrind: memcheck clean"
 
 # ---- ABI guard ----------------------------------------------------------------------------------
 # abi/libtvg.abi (abidw) and abi/libtvg.symbols are the committed baseline: any difference of the

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "threads.h"
 
 START_TEST(test_strerror)
 {
@@ -57,13 +58,21 @@ START_TEST(test_options_init)
 }
 END_TEST
 
+START_TEST(test_concurrent_calls_bit_identical)
+{
+    ck_assert_int_eq(tvg_test_threads(4), 0);
+}
+END_TEST
+
 Suite *core_suite(void)
 {
     Suite *s = suite_create("core");
     TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_strerror);
     tcase_add_test(tc, test_version);
     tcase_add_test(tc, test_options_init);
+    tcase_add_test(tc, test_concurrent_calls_bit_identical);
     suite_add_tcase(s, tc);
     return s;
 }

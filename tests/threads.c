@@ -1,0 +1,108 @@
+/* SPDX-License-Identifier: MIT */
+/* Every public function called from several threads at once on different data; the results must
+   be bit-identical to serial calls on the same data. Used by the Check suite and, built with
+   -fsanitize=thread, by make test's ThreadSanitizer run. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim.h"
+#include "threads.h"
+
+#define NOUT 4096
+
+typedef struct job {
+    uint64_t seed;
+    double out[NOUT];
+    int status[64];
+} job;
+
+static void work(job *jb)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], H[9], Ht[9], v;
+    double *o = jb->out;
+    int *s = jb->status, m;
+    sim_stereo st;
+    sim_rng r;
+    tvg_homography_options ho;
+    tvg_homography_result hr;
+    tvg_correct_options co;
+    tvg_correct_result cr;
+    sim_seed(&r, jb->seed);
+    sim_config_A(q1, q2, Ht);
+    sim_noise(&r, q1, p1, SIM_N, 1.0);
+    sim_noise(&r, q2, p2, SIM_N, 1.0);
+    tvg_homography_options_init(&ho);
+    tvg_homography_result_init(&hr);
+    for (m = 0; m <= TVG_HOMOGRAPHY_ONESTEP; m++) {
+        *s++ = tvg_homography_estimate(p1, p2, SIM_N, m, &ho, H, &hr);
+        memcpy(o, H, sizeof H);
+        o += 9;
+        *o++ = hr.residual_rms;
+        *s++ = tvg_homography_error(H, Ht, SIM_F0, &v);
+        *o++ = v;
+    }
+    *s++ = tvg_homography_kcr(q1, q2, SIM_N, Ht, SIM_F0, &v, o + 1);
+    *o = v;
+    o += 82;
+    sim_stereo_config((int)(jb->seed % 2), &st);
+    sim_noise(&r, st.p1, p1, SIM_N, 1.5);
+    sim_noise(&r, st.p2, p2, SIM_N, 1.5);
+    *s++ = tvg_fundamental_from_cameras(st.P1, st.P2, H);
+    memcpy(o, H, sizeof H);
+    o += 9;
+    tvg_correct_options_init(&co);
+    tvg_correct_result_init(&cr);
+    for (m = 0; m <= TVG_CORRECT_HARTLEY_STURM; m++) {
+        *s++ = tvg_correct_matches(H, p1, p2, SIM_N, m, &co, q1, q2, o + 4 * SIM_N, NULL, &cr);
+        memcpy(o, q1, sizeof q1);
+        memcpy(o + 2 * SIM_N, q2, sizeof q2);
+        o += 5 * SIM_N;
+        *s++ = (int)cr.n_failed + 100 * cr.max_iterations;
+    }
+    *s++ = tvg_triangulate_dlt(st.P1, st.P2, p1, p2, SIM_N, o);
+    o += 4 * SIM_N;
+    *s++ = tvg_triangulate_optimal(st.P1, st.P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, &co, o, NULL,
+                                   NULL);
+    o += 4 * SIM_N;
+    *s++ = (int)strlen(tvg_strerror((int)(jb->seed % 8))) + (int)tvg_version_number();
+    *o++ = (double)strlen(tvg_version_string());
+}
+
+static void *run(void *arg)
+{
+    work(arg);
+    return NULL;
+}
+
+int tvg_test_threads(int nthreads)
+{
+    job *par, *ser;
+    pthread_t tid[16];
+    int t, bad = 0;
+    if (nthreads > 16)
+        return -1;
+    par = calloc((size_t)nthreads, sizeof *par);
+    ser = calloc((size_t)nthreads, sizeof *ser);
+    if (!par || !ser) {
+        free(par);
+        free(ser);
+        return -1;
+    }
+    for (t = 0; t < nthreads; t++)
+        par[t].seed = ser[t].seed = 1000 + (uint64_t)t;
+    for (t = 0; t < nthreads; t++)
+        if (pthread_create(&tid[t], NULL, run, &par[t]) != 0)
+            bad++;
+    for (t = 0; t < nthreads; t++)
+        pthread_join(tid[t], NULL);
+    for (t = 0; t < nthreads; t++) {
+        work(&ser[t]);
+        if (memcmp(par[t].out, ser[t].out, sizeof par[t].out) ||
+            memcmp(par[t].status, ser[t].status, sizeof par[t].status))
+            bad++;
+    }
+    free(par);
+    free(ser);
+    return bad;
+}
