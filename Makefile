@@ -42,13 +42,13 @@ TEST_BIN := $(B)/tests/check_tvg
 # OpenBLAS races when called from several threads at once, and the threaded one adds ~10 us of
 # locking to every 9x9 call), Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
-# bindings' tests), abigail-tools (the ABI check).
+# bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing).
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev libatlas-base-dev check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
-                python3-setuptools abigail-tools
+                python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev
 
 .PHONY: all deps test check demo bench install uninstall clean regen install-check python-test \
-        abi-check abi-update sanitize asan ubsan tsan valgrind
+        abi-check abi-update sanitize asan ubsan tsan valgrind fuzz fuzz-replay fuzz-run
 
 all: $(STATIC) $(SHARED)
 
@@ -98,7 +98,7 @@ test check: deps
 	$(TEST_BIN)
 	$(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
-	$(MAKE) install-check python-test abi-check sanitize tsan valgrind
+	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), run against the freshly built library.
@@ -201,6 +201,39 @@ valgrind: $(TEST_BIN)
 	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
 	@tail -1 $(B)/valgrind.log
 	@echo "valgrind: memcheck clean"
+
+# ---- fuzzing -------------------------------------------------------------------------------------
+# libFuzzer targets (clang) for every public entry point; the replay driver runs the committed
+# corpus with the normal compiler under ASan+UBSan in make test; .ci/run also fuzzes each target
+# for FUZZ_SECONDS. A crash leaves its input in build/fuzz/: fix it, then add it to the corpus.
+FUZZ_TARGETS := homography correct
+FUZZ_CC ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_FLAGS := -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_input.h $(SRC) include/tvg.h src/tvg_internal.h
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -Iinclude -Isrc -Itests/fuzz $< $(SRC) -o $@ $(LAPACK_LIBS)
+
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_main.c tests/fuzz/fuzz_input.h $(SAN_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) -std=c99 -Iinclude -Isrc -Itests/fuzz $(CPPFLAGS) $(SAN_FLAGS) $< tests/fuzz/fuzz_main.c \
+	  $(SAN_OBJ) -o $@ $(LAPACK_LIBS) $(LDFLAGS)
+
+fuzz: $(patsubst %,$(B)/fuzz/fuzz_%,$(FUZZ_TARGETS))
+
+fuzz-replay: $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 $(B)/fuzz/replay_$$t tests/fuzz/corpus/$$t || exit 1; \
+	done
+
+fuzz-run: fuzz
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(B)/fuzz/new_$$t; \
+	  $(B)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=$(B)/fuzz/$$t- \
+	    -print_final_stats=1 $(B)/fuzz/new_$$t tests/fuzz/corpus/$$t 2>&1 | tail -4 || exit 1; \
+	  test -z "$$(ls $(B)/fuzz/$$t-* 2>/dev/null)" || { echo "fuzz-run: $$t crashed"; exit 1; }; \
+	done
 
 # ---- ABI guard ----------------------------------------------------------------------------------
 # abi/libtvg.abi (abidw) and abi/libtvg.symbols are the committed baseline: any difference of the

@@ -205,7 +205,7 @@ int tvg_correct_matches(const double F[9], const double *p1, const double *p2, s
                     return TVG_EINVAL;
         }
     }
-    if (!tvg__all_finite(p1, 2 * n) || !tvg__all_finite(p2, 2 * n))
+    if (!tvg__coords_ok(p1, 2 * n, o.f0) || !tvg__coords_ok(p2, 2 * n, o.f0))
         return TVG_EINVAL;
     st = tvg__epipolar_init(F, o.f0, &ep);
     if (st != TVG_OK)

@@ -6,20 +6,23 @@
 
 #include "tvg_internal.h"
 
-static double norm9(const double h[9])
+/* Unit Frobenius norm and the sign rule of the API: H[8] > 0, else the first nonzero entry. The
+   largest entry is divided out first, so that entries near the overflow or underflow threshold
+   still normalise. Returns -1 for a zero or non-finite matrix. */
+static int canonical_scale(double H[9])
 {
-    double s = 0;
-    int i;
-    for (i = 0; i < 9; i++)
-        s += h[i] * h[i];
-    return sqrt(s);
-}
-
-/* Unit Frobenius norm and the sign rule of the API: H[8] > 0, else the first nonzero entry. */
-static void canonical_scale(double H[9])
-{
-    double s = norm9(H);
+    double m = 0, s = 0;
     int i = 8;
+    for (i = 0; i < 9; i++)
+        m = fmax(m, fabs(H[i]));
+    if (!(m > 0) || !isfinite(m))
+        return -1;
+    for (i = 0; i < 9; i++) {
+        H[i] /= m;
+        s += H[i] * H[i];
+    }
+    s = sqrt(s);
+    i = 8;
     if (H[8] == 0)
         for (i = 0; i < 8 && H[i] == 0; i++)
             ;
@@ -27,28 +30,35 @@ static void canonical_scale(double H[9])
         s = -s;
     for (i = 0; i < 9; i++)
         H[i] /= s;
+    return 0;
 }
 
 /* out = D^-1 in D with D = diag(d, d, 1), canonically scaled: d = f0 takes a pixel H to the
-   normalised hn, d = 1/f0 takes hn back to pixels. */
-static void conjugate_diag(const double in[9], double d, double out[9])
+   normalised hn, d = 1/f0 takes hn back to pixels. -1 when the result is not representable (an
+   f0 so extreme that entries overflow, or a zero matrix). */
+static int conjugate_diag(const double in[9], double d, double out[9])
 {
     const double dd[3] = {d, d, 1};
+    double tmp[9];
     int i, j;
+    for (i = 0; i < 9; i++)
+        tmp[i] = in[i];
+    if (canonical_scale(tmp) != 0)
+        return -1;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            out[3 * i + j] = in[3 * i + j] * dd[j] / dd[i];
-    canonical_scale(out);
+            out[3 * i + j] = tmp[3 * i + j] * dd[j] / dd[i];
+    return canonical_scale(out);
 }
 
-void tvg__h_to_normalised(const double H[9], double f0, double hn[9])
+int tvg__h_to_normalised(const double H[9], double f0, double hn[9])
 {
-    conjugate_diag(H, f0, hn);
+    return conjugate_diag(H, f0, hn);
 }
 
-void tvg__h_to_pixels(const double hn[9], double f0, double H[9])
+int tvg__h_to_pixels(const double hn[9], double f0, double H[9])
 {
-    conjugate_diag(hn, 1.0 / f0, H);
+    return conjugate_diag(hn, 1.0 / f0, H);
 }
 
 static int is_method(int m)
@@ -62,9 +72,9 @@ static int non_iterative(const double *p1, const double *p2, size_t n, double f0
     if (method == TVG_HOMOGRAPHY_DLT) {
         double H[9];
         const int st = tvg__dlt(p1, p2, n, H);
-        if (st == TVG_OK)
-            tvg__h_to_normalised(H, f0, hn);
-        return st;
+        if (st != TVG_OK)
+            return st;
+        return tvg__h_to_normalised(H, f0, hn) == 0 ? TVG_OK : TVG_EDEGENERATE;
     }
     return tvg__algebraic(p1, p2, n, f0, method, hn);
 }
@@ -74,7 +84,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
                             tvg_homography_result *res)
 {
     tvg__hopt o;
-    double hn[9], d2 = 0;
+    double hn[9], Hp[9], d2 = 0;
     int st, iters = 0;
     if (!p1 || !p2 || !H || n < 4 || !is_method(method))
         return TVG_EINVAL;
@@ -84,7 +94,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
     st = tvg__homography_result_check(res);
     if (st != TVG_OK)
         return st;
-    if (n > SIZE_MAX / 32 || !tvg__all_finite(p1, 2 * n) || !tvg__all_finite(p2, 2 * n))
+    if (n > SIZE_MAX / 32 || !tvg__coords_ok(p1, 2 * n, o.f0) || !tvg__coords_ok(p2, 2 * n, o.f0))
         return TVG_EINVAL;
     if (tvg__collinear(p1, n) || tvg__collinear(p2, n))
         return TVG_EDEGENERATE;
@@ -105,15 +115,15 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
     }
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
-    if (!tvg__all_finite(hn, 9))
+    /* unit norm, as the Sampson distance assumes; then pixels */
+    if (tvg__h_to_normalised(hn, 1.0, hn) != 0 || tvg__h_to_pixels(hn, o.f0, Hp) != 0)
         return TVG_EDEGENERATE;
-    tvg__h_to_normalised(hn, 1.0, hn); /* unit norm, as the Sampson distance assumes */
     if (res) { /* one more pass over the points: only when asked for */
         double X[81];
         tvg__fns_accumulate(p1, p2, n, o.f0, hn, 0, X, &d2);
         tvg__homography_result_write(res, iters, o.f0 * sqrt(fmax(d2, 0.0) / (double)n));
     }
-    tvg__h_to_pixels(hn, o.f0, H);
+    memcpy(H, Hp, sizeof Hp);
     return st;
 }
 
@@ -124,12 +134,11 @@ int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const doubl
     int i, j, k, st;
     if (!p1 || !p2 || !H || !rms || n < 4 || !isfinite(f0) || !(f0 > 0))
         return TVG_EINVAL;
-    if (!tvg__all_finite(H, 9) || !(norm9(H) > 0) || !tvg__all_finite(p1, 2 * n) ||
-        !tvg__all_finite(p2, 2 * n))
+    if (!tvg__all_finite(H, 9) || !tvg__coords_ok(p1, 2 * n, f0) ||
+        !tvg__coords_ok(p2, 2 * n, f0) || tvg__h_to_normalised(H, f0, hn) != 0)
         return TVG_EINVAL;
     if (tvg__collinear(p1, n) || tvg__collinear(p2, n))
         return TVG_EDEGENERATE;
-    tvg__h_to_normalised(H, f0, hn);
     tvg__fns_accumulate(p1, p2, n, f0, hn, 0, M, NULL);
     for (i = 0; i < 81; i++)
         M[i] /= (double)n;
@@ -159,10 +168,10 @@ int tvg_homography_error(const double H[9], const double H_true[9], double f0, d
     double h[9], hb[9], dot = 0, e2 = 0;
     int i;
     if (!H || !H_true || !err || !isfinite(f0) || !(f0 > 0) || !tvg__all_finite(H, 9) ||
-        !tvg__all_finite(H_true, 9) || !(norm9(H) > 0) || !(norm9(H_true) > 0))
+        !tvg__all_finite(H_true, 9))
         return TVG_EINVAL;
-    tvg__h_to_normalised(H, f0, h);
-    tvg__h_to_normalised(H_true, f0, hb);
+    if (tvg__h_to_normalised(H, f0, h) != 0 || tvg__h_to_normalised(H_true, f0, hb) != 0)
+        return TVG_EINVAL;
     for (i = 0; i < 9; i++)
         dot += h[i] * hb[i];
     for (i = 0; i < 9; i++) {

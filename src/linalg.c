@@ -24,10 +24,19 @@ static void normalise9(double h[9])
         h[i] *= s;
 }
 
+/* LAPACK routines may loop without end on NaN or infinite input (seen in fuzzing): every wrapper
+   refuses such a matrix. It arises only from data so large that the arithmetic overflowed. */
+#define REQUIRE_FINITE(a, count)                                                                   \
+    do {                                                                                           \
+        if (!tvg__all_finite((a), (count)))                                                        \
+            return TVG_EINVAL;                                                                     \
+    } while (0)
+
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
 {
     double a[81], work[LWORK];
     lapack_int iwork[LIWORK], isuppz[2 * N9], m = 0, info;
+    REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', N9, a, N9, 0.0, 0.0, 0, 0, 0.0, &m,
                                w, Z, N9, isuppz, work, LWORK, iwork, LIWORK);
@@ -38,6 +47,7 @@ int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
 {
     double a[81], w[N9], work[LWORK];
     lapack_int iwork[LIWORK], isuppz[2], m = 0, info;
+    REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'I', 'U', N9, a, N9, 0.0, 0.0, 1, 1, 0.0, &m,
                                w, z, N9, isuppz, work, LWORK, iwork, LIWORK);
@@ -54,6 +64,8 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
     double a[81], b[81], w[N9], work[LWORK];
     lapack_int info;
     int j;
+    REQUIRE_FINITE(N, 81);
+    REQUIRE_FINITE(M, 81);
     memcpy(a, N, sizeof a);
     memcpy(b, M, sizeof b);
     info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'U', N9, a, N9, b, N9, w, work, LWORK);
@@ -70,6 +82,8 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9])
     double a[81], b[81], ar[N9], ai[N9], be[N9], vr[81], vl[1], work[LWORK], best = HUGE_VAL;
     lapack_int info;
     int j, jbest = -1;
+    REQUIRE_FINITE(M, 81);
+    REQUIRE_FINITE(N, 81);
     memcpy(a, M, sizeof a);
     memcpy(b, N, sizeof b);
     info = LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', 'V', N9, a, N9, b, N9, ar, ai, be, vl, 1, vr,
@@ -98,7 +112,7 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9])
     double s[N9], vt[81], u[1], wq, *work;
     lapack_int info, lwork, lm;
     int i;
-    if (m > (size_t)0x7fffffff)
+    if (m > (size_t)0x7fffffff || !tvg__all_finite(A, 9 * m))
         return TVG_EINVAL;
     lm = (lapack_int)m;
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, &wq, -1);
@@ -124,7 +138,7 @@ int tvg__poly_roots(const double *a, int deg, double *re, double *im)
     double c[36], scale[6], work[LWORK], z[1];
     lapack_int ilo = 1, ihi = deg, info;
     int j;
-    if (deg < 1 || deg > 6)
+    if (deg < 1 || deg > 6 || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
         return TVG_EINVAL;
     memset(c, 0, sizeof c);
     for (j = 0; j < deg; j++) /* first row: -a[deg-1-j] / a[deg] (column-major) */
@@ -146,7 +160,7 @@ int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
     double a[16], v[16], u[1], work[LWORK];
     lapack_int info;
     int i, j;
-    if (m < 1 || k < 1 || m > 4 || k > 4)
+    if (m < 1 || k < 1 || m > 4 || k > 4 || !tvg__all_finite(A, (size_t)(m * k)))
         return TVG_EINVAL;
     for (i = 0; i < m; i++)
         for (j = 0; j < k; j++)

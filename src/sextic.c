@@ -122,6 +122,8 @@ int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double
     c = Fr[7];
     d = Fr[8];
     tvg__hs_sextic(a, b, c, d, f, fp, g);
+    if (!tvg__all_finite(g, 7))
+        return TVG_EDEGENERATE; /* overflow: coordinates far beyond f0 */
     for (i = 0; i <= 6; i++)
         gmax = fmax(gmax, fabs(g[i]));
     /* Drop the degree while the leading coefficients are negligible (a6 ~ 0 for exact forward

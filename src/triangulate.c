@@ -24,6 +24,20 @@ static void camera_centre(const double P[12], double C[4])
     C[3] = -det3_cols(P, 0, 1, 2);
 }
 
+/* P divided by its largest entry: the same camera, safe from overflow in the products below. */
+static int camera_scaled(const double P[12], double S[12])
+{
+    double m = 0;
+    int i;
+    for (i = 0; i < 12; i++)
+        m = fmax(m, fabs(P[i]));
+    if (!(m > 0) || !isfinite(m))
+        return TVG_EINVAL;
+    for (i = 0; i < 12; i++)
+        S[i] = P[i] / m;
+    return TVG_OK;
+}
+
 /* Rank 3 to working accuracy (and finite). */
 static int camera_ok(const double P[12])
 {
@@ -35,12 +49,14 @@ static int camera_ok(const double P[12])
     return (s[2] > 1e-12 * s[0]) ? TVG_OK : TVG_EDEGENERATE;
 }
 
-int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9])
+int tvg_fundamental_from_cameras(const double P1u[12], const double P2u[12], double F[9])
 {
-    double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn;
+    double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn, P1[12], P2[12];
     int i, j, k, st;
-    if (!P1 || !P2 || !F)
+    if (!P1u || !P2u || !F || !tvg__all_finite(P1u, 12) || !tvg__all_finite(P2u, 12))
         return TVG_EINVAL;
+    if (camera_scaled(P1u, P1) != TVG_OK || camera_scaled(P2u, P2) != TVG_OK)
+        return TVG_EDEGENERATE; /* a zero camera */
     st = camera_ok(P1);
     if (st == TVG_OK)
         st = camera_ok(P2);
@@ -119,15 +135,20 @@ static int dlt_point(const double P1[12], const double P2[12], const double x1[2
     const double *P[2] = {P1, P2}, *x[2] = {x1, x2};
     for (r = 0; r < 4; r++) {
         const double *Pc = P[r / 2], c = x[r / 2][r % 2];
-        double rn = 0;
+        double rm = 0, rn = 0;
         for (k = 0; k < 4; k++) {
             A[4 * r + k] = c * Pc[8 + k] - Pc[4 * (r % 2) + k];
-            rn += A[4 * r + k] * A[4 * r + k];
+            rm = fmax(rm, fabs(A[4 * r + k]));
         }
-        rn = sqrt(rn);
-        if (rn > 0)
+        if (rm > 0) { /* unit rows, the largest entry divided out first */
+            for (k = 0; k < 4; k++) {
+                A[4 * r + k] /= rm;
+                rn += A[4 * r + k] * A[4 * r + k];
+            }
+            rn = sqrt(rn);
             for (k = 0; k < 4; k++)
                 A[4 * r + k] /= rn;
+        }
     }
     st = tvg__svd_small(A, 4, 4, s, vt);
     if (st != TVG_OK)
@@ -142,26 +163,33 @@ static int dlt_point(const double P1[12], const double P2[12], const double x1[2
     return TVG_OK;
 }
 
-static int check_cameras(const double P1[12], const double P2[12])
+/* Validated, scaled copies of the cameras. */
+static int check_cameras(const double P1[12], const double P2[12], double S1[12], double S2[12])
 {
-    const int st = camera_ok(P1);
-    return st == TVG_OK ? camera_ok(P2) : st;
+    int st;
+    if (!tvg__all_finite(P1, 12) || !tvg__all_finite(P2, 12))
+        return TVG_EINVAL;
+    if (camera_scaled(P1, S1) != TVG_OK || camera_scaled(P2, S2) != TVG_OK)
+        return TVG_EDEGENERATE;
+    st = camera_ok(S1);
+    return st == TVG_OK ? camera_ok(S2) : st;
 }
 
 int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *p1,
                         const double *p2, size_t n, double *TVG_RESTRICT X)
 {
+    double S1[12], S2[12];
     size_t i;
     int st;
     if (!P1 || !P2 || !p1 || !p2 || !X || n > SIZE_MAX / 32)
         return TVG_EINVAL;
-    st = check_cameras(P1, P2);
+    st = check_cameras(P1, P2, S1, S2);
     if (st != TVG_OK)
         return st;
-    if (!tvg__all_finite(p1, 2 * n) || !tvg__all_finite(p2, 2 * n))
+    if (!tvg__coords_ok(p1, 2 * n, 1.0) || !tvg__coords_ok(p2, 2 * n, 1.0))
         return TVG_EINVAL;
     for (i = 0; i < n; i++) {
-        st = dlt_point(P1, P2, p1 + 2 * i, p2 + 2 * i, X + 4 * i);
+        st = dlt_point(S1, S2, p1 + 2 * i, p2 + 2 * i, X + 4 * i);
         if (st != TVG_OK)
             return st;
     }
@@ -173,12 +201,14 @@ int tvg_triangulate_optimal(const double P1[12], const double P2[12], const doub
                             const tvg_correct_options *opt, double *TVG_RESTRICT X,
                             double *TVG_RESTRICT sq_err, int *TVG_RESTRICT point_status)
 {
-    double F[9], *q;
+    double F[9], *q, S1[12], S2[12];
     int st, first;
     size_t i;
     if (!P1 || !P2 || !p1 || !p2 || !X || n > SIZE_MAX / 32)
         return TVG_EINVAL;
-    st = tvg_fundamental_from_cameras(P1, P2, F);
+    st = check_cameras(P1, P2, S1, S2);
+    if (st == TVG_OK)
+        st = tvg_fundamental_from_cameras(P1, P2, F);
     if (st != TVG_OK)
         return st;
     q = malloc((4 * n + 1) * sizeof *q);
@@ -192,7 +222,7 @@ int tvg_triangulate_optimal(const double P1[12], const double P2[12], const doub
         return first; /* an argument error: nothing was written */
     }
     for (i = 0; i < n; i++) {
-        st = dlt_point(P1, P2, q + 2 * i, q + 2 * n + 2 * i, X + 4 * i);
+        st = dlt_point(S1, S2, q + 2 * i, q + 2 * n + 2 * i, X + 4 * i);
         if (st != TVG_OK && first == TVG_OK)
             first = st;
     }

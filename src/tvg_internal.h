@@ -13,6 +13,8 @@
 int tvg__all_finite(const double *v, size_t count);
 /* 1 when the n points p lie on one line (or coincide) to rounding. */
 int tvg__collinear(const double *p, size_t n);
+/* 1 when all coordinates are finite with |x| <= 1e30 f0 (NaN fails). */
+int tvg__coords_ok(const double *p, size_t count, double f0);
 
 /* ---- options.c: the fields of the caller's struct that fit in its struct_size ----------------- */
 typedef struct tvg__hopt {
@@ -127,8 +129,9 @@ void tvg__hs_sextic(double a, double b, double c, double d, double f, double fp,
 int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9]);
 
 /* ---- homography.c ----------------------------------------------------------------------------- */
-/* Pixel H <-> f0-normalised hn (hn = D^-1 H D), both scaled to unit norm. */
-void tvg__h_to_normalised(const double H[9], double f0, double hn[9]);
-void tvg__h_to_pixels(const double hn[9], double f0, double H[9]);
+/* Pixel H <-> f0-normalised hn (hn = D^-1 H D), both scaled to unit norm; -1 when the result is
+   zero or not representable. */
+int tvg__h_to_normalised(const double H[9], double f0, double hn[9]);
+int tvg__h_to_pixels(const double hn[9], double f0, double H[9]);
 
 #endif /* TVG_INTERNAL_H */

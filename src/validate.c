@@ -41,3 +41,16 @@ int tvg__collinear(const double *p, size_t n)
     lmin = det / lmax; /* avoids the cancellation of 0.5 tr - disc */
     return lmin <= 1e-20 * lmax;
 }
+
+/* Coordinates must be finite and, relative to the scale f0, below 1e30: the moments of the
+   homography estimators are sixth powers of x / f0, and anything larger overflows before any
+   geometry is done. */
+int tvg__coords_ok(const double *p, size_t count, double f0)
+{
+    const double lim = 1e30 * f0;
+    size_t i;
+    for (i = 0; i < count; i++)
+        if (!(fabs(p[i]) <= lim))
+            return 0;
+    return 1;
+}
