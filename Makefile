@@ -230,7 +230,7 @@ fuzz-replay: $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_TARGETS))
 fuzz-run: fuzz
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(B)/fuzz/new_$$t; \
-	  $(B)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -artifact_prefix=$(B)/fuzz/$$t- \
+	  $(B)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -artifact_prefix=$(B)/fuzz/$$t- \
 	    -print_final_stats=1 $(B)/fuzz/new_$$t tests/fuzz/corpus/$$t 2>&1 | tail -4 || exit 1; \
 	  test -z "$$(ls $(B)/fuzz/$$t-* 2>/dev/null)" || { echo "fuzz-run: $$t crashed"; exit 1; }; \
 	done

@@ -33,13 +33,15 @@ int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9])
 {
     const similarity t1 = hartley_normalisation(p1, n), t2 = hartley_normalisation(p2, n);
     const size_t m = 2 * n;
-    double hn[9], K[9];
+    double hn[9], K[9], ratio;
     double *A;
+    void *raw;
     size_t a, j;
     int i, st;
-    A = calloc(m * 9, sizeof *A);
-    if (!A)
+    raw = calloc(m * 9 * sizeof *A + 64, 1);
+    if (!raw)
         return TVG_ENOMEM;
+    A = tvg__align64(raw);
     for (a = 0; a < n; a++) {
         const double z[3] = {t1.s * (p1[2 * a] - t1.cx), t1.s * (p1[2 * a + 1] - t1.cy), 1};
         const double u = t2.s * (p2[2 * a] - t2.cx), v = t2.s * (p2[2 * a + 1] - t2.cy);
@@ -51,10 +53,14 @@ int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9])
             A[(6 + j) * m + r2] = -u * z[j];
         }
     }
-    st = tvg__svd_smallest_right9(A, m, hn);
-    free(A);
+    st = tvg__svd_smallest_right9(A, m, hn, &ratio);
+    free(raw);
     if (st != TVG_OK)
         return st;
+    /* A second small singular value: h is not determined (the counterpart of the second
+       near-zero eigenvalue of M, whose square root this is). */
+    if (!(ratio > 1e-6))
+        return TVG_EDEGENERATE;
     /* H = T2^-1 Hn T1 with T = [[s, 0, -s cx], [0, s, -s cy], [0, 0, 1]]. */
     for (i = 0; i < 3; i++) {
         K[3 * i + 0] = hn[3 * i + 0] * t1.s;

@@ -71,7 +71,9 @@ static int non_iterative(const double *p1, const double *p2, size_t n, double f0
 {
     if (method == TVG_HOMOGRAPHY_DLT) {
         double H[9];
-        const int st = tvg__dlt(p1, p2, n, H);
+        int st = tvg__determined(p1, p2, n, f0);
+        if (st == TVG_OK)
+            st = tvg__dlt(p1, p2, n, H);
         if (st != TVG_OK)
             return st;
         return tvg__h_to_normalised(H, f0, hn) == 0 ? TVG_OK : TVG_EDEGENERATE;

@@ -36,7 +36,7 @@ static void monomials4(double s, double t, double m[15])
     m[14] = m[9] * t;
 }
 
-void tvg__moments(const double *p1, const double *p2, size_t n, double f0,
+void tvg__moments(const double *p1, const double *p2, size_t n, double f0, const double c[4],
                   double mom[TVG__NMOMENTS])
 {
     const double s = 1.0 / f0;
@@ -45,8 +45,8 @@ void tvg__moments(const double *p1, const double *p2, size_t n, double f0,
     memset(mom, 0, TVG__NMOMENTS * sizeof *mom);
     for (a = 0; a < n; a++) {
         double mx[15], mu[16];
-        monomials4(p1[2 * a] * s, p1[2 * a + 1] * s, mx);
-        monomials4(p2[2 * a] * s, p2[2 * a + 1] * s, mu);
+        monomials4((p1[2 * a] - c[0]) * s, (p1[2 * a + 1] - c[1]) * s, mx);
+        monomials4((p2[2 * a] - c[2]) * s, (p2[2 * a + 1] - c[3]) * s, mu);
         mu[15] = 0; /* padding: rows of 16 vectorise */
         for (i = 0; i < 6; i++)
             for (j = 0; j < 16; j++)
@@ -113,22 +113,54 @@ static void pinv8(const double w[9], const double Z[81], double G[81])
     }
 }
 
-int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
-                   double hn[9])
+/* The moments, M = (1/N) sum xi xi^T (eq. 11) and its eigen-decomposition; TVG_EDEGENERATE when a
+   second eigenvalue is near zero: h is then not determined (coincident or collinear points, fewer
+   than 4 distinct ones, or a patch too small for f0 to resolve its perspective). */
+static int moment_system(const double *p1, const double *p2, size_t n, double f0,
+                         const double c[4], double mom[TVG__NMOMENTS], double M[81], double w[9],
+                         double Z[81])
 {
-    double mom[TVG__NMOMENTS], M[81], N[81], w[9], Z[81];
     const double inv_n = 1.0 / (double)n;
     int i, st;
-    tvg__moments(p1, p2, n, f0, mom);
+    tvg__moments(p1, p2, n, f0, c, mom);
     tvg__moments_m(mom, M);
     for (i = 0; i < 81; i++)
         M[i] *= inv_n;
     st = tvg__sym9_eig(M, w, Z);
     if (st != TVG_OK)
         return st;
-    /* A second near-zero eigenvalue: h is not determined (coincident, collinear, N < 4). */
     if (!(w[8] > 0) || !(w[1] > 1e-12 * w[8]))
         return TVG_EDEGENERATE;
+    return TVG_OK;
+}
+
+int tvg__determined(const double *p1, const double *p2, size_t n, double f0)
+{
+    /* Whether h is determined does not depend on where the image origins are, but the
+       conditioning of M does: judge on centred points, so that data far from the origin are not
+       refused for their offset. */
+    double mom[TVG__NMOMENTS], M[81], w[9], Z[81], c[4] = {0, 0, 0, 0};
+    size_t a;
+    for (a = 0; a < n; a++) {
+        c[0] += p1[2 * a];
+        c[1] += p1[2 * a + 1];
+        c[2] += p2[2 * a];
+        c[3] += p2[2 * a + 1];
+    }
+    for (a = 0; a < 4; a++)
+        c[a] /= (double)n;
+    return moment_system(p1, p2, n, f0, c, mom, M, w, Z);
+}
+
+int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                   double hn[9])
+{
+    double mom[TVG__NMOMENTS], M[81], N[81], w[9], Z[81];
+    const double inv_n = 1.0 / (double)n;
+    static const double origin[4] = {0, 0, 0, 0};
+    int i, st = moment_system(p1, p2, n, f0, origin, mom, M, w, Z);
+    if (st != TVG_OK)
+        return st;
     /* M singular to rounding (noise-free data): its null vector is the exact h, which is also the
        generalised eigenvector of infinite mu of eq. 43, where the Cholesky factor of dsygv fails. */
     if (method == TVG_HOMOGRAPHY_LS || w[0] <= 1e-14 * w[8]) {

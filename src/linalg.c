@@ -34,25 +34,40 @@ static void normalise9(double h[9])
 
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
 {
-    double a[81], work[LWORK];
-    lapack_int iwork[LIWORK], isuppz[2 * N9], m = 0, info;
+    double a[81] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
+    lapack_int iwork[LIWORK] TVG__ALIGN64;
+    lapack_int isuppz[2 * N9] TVG__ALIGN64;
+    lapack_int m = 0, info;
+    double wl[N9] TVG__ALIGN64;
+    double zl[81] TVG__ALIGN64;
     REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', N9, a, N9, 0.0, 0.0, 0, 0, 0.0, &m,
-                               w, Z, N9, isuppz, work, LWORK, iwork, LIWORK);
-    return (info == 0 && m == N9) ? TVG_OK : TVG_ELAPACK;
+                               wl, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
+    if (info != 0 || m != N9)
+        return TVG_ELAPACK;
+    memcpy(w, wl, sizeof wl);
+    memcpy(Z, zl, sizeof zl);
+    return TVG_OK;
 }
 
 int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
 {
-    double a[81], w[N9], work[LWORK];
-    lapack_int iwork[LIWORK], isuppz[2], m = 0, info;
+    double a[81] TVG__ALIGN64;
+    double w[N9] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
+    lapack_int iwork[LIWORK] TVG__ALIGN64;
+    lapack_int isuppz[2] TVG__ALIGN64;
+    lapack_int m = 0, info;
+    double zl[N9] TVG__ALIGN64;
     REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'I', 'U', N9, a, N9, 0.0, 0.0, 1, 1, 0.0, &m,
-                               w, z, N9, isuppz, work, LWORK, iwork, LIWORK);
+                               w, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
     if (info != 0 || m != 1)
         return TVG_ELAPACK;
+    memcpy(z, zl, sizeof zl);
     if (lambda)
         *lambda = w[0];
     normalise9(z);
@@ -61,7 +76,10 @@ int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
 
 int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
 {
-    double a[81], b[81], w[N9], work[LWORK];
+    double a[81] TVG__ALIGN64;
+    double b[81] TVG__ALIGN64;
+    double w[N9] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
     lapack_int info;
     int j;
     REQUIRE_FINITE(N, 81);
@@ -79,7 +97,15 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
 
 int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9])
 {
-    double a[81], b[81], ar[N9], ai[N9], be[N9], vr[81], vl[1], work[LWORK], best = HUGE_VAL;
+    double a[81] TVG__ALIGN64;
+    double b[81] TVG__ALIGN64;
+    double ar[N9] TVG__ALIGN64;
+    double ai[N9] TVG__ALIGN64;
+    double be[N9] TVG__ALIGN64;
+    double vr[81] TVG__ALIGN64;
+    double vl[1] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
+    double best = HUGE_VAL;
     lapack_int info;
     int j, jbest = -1;
     REQUIRE_FINITE(M, 81);
@@ -107,9 +133,13 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9])
     return TVG_OK;
 }
 
-int tvg__svd_smallest_right9(double *A, size_t m, double h[9])
+int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio)
 {
-    double s[N9], vt[81], u[1], wq, *work;
+    double s[N9] TVG__ALIGN64;
+    double vt[81] TVG__ALIGN64;
+    double u[1] TVG__ALIGN64;
+    double wq, *work;
+    void *raw;
     lapack_int info, lwork, lm;
     int i;
     if (m > (size_t)0x7fffffff || !tvg__all_finite(A, 9 * m))
@@ -119,23 +149,31 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9])
     if (info != 0)
         return TVG_ELAPACK;
     lwork = (lapack_int)wq;
-    work = malloc((size_t)lwork * sizeof *work);
-    if (!work)
+    raw = malloc((size_t)lwork * sizeof(double) + 64);
+    if (!raw)
         return TVG_ENOMEM;
+    work = tvg__align64(raw);
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, work,
                                lwork);
-    free(work);
+    free(raw);
     if (info != 0)
         return TVG_ELAPACK;
     for (i = 0; i < N9; i++)
         h[i] = vt[N9 * i + (N9 - 1)]; /* last row of V^T, column-major */
     normalise9(h);
+    /* sigma_8 / sigma_1 (sigma_8 = 0 when fewer than 8 rows) */
+    *ratio = m >= 8 && s[0] > 0 ? s[7] / s[0] : 0;
     return TVG_OK;
 }
 
 int tvg__poly_roots(const double *a, int deg, double *re, double *im)
 {
-    double c[36], scale[6], work[LWORK], z[1];
+    double c[36] TVG__ALIGN64;
+    double wr[6] TVG__ALIGN64;
+    double wi[6] TVG__ALIGN64;
+    double scale[6] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
+    double z[1] TVG__ALIGN64;
     lapack_int ilo = 1, ihi = deg, info;
     int j;
     if (deg < 1 || deg > 6 || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
@@ -150,14 +188,22 @@ int tvg__poly_roots(const double *a, int deg, double *re, double *im)
     info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', deg, c, deg, &ilo, &ihi, scale);
     if (info != 0)
         return TVG_ELAPACK;
-    info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', deg, ilo, ihi, c, deg, re, im, z, 1,
+    info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', deg, ilo, ihi, c, deg, wr, wi, z, 1,
                                work, LWORK);
-    return info == 0 ? TVG_OK : TVG_ELAPACK;
+    if (info != 0)
+        return TVG_ELAPACK;
+    memcpy(re, wr, (size_t)deg * sizeof *re);
+    memcpy(im, wi, (size_t)deg * sizeof *im);
+    return TVG_OK;
 }
 
 int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
 {
-    double a[16], v[16], u[1], work[LWORK];
+    double a[16] TVG__ALIGN64;
+    double v[16] TVG__ALIGN64;
+    double u[1] TVG__ALIGN64;
+    double work[LWORK] TVG__ALIGN64;
+    double sl[4] TVG__ALIGN64;
     lapack_int info;
     int i, j;
     if (m < 1 || k < 1 || m > 4 || k > 4 || !tvg__all_finite(A, (size_t)(m * k)))
@@ -165,9 +211,10 @@ int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
     for (i = 0; i < m; i++)
         for (j = 0; j < k; j++)
             a[i + m * j] = A[k * i + j];
-    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', m, k, a, m, s, u, 1, v, k, work, LWORK);
+    info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', m, k, a, m, sl, u, 1, v, k, work, LWORK);
     if (info != 0)
         return TVG_ELAPACK;
+    memcpy(s, sl, (size_t)(m < k ? m : k) * sizeof *s);
     for (i = 0; i < k; i++)
         for (j = 0; j < k; j++)
             vt[k * i + j] = v[i + k * j];

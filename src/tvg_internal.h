@@ -9,6 +9,21 @@
 
 #include "tvg.h"
 
+/* Arrays handed to LAPACK/BLAS are 64-byte aligned: the kernels pick code paths (and so the order
+   of summation, and the last bits) by the alignment of their operands, and results must not
+   depend on which thread or stack depth made the call. */
+#if defined(__GNUC__) || defined(__clang__)
+#define TVG__ALIGN64 __attribute__((aligned(64)))
+#else
+#define TVG__ALIGN64
+#endif
+
+/* The first 64-byte boundary in a block malloc'd with 64 bytes to spare. */
+static inline double *tvg__align64(void *p)
+{
+    return (double *)(((uintptr_t)p + 63) & ~(uintptr_t)63);
+}
+
 /* ---- validate.c ------------------------------------------------------------------------------- */
 int tvg__all_finite(const double *v, size_t count);
 /* 1 when the n points p lie on one line (or coincide) to rounding. */
@@ -48,8 +63,9 @@ int tvg__sym9_smallest(const double A[81], double *lambda, double z[9]);
 int tvg__sygv9_largest(const double N[81], const double M[81], double h[9]);
 /* M h = lambda N h by the QZ algorithm (dggev): unit h of the smallest |lambda|. */
 int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
-/* Unit right singular vector of the smallest singular value of the m x 9 column-major A. */
-int tvg__svd_smallest_right9(double *A, size_t m, double h[9]);
+/* Unit right singular vector of the smallest singular value of the m x 9 column-major A; *ratio
+   gets the second smallest singular value over the largest (how well h is determined). */
+int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio);
 
 /* Real parts of the roots of sum_k a[k] t^k (degree deg >= 1, a[deg] != 0): the eigenvalues of
    the companion matrix, balanced (dgebal) and reduced by the QR algorithm (dhseqr). */
@@ -86,14 +102,18 @@ extern const struct tvg__correction_term tvg__hyperls_correction[];
 extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_groups_len,
     tvg__hyperls_correction_len;
 
-/* Moments of the f0-normalised points, in the order of tools/gen_hyperls.py. */
-void tvg__moments(const double *p1, const double *p2, size_t n, double f0,
+/* Moments of the f0-normalised points (x - c) / f0, c = (cx1, cy1, cx2, cy2), in the order of
+   tools/gen_hyperls.py. */
+void tvg__moments(const double *p1, const double *p2, size_t n, double f0, const double c[4],
                   double mom[TVG__NMOMENTS]);
 /* Sum over the points, from the moments: full symmetric 9x9 matrices (column- = row-major). */
 void tvg__moments_m(const double mom[TVG__NMOMENTS], double M[81]);
 void tvg__moments_nt(const double mom[TVG__NMOMENTS], double NT[81]);
 /* sum_a of the per-point bracket of eq. 41 for the symmetric G (full 9x9). */
 void tvg__moments_correction(const double mom[TVG__NMOMENTS], const double G[81], double C[81]);
+/* TVG_OK when the data determine h, judged on M in f0-normalised coordinates (every method uses
+   this test, so that the answer to "determined?" does not depend on the method). */
+int tvg__determined(const double *p1, const double *p2, size_t n, double f0);
 /* LS, TAUBIN or HYPERLS: unit f0-normalised hn. */
 int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
                    double hn[9]);

@@ -103,7 +103,10 @@ START_TEST(test_moment_tables_match_literal_formulas)
             random_geometry(&r, 50, q1, q2, G); /* G is reused below as scratch */
         {
             const size_t n = trial < 2 ? SIM_N : 50;
-            tvg__moments(q1, q2, n, f0, mom);
+            {
+                static const double origin[4] = {0, 0, 0, 0};
+                tvg__moments(q1, q2, n, f0, origin, mom);
+            }
             tvg__moments_m(mom, M);
             tvg__moments_nt(mom, NT);
             ref_m(q1, q2, n, f0, Mr);

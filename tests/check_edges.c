@@ -1,0 +1,241 @@
+/* SPDX-License-Identifier: MIT */
+/* Numerical edges (issue: hardening). The criterion throughout: a call either reports the data as
+   degenerate (TVG_EDEGENERATE, or TVG_ENOCONVERGE for an iteration) or returns an answer whose
+   error against the truth is bounded by the figure asserted next to the case - never a silently
+   wrong result. All data here are noise-free, so the truth is exactly determined whenever the data
+   determine it at all. */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static const int HMETHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
+                               TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
+
+static void mat3(const double A[9], const double B[9], double C[9])
+{
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            C[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                C[3 * i + j] += A[3 * i + k] * B[3 * k + j];
+        }
+}
+
+/* status OK with error <= bound, or one of the degenerate statuses */
+static void expect_bounded(int st, const double H[9], const double Ht[9], double f0, double bound,
+                           const char *what, int m)
+{
+    double err;
+    if (st == TVG_EDEGENERATE || st == TVG_ENOCONVERGE)
+        return;
+    ck_assert_msg(st == TVG_OK, "%s, method %d: status %d", what, m, st);
+    ck_assert_int_eq(tvg_homography_error(H, Ht, f0, &err), TVG_OK);
+    ck_assert_msg(err <= bound, "%s, method %d: error %g > %g", what, m, err, bound);
+}
+
+/* Coordinates up to 1e6 px with f0 set to the image size: the same problem as at 600 px. */
+START_TEST(test_homography_megapixel_coordinates)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], Ht[9], H[9], err;
+    tvg_homography_options o;
+    int i, m;
+    const double s = 1e6 / 800.0; /* configuration A on a 1e6 x 1e6 px image */
+    sim_config_A(p1, p2, Ht);
+    for (i = 0; i < 2 * SIM_N; i++) {
+        p1[i] *= s;
+        p2[i] *= s;
+    }
+    Ht[2] *= s;
+    Ht[5] *= s;
+    Ht[6] /= s;
+    Ht[7] /= s;
+    tvg_homography_options_init(&o);
+    o.f0 = 600 * s;
+    for (m = 0; m < 6; m++) {
+        ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, HMETHODS[m], &o, H, NULL), TVG_OK);
+        ck_assert_int_eq(tvg_homography_error(H, Ht, o.f0, &err), TVG_OK);
+        ck_assert_msg(err < 1e-9, "method %d: %g", m, err);
+    }
+}
+END_TEST
+
+/* Far from the origin with the default f0: the moments of LS, Taubin and HyperLS lose digits as
+   (x/f0)^6 grows (measured: 7e-12 at a 1e3 px offset, 2e-8 at 1e4, degenerate from 1e5); DLT
+   normalises and stays exact (its determinacy test uses centred points). Bound: 1e-6, or
+   TVG_EDEGENERATE. */
+START_TEST(test_homography_far_from_origin)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], Ht[9], H[9], T[9], tmp[9];
+    double shift;
+    int i, m;
+    sim_config_A(p1, p2, Ht);
+    for (shift = 1e3; shift <= 1e7; shift *= 10) {
+        const double A[9] = {1, 0, shift, 0, 1, shift, 0, 0, 1};
+        const double Ai[9] = {1, 0, -shift, 0, 1, -shift, 0, 0, 1};
+        for (i = 0; i < 2 * SIM_N; i++) {
+            q1[i] = p1[i] + shift;
+            q2[i] = p2[i] + shift;
+        }
+        mat3(Ht, Ai, tmp);
+        mat3(A, tmp, T);
+        for (m = 0; m < 6; m++)
+            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL), H, T,
+                           600, 1e-6, "far from the origin", HMETHODS[m]);
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_DLT, NULL, H, NULL),
+                         TVG_OK);
+    }
+}
+END_TEST
+
+/* Points on a line with a tiny sideways offset eps: the data determine H ever more weakly.
+   Measured: errors up to 4e-5 at eps = 0.01 px, TVG_EDEGENERATE (or FNS's ENOCONVERGE) below.
+   Bound: 1e-3. */
+START_TEST(test_homography_nearly_collinear)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], Ht[9], H[9], p1[2 * SIM_N], p2[2 * SIM_N], eps;
+    int i, m;
+    sim_config_A(p1, p2, Ht);
+    for (eps = 1e-2; eps >= 1e-13; eps /= 10) {
+        for (i = 0; i < SIM_N; i++) {
+            q1[2 * i] = 400 + 3.0 * i;
+            q1[2 * i + 1] = 400 + 2.0 * i + eps * ((i * 7) % 5 - 2);
+            sim_apply(Ht, q1[2 * i], q1[2 * i + 1], &q2[2 * i], &q2[2 * i + 1]);
+        }
+        for (m = 0; m < 6; m++)
+            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL), H, Ht,
+                           600, 1e-3, "nearly collinear", HMETHODS[m]);
+    }
+}
+END_TEST
+
+/* All points within eps of one point: degenerate, or bounded as above. */
+START_TEST(test_homography_nearly_coincident)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], Ht[9], H[9], p1[2 * SIM_N], p2[2 * SIM_N], eps;
+    int i, m;
+    sim_config_A(p1, p2, Ht);
+    for (eps = 1e-1; eps >= 1e-12; eps /= 100) {
+        for (i = 0; i < SIM_N; i++) {
+            q1[2 * i] = 500 + eps * (p1[2 * i] - 500) / 400;
+            q1[2 * i + 1] = 500 + eps * (p1[2 * i + 1] - 500) / 400;
+            sim_apply(Ht, q1[2 * i], q1[2 * i + 1], &q2[2 * i], &q2[2 * i + 1]);
+        }
+        for (m = 0; m < 6; m++) {
+            const int st = tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL);
+            if (eps < 1e-6)
+                ck_assert_msg(st == TVG_EDEGENERATE, "eps %g method %d: %d", eps, m, st);
+            else
+                expect_bounded(st, H, Ht, 600, 1e-2, "nearly coincident", HMETHODS[m]);
+        }
+    }
+}
+END_TEST
+
+/* Correction with megapixel coordinates and f0 to match: the same corrected points, scaled. */
+START_TEST(test_correct_megapixel_coordinates)
+{
+    sim_stereo s;
+    double F[9], Fs[9], p1[2 * SIM_N], p2[2 * SIM_N], a1[2 * SIM_N], a2[2 * SIM_N], q1[2 * SIM_N],
+        q2[2 * SIM_N], b1[2 * SIM_N], b2[2 * SIM_N];
+    const double k = 2500; /* 400 px -> 1e6 px */
+    tvg_correct_options o;
+    sim_rng r;
+    int i, m;
+    sim_stereo_config(SIM_FORWARD, &s);
+    ck_assert_int_eq(tvg_fundamental_from_cameras(s.P1, s.P2, F), TVG_OK);
+    sim_seed(&r, 3);
+    sim_noise(&r, s.p1, p1, SIM_N, 1.0);
+    sim_noise(&r, s.p2, p2, SIM_N, 1.0);
+    for (i = 0; i < 9; i++) /* F for coordinates scaled by k: diag(1/k,1/k,1) F diag(1/k,1/k,1) */
+        Fs[i] = F[i] / ((i / 3 < 2 ? k : 1) * (i % 3 < 2 ? k : 1));
+    for (i = 0; i < 2 * SIM_N; i++) {
+        a1[i] = p1[i] * k;
+        a2[i] = p2[i] * k;
+    }
+    tvg_correct_options_init(&o);
+    o.f0 = 600 * k;
+    o.tol = 1e-9 * k;
+    for (m = 0; m < 3; m++) {
+        ck_assert_int_eq(tvg_correct_matches(F, p1, p2, SIM_N, m, NULL, q1, q2, NULL, NULL, NULL),
+                         TVG_OK);
+        ck_assert_int_eq(tvg_correct_matches(Fs, a1, a2, SIM_N, m, &o, b1, b2, NULL, NULL, NULL),
+                         TVG_OK);
+        for (i = 0; i < 2 * SIM_N; i++) {
+            ck_assert_msg(fabs(b1[i] / k - q1[i]) < 1e-8, "method %d", m);
+            ck_assert_msg(fabs(b2[i] / k - q2[i]) < 1e-8, "method %d", m);
+        }
+    }
+}
+END_TEST
+
+/* A camera whose third row is nearly the sum of the others: rank 2 to 1e-13 is reported, a
+   well-separated (1e-4) one triangulates its own noise-free projections to 1e-6 relative. */
+START_TEST(test_nearly_rank2_camera)
+{
+    sim_stereo s;
+    double P[12], X[4 * SIM_N], x2[2 * SIM_N], delta;
+    int i, k;
+    sim_stereo_config(SIM_LATERAL, &s);
+    for (delta = 1e-4; delta >= 1e-15; delta /= 100) {
+        const int st0 = 0;
+        memcpy(P, s.P2, sizeof P);
+        for (k = 0; k < 4; k++)
+            P[8 + k] = (P[k] + P[4 + k]) * 1e-3 + (k == 2 ? delta * 1000 : 0.0);
+        for (i = 0; i < SIM_N; i++)
+            sim_project(P, s.X + 4 * i, x2 + 2 * i);
+        (void)st0;
+        {
+            const int st = tvg_triangulate_dlt(s.P1, P, s.p1, x2, SIM_N, X);
+            if (delta < 1e-12) {
+                ck_assert_msg(st == TVG_EDEGENERATE, "delta %g: %d", delta, st);
+                continue;
+            }
+            if (st == TVG_EDEGENERATE)
+                continue;
+            ck_assert_int_eq(st, TVG_OK);
+            for (i = 0; i < SIM_N; i++) {
+                const double *Xt = s.X + 4 * i;
+                const double nt = sqrt(Xt[0] * Xt[0] + Xt[1] * Xt[1] + Xt[2] * Xt[2] + 1);
+                for (k = 0; k < 4; k++)
+                    ck_assert_msg(fabs(X[4 * i + k] - Xt[k] / nt) < 1e-6, "delta %g", delta);
+            }
+        }
+    }
+}
+END_TEST
+
+/* Coordinates beyond 1e30 f0, which would overflow, are refused. */
+START_TEST(test_absurd_coordinates)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N], Ht[9], H[9], q1[2 * SIM_N], q2[2 * SIM_N], F[9];
+    sim_stereo s;
+    sim_config_A(p1, p2, Ht);
+    p1[7] = 1e300;
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, NULL),
+                     TVG_EINVAL);
+    sim_stereo_config(SIM_LATERAL, &s);
+    tvg_fundamental_from_cameras(s.P1, s.P2, F);
+    memcpy(q1, s.p1, sizeof q1);
+    q1[3] = -1e200;
+    ck_assert_int_eq(tvg_correct_matches(F, q1, s.p2, SIM_N, 0, NULL, q2, q2, NULL, NULL, NULL),
+                     TVG_EINVAL);
+}
+END_TEST
+
+Suite *edges_suite(void)
+{
+    Suite *s = suite_create("numerical edges");
+    TCase *tc = tcase_create("edges");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_homography_megapixel_coordinates);
+    tcase_add_test(tc, test_homography_far_from_origin);
+    tcase_add_test(tc, test_homography_nearly_collinear);
+    tcase_add_test(tc, test_homography_nearly_coincident);
+    tcase_add_test(tc, test_correct_megapixel_coordinates);
+    tcase_add_test(tc, test_nearly_rank2_camera);
+    tcase_add_test(tc, test_absurd_coordinates);
+    suite_add_tcase(s, tc);
+    return s;
+}
