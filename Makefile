@@ -30,6 +30,14 @@ CHECK_LIBS = $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubun
 OPENCV_CFLAGS = $(shell pkg-config --cflags opencv4 2>/dev/null)
 OPENCV_LIBS = $(shell pkg-config --libs opencv4 2>/dev/null)
 
+# The programs make runs (tests, demo, bench) use Debian's reference LAPACK/BLAS, whatever the
+# system default: it is thread-safe (Debian's serial OpenBLAS races under concurrent calls, which
+# the thread test caught), fast for 9x9 problems (ATLAS's dnrm2 made Hartley-Sturm 6x slower, the
+# threaded OpenBLAS adds ~10 us of locking per call) and the same on every machine. OpenCV, in
+# the same processes, uses it too. The library itself links -llapacke and runs on any LAPACK.
+MULTIARCH := $(shell $(CC) -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
+RUN := LD_LIBRARY_PATH=/usr/lib/$(MULTIARCH)/lapack:/usr/lib/$(MULTIARCH)/blas$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH}
+
 B := build
 SRC := $(wildcard src/*.c)
 OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(SRC))
@@ -38,12 +46,10 @@ SHARED := $(B)/libtvg.so.$(VERSION)
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
 TEST_BIN := $(B)/tests/check_tvg
 
-# Debian packages: the compiler, LAPACK/BLAS (ATLAS, which Ceres needs anyway: Debian's serial
-# OpenBLAS races when called from several threads at once, and the threaded one adds ~10 us of
-# locking to every 9x9 call), Check, OpenCV (bench, demo), Ceres (tests of the
+# Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
 # bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing).
-DEB_PACKAGES := build-essential pkg-config liblapacke-dev libatlas-base-dev check libopencv-dev \
+DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev
 
@@ -95,8 +101,8 @@ $(CERES_BIN): tests/ceres_check.cpp tests/sim.h $(STATIC)
 
 test check: deps
 	$(MAKE) all $(TEST_BIN) $(CERES_BIN)
-	$(TEST_BIN)
-	$(CERES_BIN)
+	$(RUN) $(TEST_BIN)
+	$(RUN) $(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
 	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
 
@@ -107,7 +113,7 @@ python-test: all
 	test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --no-build-isolation --no-deps --no-index \
 	  --force-reinstall ./bindings/python
-	cd $(B) && TVG_LIBRARY=$(abspath $(B))/libtvg.so.$(MAJOR) $(abspath $(VENV))/bin/python -m \
+	cd $(B) && $(RUN) TVG_LIBRARY=$(abspath $(B))/libtvg.so.$(MAJOR) $(abspath $(VENV))/bin/python -m \
 	  pytest -q -p no:cacheprovider $(abspath bindings/python/tests)
 
 # Stage an install, then build and run the examples against it through pkg-config only.
@@ -120,12 +126,12 @@ install-check: all
 	  PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
 	    sh -c "$(CC) -std=c99 -Wall -Wextra -Werror examples/$$ex.c -o $(B)/examples/$$ex \
 	    \$$(pkg-config --cflags --libs tvg)" && \
-	  LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
+	  $(RUN):$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
 	done
 	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
 	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/opencv.cpp -o $(B)/examples/opencv \
 	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
-	LD_LIBRARY_PATH=$(STAGE)/usr/local/lib $(B)/examples/opencv
+	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/opencv
 	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
 	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 
@@ -142,9 +148,9 @@ $(B)/demo/triangulation: demo/triangulation.cpp tests/sim.h $(STATIC)
 
 demo: deps
 	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation
-	$(B)/demo/fig3 $(B)/demo
+	$(RUN) $(B)/demo/fig3 $(B)/demo
 	cd $(B)/demo && gnuplot ../../demo/fig3.gp
-	cd $(B)/demo && ./triangulation
+	cd $(B)/demo && $(RUN) ./triangulation
 	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
 	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png"
@@ -161,9 +167,9 @@ $(B)/bench/bench_triangulation: bench/bench_triangulation.cpp tests/sim.h $(STAT
 
 bench: deps
 	$(MAKE) $(B)/bench/bench_homography $(B)/bench/bench_triangulation
-	$(B)/bench/bench_homography
+	$(RUN) $(B)/bench/bench_homography
 	@echo
-	$(B)/bench/bench_triangulation
+	$(RUN) $(B)/bench/bench_triangulation
 
 # ---- sanitizers and valgrind --------------------------------------------------------------------
 # The whole Check suite under AddressSanitizer + UndefinedBehaviorSanitizer (a report fails the run),
@@ -190,14 +196,14 @@ $(B)/tsan/threads: tests/tsan_main.c tests/threads.c tests/threads.h tests/sim.h
 	  tests/threads.c $(TSAN_OBJ) -o $@ $(LAPACK_LIBS) -pthread $(LDFLAGS)
 
 sanitize asan ubsan: $(B)/san/check_tvg
-	CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	$(RUN) CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  $(B)/san/check_tvg
 
 tsan: $(B)/tsan/threads
-	TSAN_OPTIONS=halt_on_error=1 $(B)/tsan/threads
+	$(RUN) TSAN_OPTIONS=halt_on_error=1 $(B)/tsan/threads
 
 valgrind: $(TEST_BIN)
-	CK_FORK=no valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+	$(RUN) CK_FORK=no valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
 	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
 	@tail -1 $(B)/valgrind.log
 	@echo "valgrind: memcheck clean"
@@ -224,13 +230,13 @@ fuzz: $(patsubst %,$(B)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 
 fuzz-replay: $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_TARGETS))
 	@for t in $(FUZZ_TARGETS); do \
-	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 $(B)/fuzz/replay_$$t tests/fuzz/corpus/$$t || exit 1; \
+	  $(RUN) ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 $(B)/fuzz/replay_$$t tests/fuzz/corpus/$$t || exit 1; \
 	done
 
 fuzz-run: fuzz
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(B)/fuzz/new_$$t; \
-	  $(B)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -artifact_prefix=$(B)/fuzz/$$t- \
+	  $(RUN) $(B)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -artifact_prefix=$(B)/fuzz/$$t- \
 	    -print_final_stats=1 $(B)/fuzz/new_$$t tests/fuzz/corpus/$$t 2>&1 | tail -4 || exit 1; \
 	  test -z "$$(ls $(B)/fuzz/$$t-* 2>/dev/null)" || { echo "fuzz-run: $$t crashed"; exit 1; }; \
 	done

@@ -194,6 +194,56 @@ TVG_API int tvg_homography_kcr(const double *p1, const double *p2, size_t n, con
 TVG_API int tvg_homography_error(const double H[9], const double H_true[9], double f0,
                                  double *err);
 
+/* ---- robust homography (real correspondences contain outliers) ------------------------------- */
+/** Options of tvg_homography_robust. Fill with tvg_robust_options_init(). */
+typedef struct tvg_robust_options {
+    uint32_t struct_size;  /* sizeof(tvg_robust_options), set by the init function */
+    int32_t max_trials;    /* samples drawn at most, >= 1; default 2000 */
+    double threshold;      /* inlier if its Sampson distance from H (the joint first-order
+                              distance, both images) is below this, pixels, > 0; default 3 */
+    double confidence;     /* stop once this probability of an all-inlier sample is reached,
+                              in (0, 1); default 0.999 */
+    uint64_t seed;         /* random generator seed: the same seed and data give the same result */
+    int32_t refine_method; /* TVG_HOMOGRAPHY_* fitted to the final inliers, default FNS */
+    int32_t reserved;      /* must be 0 */
+} tvg_robust_options;
+
+/** Fill opt with the defaults and set opt->struct_size. Since 0.1. */
+TVG_API void tvg_robust_options_init(tvg_robust_options *opt);
+
+/** Optional details of a tvg_homography_robust call. */
+typedef struct tvg_robust_result {
+    uint32_t struct_size; /* sizeof(tvg_robust_result), set by the init function */
+    int32_t trials;       /* samples drawn */
+    uint64_t n_inliers;
+    double inlier_rms;    /* RMS Sampson distance of the inliers, pixels */
+} tvg_robust_result;
+
+/** Fill res with zeros and set res->struct_size. Since 0.1. */
+TVG_API void tvg_robust_result_init(tvg_robust_result *res);
+
+/**
+ * Robust homography: sample consensus over minimal 4-point samples (samples with three collinear
+ * points in either image, or whose orientations disagree between the images, are rejected),
+ * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, each
+ * new best model locally refined; then the inliers are refitted with refine_method and
+ * re-evaluated, until the inlier set is stable.
+ *
+ * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 4.
+ * @param[in]  opt    robust options, or NULL for the defaults.
+ * @param[in]  hopt   options of the refit (f0, FNS iterations), or NULL for the defaults.
+ * @param[out] H      9 doubles as in tvg_homography_estimate.
+ * @param[out] inlier_mask  n bytes (1 = inlier), or NULL.
+ * @param[out] res    details, or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL, n < 4, NaN/Inf, bad options); TVG_ESIZE; TVG_EDEGENERATE when
+ *         no model is supported by at least 8 correspondences (no inliers, all-degenerate data);
+ *         TVG_ENOMEM. Deterministic for a given seed; no global state. Thread-safe. Since 0.1.
+ */
+TVG_API int tvg_homography_robust(const double *p1, const double *p2, size_t n,
+                                  const tvg_robust_options *opt,
+                                  const tvg_homography_options *hopt, double H[9],
+                                  unsigned char *inlier_mask, tvg_robust_result *res);
+
 /* ---- correction to the epipolar constraint and triangulation --------------------------------- */
 enum tvg_correct_method {
     TVG_CORRECT_OPTIMAL = 0,      /* optimal correction iterated to the exact minimum (sec. 5-6) */

@@ -65,7 +65,8 @@ static void pinv2_fix_lanes(const tvg__vec V[6], tvg__vec W[6], tvg__mask bad)
 }
 
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
-                         const double hn[9], int want_l, double X[81], double *sampson)
+                         const double hn[9], int want_l, double X[81], double *sampson,
+                         double *d2_each)
 {
     tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
     const double s = 1.0 / f0;
@@ -104,7 +105,15 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
         vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
         vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
-        d2 += wt * (e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2]);
+        {
+            const tvg__vec di = e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2];
+            d2 += wt * di;
+            if (d2_each) {
+                d2_each[a] = TVG__LANE(di, 0);
+                if (TVG__LANES > 1 && b != a)
+                    d2_each[b] = TVG__LANE(di, TVG__LANES - 1);
+            }
+        }
         skew_congruence(W, u, v, S);
         if (want_l) {
             const tvg__vec rv[3] = {wt * (vw[1] - vw[2] * v), wt * (vw[2] * u - vw[0]),
@@ -148,7 +157,7 @@ int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_it
     double X[81], h[9], d2, dot;
     int it, i, st;
     for (it = 1; it <= max_iter; it++) {
-        tvg__fns_accumulate(p1, p2, n, f0, hn, 1, X, NULL);
+        tvg__fns_accumulate(p1, p2, n, f0, hn, 1, X, NULL, NULL);
         st = tvg__sym9_smallest(X, NULL, h);
         if (st != TVG_OK)
             return st;

@@ -122,7 +122,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
         return TVG_EDEGENERATE;
     if (res) { /* one more pass over the points: only when asked for */
         double X[81];
-        tvg__fns_accumulate(p1, p2, n, o.f0, hn, 0, X, &d2);
+        tvg__fns_accumulate(p1, p2, n, o.f0, hn, 0, X, &d2, NULL);
         tvg__homography_result_write(res, iters, o.f0 * sqrt(fmax(d2, 0.0) / (double)n));
     }
     memcpy(H, Hp, sizeof Hp);
@@ -141,7 +141,7 @@ int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const doubl
         return TVG_EINVAL;
     if (tvg__collinear(p1, n) || tvg__collinear(p2, n))
         return TVG_EDEGENERATE;
-    tvg__fns_accumulate(p1, p2, n, f0, hn, 0, M, NULL);
+    tvg__fns_accumulate(p1, p2, n, f0, hn, 0, M, NULL, NULL);
     for (i = 0; i < 81; i++)
         M[i] /= (double)n;
     st = tvg__sym9_eig(M, w, Z);

@@ -128,3 +128,65 @@ void tvg__correct_result_write(tvg_correct_result *res, int max_iterations, uint
     if (FITS(res->struct_size, tvg_correct_result, n_exact))
         res->n_exact = n_exact;
 }
+
+#define ROPT_V1_SIZE (offsetof(tvg_robust_options, reserved) + sizeof(int32_t))
+#define RRES_V1_SIZE (offsetof(tvg_robust_result, inlier_rms) + sizeof(double))
+
+void tvg_robust_options_init(tvg_robust_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->struct_size = (uint32_t)sizeof *opt;
+    opt->max_trials = 2000;
+    opt->threshold = 3.0;
+    opt->confidence = 0.999;
+    opt->seed = 0;
+    opt->refine_method = TVG_HOMOGRAPHY_FNS;
+    opt->reserved = 0;
+}
+
+void tvg_robust_result_init(tvg_robust_result *res)
+{
+    if (!res)
+        return;
+    memset(res, 0, sizeof *res);
+    res->struct_size = (uint32_t)sizeof *res;
+}
+
+int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
+{
+    out->max_trials = 2000;
+    out->threshold = 3.0;
+    out->confidence = 0.999;
+    out->seed = 0;
+    out->refine_method = TVG_HOMOGRAPHY_FNS;
+    if (!opt)
+        return TVG_OK;
+    if (opt->struct_size < ROPT_V1_SIZE)
+        return TVG_ESIZE;
+    if (opt->max_trials < 1 || !isfinite(opt->threshold) || !(opt->threshold > 0) ||
+        !(opt->confidence > 0 && opt->confidence < 1) || opt->refine_method < TVG_HOMOGRAPHY_LS ||
+        opt->refine_method > TVG_HOMOGRAPHY_ONESTEP || opt->reserved != 0)
+        return TVG_EINVAL;
+    out->max_trials = opt->max_trials;
+    out->threshold = opt->threshold;
+    out->confidence = opt->confidence;
+    out->seed = opt->seed;
+    out->refine_method = opt->refine_method;
+    return TVG_OK;
+}
+
+int tvg__robust_result_check(const tvg_robust_result *res)
+{
+    return (!res || res->struct_size >= RRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+}
+
+void tvg__robust_result_write(tvg_robust_result *res, int trials, size_t n_inliers, double rms)
+{
+    if (!res)
+        return;
+    res->trials = trials;
+    res->n_inliers = (uint64_t)n_inliers;
+    res->inlier_rms = rms;
+}

@@ -52,6 +52,16 @@ int tvg__correct_result_check(const tvg_correct_result *res);
 void tvg__correct_result_write(tvg_correct_result *res, int max_iterations, uint64_t n_failed,
                                uint64_t n_exact);
 
+typedef struct tvg__ropt {
+    int max_trials;
+    double threshold, confidence;
+    uint64_t seed;
+    int refine_method;
+} tvg__ropt;
+int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out);
+int tvg__robust_result_check(const tvg_robust_result *res);
+void tvg__robust_result_write(tvg_robust_result *res, int trials, size_t n_inliers, double rms);
+
 /* ---- linalg.c: LAPACKE calls on small dense matrices (column-major; symmetric inputs need only
    their upper triangle in column-major order) ------------------------------------------------- */
 /* All eigenpairs of a symmetric 9x9 matrix: w ascending, eigenvector j in Z[9*j .. 9*j+8]. */
@@ -120,9 +130,11 @@ int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int 
 
 /* ---- fns.c ------------------------------------------------------------------------------------ */
 /* Sum over the points of the FNS matrices for the unit normalised h: M (eq. of SPEC sec. 1), and
-   X = M - L when want_l. *sampson gets sum_a of the squared Sampson distances (normalised). */
+   X = M - L when want_l. *sampson gets sum_a of the squared Sampson distances (normalised), and
+   d2_each (n doubles, may be NULL) each point's. */
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
-                         const double hn[9], int want_l, double X[81], double *sampson);
+                         const double hn[9], int want_l, double X[81], double *sampson,
+                         double *d2_each);
 /* Iterate FNS from hn (in place) for at most max_iter steps; tol < 0 means "exactly max_iter
    steps, no convergence test". *iterations gets the steps taken. */
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,

@@ -180,7 +180,7 @@ START_TEST(test_fns_gradient_finite_differences)
     tvg__h_to_normalised(H, f0, h);
     for (i = 0; i < 9; i++) /* off the LS solution, so that the gradient is not small */
         h[i] += 1e-3 * (sim_uniform(&r) - 0.5);
-    tvg__fns_accumulate(q1, q2, SIM_N, f0, h, 1, X, NULL);
+    tvg__fns_accumulate(q1, q2, SIM_N, f0, h, 1, X, NULL, NULL);
     ref_fns_ml(q1, q2, SIM_N, f0, h, Mr, Lr);
     for (i = 0; i < 81; i++)
         Xr[i] = (Mr[i] - Lr[i]) / (f0 * f0);

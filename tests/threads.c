@@ -42,6 +42,18 @@ static void work(job *jb)
         *s++ = tvg_homography_error(H, Ht, SIM_F0, &v);
         *o++ = v;
     }
+    {
+        tvg_robust_options ro;
+        tvg_robust_result rr;
+        unsigned char mask[SIM_N];
+        tvg_robust_options_init(&ro);
+        tvg_robust_result_init(&rr);
+        ro.seed = jb->seed;
+        *s++ = tvg_homography_robust(p1, p2, SIM_N, &ro, &ho, H, mask, &rr);
+        memcpy(o, H, sizeof H);
+        o += 9;
+        *o++ = rr.inlier_rms + (double)rr.n_inliers + rr.trials;
+    }
     *s++ = tvg_homography_kcr(q1, q2, SIM_N, Ht, SIM_F0, &v, o + 1);
     *o = v;
     o += 82;

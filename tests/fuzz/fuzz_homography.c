@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* Fuzz target: tvg_homography_estimate (every method and option), tvg_homography_kcr and
-   tvg_homography_error. Besides not crashing, a success must return a finite, unit-norm H. */
+/* Fuzz target: tvg_homography_estimate (every method and option), tvg_homography_robust,
+   tvg_homography_kcr and tvg_homography_error. Besides not crashing, a success must return a finite, unit-norm H. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -45,6 +45,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         if (fabs(s - 1) > 1e-9 || H[8] < 0)
             abort();
+    }
+    {
+        tvg_robust_options ro;
+        unsigned char mask[MAXN];
+        tvg_robust_options_init(&ro);
+        ro.max_trials = (int32_t)(fuzz_byte(&in) % 64) + 1;
+        ro.seed = fuzz_byte(&in);
+        if (flags & 128)
+            ro.threshold = fuzz_double(&in);
+        st = tvg_homography_robust(p1, p2, n, &ro, &opt, H2, mask, NULL);
+        if (st == TVG_OK)
+            for (i = 0; i < 9; i++)
+                if (!isfinite(H2[i]))
+                    abort();
     }
     fuzz_fill(&in, H2, 9);
     st = tvg_homography_kcr(p1, p2, n, H2, fuzz_double(&in), &rms, (flags & 64) ? cov : NULL);

@@ -47,6 +47,8 @@ def test_version_and_structs():
     assert tvg.version() == tvg.__version__
     assert _lib.lib.tvg_version_number() // 10000 == _lib.MAJOR
     for make, struct in [(_lib.homography_options, _lib.HomographyOptions),
+                         (_lib.robust_options, _lib.RobustOptions),
+                         (_lib.robust_result, _lib.RobustResult),
                          (_lib.homography_result, _lib.HomographyResult),
                          (_lib.correct_options, _lib.CorrectOptions),
                          (_lib.correct_result, _lib.CorrectResult)]:
@@ -85,6 +87,25 @@ def test_homography_noise_free(method):
     p1, p2, H = config_a()
     assert np.abs(canon(tvg.homography(p1, p2, method=method)) - canon(H)).max() < 1e-9
     assert tvg.homography_error(tvg.homography(p1, p2, method=method), H) < 1e-9
+
+
+def test_robust_same_as_c_and_finds_outliers():
+    p1, p2, H = config_a()
+    rng = np.random.default_rng(3)
+    q2 = p2 + rng.normal(0, 0.5, p2.shape)
+    bad = rng.random(len(q2)) < 0.3
+    q2[bad] = rng.uniform(0, 800, (bad.sum(), 2))
+    Hr, mask, (trials, n_in, rms) = tvg.homography_robust(p1, q2, seed=7, full_output=True)
+    opt = _lib.robust_options()
+    opt.seed = 7
+    H_raw, m_raw = np.empty((3, 3)), np.zeros(len(p1), dtype=np.uint8)
+    assert _lib.lib.tvg_homography_robust(p1, q2, len(p1), ctypes.byref(opt), None, H_raw,
+                                          m_raw.ctypes.data_as(ctypes.c_void_p), None) == 0
+    assert np.array_equal(Hr, H_raw) and np.array_equal(mask, m_raw.astype(bool))
+    assert n_in == mask.sum() and (mask == ~bad).mean() > 0.97
+    assert tvg.homography_error(Hr, H) < 1e-3
+    with pytest.raises(tvg.TvgError):
+        tvg.homography_robust(p1, rng.uniform(0, 800, p1.shape))
 
 
 def test_kcr():

@@ -3,15 +3,17 @@
 
     import tvg
     H = tvg.homography(p1, p2, method="hyperls")          # (n, 2) arrays -> (3, 3)
+    H, mask = tvg.homography_robust(p1, p2, threshold=3.0, seed=0)
     q1, q2, sq_err = tvg.correct_matches(F, p1, p2)        # the exact reprojection-error minimum
     X = tvg.triangulate(P1, P2, p1, p2, method="optimal")  # (n, 4) homogeneous
 """
 from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, TvgError, correct_matches,
                   fundamental_from_cameras, homography, homography_error, homography_kcr,
+                  homography_robust,
                   triangulate, version)
 
 __version__ = "0.1.0"
 
-__all__ = ["TvgError", "homography", "homography_kcr", "homography_error", "correct_matches",
+__all__ = ["TvgError", "homography", "homography_robust", "homography_kcr", "homography_error", "correct_matches",
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
            "CORRECT_METHODS", "__version__"]

@@ -31,6 +31,18 @@ class CorrectResult(ctypes.Structure):
                 ("n_failed", ctypes.c_uint64), ("n_exact", ctypes.c_uint64)]
 
 
+class RobustOptions(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_trials", ctypes.c_int32),
+                ("threshold", ctypes.c_double), ("confidence", ctypes.c_double),
+                ("seed", ctypes.c_uint64), ("refine_method", ctypes.c_int32),
+                ("reserved", ctypes.c_int32)]
+
+
+class RobustResult(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("trials", ctypes.c_int32),
+                ("n_inliers", ctypes.c_uint64), ("inlier_rms", ctypes.c_double)]
+
+
 def _candidates():
     env = os.environ.get("TVG_LIBRARY")
     if env:
@@ -92,6 +104,11 @@ PROTOTYPES = {
     "tvg_homography_kcr": (ctypes.c_int, [_arr(2), _arr(2), _sz, _arr(2), ctypes.c_double, _d,
                                           _d]),
     "tvg_homography_error": (ctypes.c_int, [_arr(2), _arr(2), ctypes.c_double, _d]),
+    "tvg_robust_options_init": (None, [ctypes.POINTER(RobustOptions)]),
+    "tvg_robust_result_init": (None, [ctypes.POINTER(RobustResult)]),
+    "tvg_homography_robust": (ctypes.c_int, [_arr(2), _arr(2), _sz, ctypes.POINTER(RobustOptions),
+                                             ctypes.POINTER(HomographyOptions), _out(2),
+                                             ctypes.c_void_p, ctypes.POINTER(RobustResult)]),
     "tvg_correct_options_init": (None, [ctypes.POINTER(CorrectOptions)]),
     "tvg_correct_result_init": (None, [ctypes.POINTER(CorrectResult)]),
     "tvg_correct_matches": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _sz, ctypes.c_int,
@@ -133,3 +150,11 @@ def correct_options():
 
 def correct_result():
     return _checked(CorrectResult, lib.tvg_correct_result_init)
+
+
+def robust_options():
+    return _checked(RobustOptions, lib.tvg_robust_options_init)
+
+
+def robust_result():
+    return _checked(RobustResult, lib.tvg_robust_result_init)

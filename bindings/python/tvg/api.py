@@ -78,6 +78,27 @@ def homography(p1, p2, method="hyperls", f0=600.0, max_iter=None, tol=None, fns_
     return (H, res.iterations, res.residual_rms) if full_output else H
 
 
+def homography_robust(p1, p2, threshold=3.0, confidence=0.999, max_trials=2000, seed=0,
+                      refine="fns", f0=600.0, full_output=False):
+    """Robust H (3, 3) and the inlier mask (n,) bool; with full_output also (trials, n_inliers,
+    inlier_rms)."""
+    a, b = _pair(p1, p2)
+    opt = _lib.robust_options()
+    opt.threshold, opt.confidence, opt.max_trials, opt.seed = threshold, confidence, max_trials, seed
+    opt.refine_method = _method(HOMOGRAPHY_METHODS, refine)
+    hopt = _lib.homography_options()
+    hopt.f0 = f0
+    res = _lib.robust_result()
+    H = np.empty((3, 3))
+    mask = np.zeros(a.shape[0], dtype=np.uint8)
+    _check(_lib.lib.tvg_homography_robust(a, b, a.shape[0], ctypes.byref(opt), ctypes.byref(hopt),
+                                          H, mask.ctypes.data_as(ctypes.c_void_p),
+                                          ctypes.byref(res)))
+    if full_output:
+        return H, mask.astype(bool), (res.trials, res.n_inliers, res.inlier_rms)
+    return H, mask.astype(bool)
+
+
 def homography_kcr(p1, p2, H, f0=600.0, cov=False):
     """KCR bound per unit pixel sigma for TRUE points and TRUE H (float); with cov, also the 9x9
     bound covariance per unit sigma^2."""
