@@ -48,10 +48,12 @@ TEST_BIN := $(B)/tests/check_tvg
 
 # Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
-# bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing).
+# bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing),
+# opencv-doc (the real images of the panorama example).
+OPENCV_DATA := /usr/share/doc/opencv-doc/examples/data
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
-                python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev
+                python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc
 
 .PHONY: all deps test check demo bench install uninstall clean regen install-check python-test \
         abi-check abi-update sanitize asan ubsan tsan valgrind fuzz fuzz-replay fuzz-run
@@ -132,6 +134,10 @@ install-check: all
 	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/opencv.cpp -o $(B)/examples/opencv \
 	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
 	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/opencv
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/panorama.cpp -o $(B)/examples/panorama \
+	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
+	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/panorama $(OPENCV_DATA) $(B)/examples --check --seeds 5
 	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
 	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 
@@ -146,14 +152,21 @@ $(B)/demo/triangulation: demo/triangulation.cpp tests/sim.h $(STATIC)
 	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
 	  demo/triangulation.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
 
+$(B)/demo/panorama: examples/panorama.cpp $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) examples/panorama.cpp \
+	  -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
+
 demo: deps
-	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation
+	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation $(B)/demo/panorama
 	$(RUN) $(B)/demo/fig3 $(B)/demo
 	cd $(B)/demo && gnuplot ../../demo/fig3.gp
 	cd $(B)/demo && $(RUN) ./triangulation
 	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
+	$(RUN) $(B)/demo/panorama $(OPENCV_DATA) $(B)/demo --seeds 10
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
-	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png"
+	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png $(B)/demo/panorama_graf.png" \
+	  "$(B)/demo/box_in_scene.png"
 
 $(B)/bench/bench_homography: bench/bench_homography.cpp tests/sim.h $(STATIC)
 	@mkdir -p $(dir $@)
@@ -165,11 +178,18 @@ $(B)/bench/bench_triangulation: bench/bench_triangulation.cpp tests/sim.h $(STAT
 	$(CXX) -std=c++17 -Iinclude -Itests $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) \
 	  bench/bench_triangulation.cpp -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
 
+$(B)/bench/bench_robust: bench/bench_robust.cpp $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Iinclude $(OPENCV_CFLAGS) $(CPPFLAGS) $(CXXFLAGS) bench/bench_robust.cpp \
+	  -o $@ $(STATIC) $(OPENCV_LIBS) $(LAPACK_LIBS) $(LDFLAGS)
+
 bench: deps
-	$(MAKE) $(B)/bench/bench_homography $(B)/bench/bench_triangulation
+	$(MAKE) $(B)/bench/bench_homography $(B)/bench/bench_triangulation $(B)/bench/bench_robust
 	$(RUN) $(B)/bench/bench_homography
 	@echo
 	$(RUN) $(B)/bench/bench_triangulation
+	@echo
+	$(RUN) $(B)/bench/bench_robust $(OPENCV_DATA)
 
 # ---- sanitizers and valgrind --------------------------------------------------------------------
 # The whole Check suite under AddressSanitizer + UndefinedBehaviorSanitizer (a report fails the run),

@@ -217,6 +217,11 @@ static double trials_needed(double w, double confidence)
 }
 
 #define MIN_SUPPORT 8
+#define SCORE_FRACTION 0.5 /* the scoring threshold, as a fraction of `threshold` */
+/* Local optimisation runs from every sample whose cost is within this factor of the best sample
+   so far: graf1 -> graf3 reached the true plane (0.58 px) for 400 of 400 seeds with 1.5, 399 with
+   1.2, 95 with 1.0 (only strictly better samples). */
+#define LO_MARGIN 1.5
 
 static int robust(const double *p1, const double *p2, size_t n, int max_trials, double threshold,
                   double confidence, uint64_t seed, int refine, const tvg_homography_options *hopt,
@@ -224,7 +229,12 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
                   size_t *inliers_out, double *rms_out)
 {
     const double s = 1.0 / f0, t2 = (threshold * s) * (threshold * s);
-    double *x1, *x2, *g1, *g2, *d2, best_h[9], best_cost = HUGE_VAL, scale2 = 0, mx = 0, my = 0;
+    /* The consensus is scored more tightly than it is refitted (SPEC.md section 7): a cluster of
+       matches off the plane that agree with each other a few pixels from the true homography
+       wins a plain 3 px consensus; at half the threshold the true plane's matches outweigh it. */
+    const double ts2 = t2 * SCORE_FRACTION * SCORE_FRACTION;
+    double *x1, *x2, *g1, *g2, *d2, best_h[9], best_cost = HUGE_VAL, best_raw = HUGE_VAL;
+    double scale2 = 0, mx = 0, my = 0;
     double Hout[9], rms = 0;
     size_t n_in = 0;
     unsigned char *mask;
@@ -277,25 +287,37 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
         }
         if (!sample_ok(s1, s2, scale2) || !minimal_h(s1, s2, h))
             continue;
-        cost = msac(h, x1, x2, n, t2, &count);
-        if (!(cost < best_cost))
+        cost = msac(h, x1, x2, n, ts2, &count);
+        /* Local optimisation from every sample that is the best so far among the samples (not
+           only among the refined models: a raw sample rarely beats a refined model, and the
+           basin of the true plane would never be explored once another basin was refined). */
+        if (!(cost < LO_MARGIN * best_raw))
             continue;
-        best_cost = cost;
-        best_count = count;
-        memcpy(best_h, h, sizeof h);
-        /* Local optimisation: refit on the inliers (HyperLS) while the cost drops. */
-        for (round = 0; round < 4 && best_count >= MIN_SUPPORT; round++) {
-            double hl[9];
-            size_t m = mask_below(best_h, x1, x2, n, t2, mask), c2;
-            m = gather(p1, p2, n, mask, g1, g2);
-            if (tvg__algebraic(g1, g2, m, f0, TVG_HOMOGRAPHY_HYPERLS, hl) != TVG_OK)
-                break;
-            cost = msac(hl, x1, x2, n, t2, &c2);
-            if (!(cost < best_cost))
-                break;
-            best_cost = cost;
-            best_count = c2;
-            memcpy(best_h, hl, sizeof hl);
+        if (cost < best_raw)
+            best_raw = cost;
+        {
+            double hc[9], cc = cost;
+            size_t kc = count;
+            memcpy(hc, h, sizeof h);
+            for (round = 0; round < 4 && kc >= MIN_SUPPORT; round++) {
+                double hl[9], cl;
+                size_t m, c2;
+                mask_below(hc, x1, x2, n, ts2, mask);
+                m = gather(p1, p2, n, mask, g1, g2);
+                if (tvg__algebraic(g1, g2, m, f0, TVG_HOMOGRAPHY_HYPERLS, hl) != TVG_OK)
+                    break;
+                cl = msac(hl, x1, x2, n, ts2, &c2);
+                if (!(cl < cc))
+                    break;
+                cc = cl;
+                kc = c2;
+                memcpy(hc, hl, sizeof hl);
+            }
+            if (cc < best_cost) {
+                best_cost = cc;
+                best_count = kc;
+                memcpy(best_h, hc, sizeof hc);
+            }
         }
         need = trials_needed((double)best_count / (double)n, confidence);
     }
@@ -305,15 +327,16 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
         st = TVG_EDEGENERATE;
         goto done;
     }
-    /* The final refit with the caller's method; the inliers re-evaluated with the Sampson distance
-       of the API (rank-2 weights) until the set no longer changes. */
+    /* The final refit with the caller's method on the correspondences within the scoring
+       threshold, re-evaluated with the Sampson distance of the API (rank-2 weights) until that set
+       no longer changes; then the inliers are those within `threshold` of the final H. Refitting
+       on everything within `threshold` instead lets the off-plane cluster pull the fit back into
+       the wrong basin (graf1 -> graf3: 1.8 px instead of 0.4-0.6 px for 12 of 30 seeds). */
     {
-        double hn[9];
-        size_t m = mask_below(best_h, x1, x2, n, t2, mask);
-        memcpy(hn, best_h, sizeof hn);
+        double hn[9], Hp[9], X[81], sum = 0;
+        size_t m = mask_below(best_h, x1, x2, n, ts2, mask), k;
         for (round = 0; round < 8; round++) {
-            double Hp[9], X[81], sum = 0;
-            size_t changed = 0, k;
+            size_t changed = 0;
             m = gather(p1, p2, n, mask, g1, g2);
             if (m < MIN_SUPPORT) {
                 st = TVG_EDEGENERATE;
@@ -329,21 +352,23 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
             }
             tvg__fns_accumulate(x1, x2, n, 1.0, hn, 0, X, NULL, d2);
             for (k = 0; k < n; k++) {
-                const unsigned char in = d2[k] < t2;
+                const unsigned char in = d2[k] < ts2;
                 changed += in != mask[k];
                 mask[k] = in;
-                if (in)
-                    sum += d2[k];
             }
-            count = 0;
-            for (k = 0; k < n; k++)
-                count += mask[k];
             memcpy(Hout, Hp, sizeof Hp);
-            n_in = count;
-            rms = count ? f0 * sqrt(sum / (double)count) : 0;
             if (changed == 0)
                 break;
         }
+        n_in = 0;
+        for (k = 0; k < n; k++) {
+            mask[k] = d2[k] < t2;
+            if (mask[k]) {
+                n_in++;
+                sum += d2[k];
+            }
+        }
+        rms = n_in ? f0 * sqrt(sum / (double)n_in) : 0;
         if (n_in < MIN_SUPPORT)
             st = TVG_EDEGENERATE;
     }
