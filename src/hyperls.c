@@ -182,3 +182,12 @@ int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int 
         st = tvg__ggev9_smallest(M, N, hn);
     return st;
 }
+
+int tvg__ls_quick(const double *p1, const double *p2, size_t n, double f0, double hn[9])
+{
+    static const double origin[4] = {0, 0, 0, 0};
+    double mom[TVG__NMOMENTS], M[81];
+    tvg__moments(p1, p2, n, f0, origin, mom);
+    tvg__moments_m(mom, M);
+    return tvg__sym9_smallest(M, NULL, hn);
+}

@@ -162,9 +162,10 @@ static double sampson2(const double h[9], const double *a, const double *b)
     return (r * e0 * e0 - 2 * q * e0 * e1 + p * e1 * e1) / det;
 }
 
-/* MSAC cost of h and its inlier count. */
+/* MSAC cost of h and its inlier count; the sum stops (returning +inf) once it passes `bail`, as
+   the cost only grows and such a model will not be used. */
 static double msac(const double h[9], const double *x1, const double *x2, size_t n, double t2,
-                   size_t *count)
+                   double bail, size_t *count)
 {
     double cost = 0;
     size_t i, c = 0;
@@ -175,6 +176,10 @@ static double msac(const double h[9], const double *x1, const double *x2, size_t
             c++;
         } else
             cost += t2;
+        if ((i & 31) == 31 && cost > bail) {
+            *count = c;
+            return HUGE_VAL;
+        }
     }
     *count = c;
     return cost;
@@ -287,8 +292,9 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
         }
         if (!sample_ok(s1, s2, scale2) || !minimal_h(s1, s2, h))
             continue;
-        cost = msac(h, x1, x2, n, ts2, &count);
-        /* Local optimisation from every sample that is the best so far among the samples (not
+        cost = msac(h, x1, x2, n, ts2, LO_MARGIN * best_raw, &count);
+        /* Local optimisation (least squares on the inliers; the final refit is the accurate one) from
+           every sample that is the best so far among the samples (not
            only among the refined models: a raw sample rarely beats a refined model, and the
            basin of the true plane would never be explored once another basin was refined). */
         if (!(cost < LO_MARGIN * best_raw))
@@ -304,9 +310,9 @@ static int robust(const double *p1, const double *p2, size_t n, int max_trials, 
                 size_t m, c2;
                 mask_below(hc, x1, x2, n, ts2, mask);
                 m = gather(p1, p2, n, mask, g1, g2);
-                if (tvg__algebraic(g1, g2, m, f0, TVG_HOMOGRAPHY_HYPERLS, hl) != TVG_OK)
+                if (tvg__ls_quick(g1, g2, m, f0, hl) != TVG_OK)
                     break;
-                cl = msac(hl, x1, x2, n, ts2, &c2);
+                cl = msac(hl, x1, x2, n, ts2, HUGE_VAL, &c2);
                 if (!(cl < cc))
                     break;
                 cc = cl;

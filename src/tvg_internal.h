@@ -124,6 +124,9 @@ void tvg__moments_correction(const double mom[TVG__NMOMENTS], const double G[81]
 /* TVG_OK when the data determine h, judged on M in f0-normalised coordinates (every method uses
    this test, so that the answer to "determined?" does not depend on the method). */
 int tvg__determined(const double *p1, const double *p2, size_t n, double f0);
+/* LS without the determinacy test: the smallest eigenvector of M only (robust.c's local
+   optimisation, where the samples are known to be non-degenerate and only speed matters). */
+int tvg__ls_quick(const double *p1, const double *p2, size_t n, double f0, double hn[9]);
 /* LS, TAUBIN or HYPERLS: unit f0-normalised hn. */
 int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
                    double hn[9]);
