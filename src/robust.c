@@ -84,22 +84,10 @@ static int sample_ok(const double *x1, const double *x2, double scale2)
 static int basis(const double *x, double A[9])
 {
     const double m[9] = {x[0], x[2], x[4], x[1], x[3], x[5], 1, 1, 1};
-    const double c0 = m[4] * m[8] - m[5] * m[7], c1 = m[5] * m[6] - m[3] * m[8],
-                 c2 = m[3] * m[7] - m[4] * m[6];
-    const double det = m[0] * c0 + m[1] * c1 + m[2] * c2;
     double inv[9], l[3];
     int i, j;
-    if (!(fabs(det) > 0))
+    if (!(fabs(tvg__inv3(m, inv)) > 0))
         return 0;
-    inv[0] = c0 / det;
-    inv[1] = (m[2] * m[7] - m[1] * m[8]) / det;
-    inv[2] = (m[1] * m[5] - m[2] * m[4]) / det;
-    inv[3] = c1 / det;
-    inv[4] = (m[0] * m[8] - m[2] * m[6]) / det;
-    inv[5] = (m[2] * m[3] - m[0] * m[5]) / det;
-    inv[6] = c2 / det;
-    inv[7] = (m[1] * m[6] - m[0] * m[7]) / det;
-    inv[8] = (m[0] * m[4] - m[1] * m[3]) / det;
     for (i = 0; i < 3; i++)
         l[i] = inv[3 * i] * x[6] + inv[3 * i + 1] * x[7] + inv[3 * i + 2];
     for (i = 0; i < 3; i++)
@@ -111,21 +99,9 @@ static int basis(const double *x, double A[9])
 /* H = B A^-1 for four correspondences (normalised coordinates). */
 static int minimal_h(const double *x1, const double *x2, double h[9])
 {
-    double A[9], B[9], Ai[9], det, n = 0;
+    double A[9], B[9], Ai[9], n = 0;
     int i, j, k;
-    if (!basis(x1, A) || !basis(x2, B))
-        return 0;
-    Ai[0] = A[4] * A[8] - A[5] * A[7];
-    Ai[1] = A[2] * A[7] - A[1] * A[8];
-    Ai[2] = A[1] * A[5] - A[2] * A[4];
-    Ai[3] = A[5] * A[6] - A[3] * A[8];
-    Ai[4] = A[0] * A[8] - A[2] * A[6];
-    Ai[5] = A[2] * A[3] - A[0] * A[5];
-    Ai[6] = A[3] * A[7] - A[4] * A[6];
-    Ai[7] = A[1] * A[6] - A[0] * A[7];
-    Ai[8] = A[0] * A[4] - A[1] * A[3];
-    det = A[0] * Ai[0] + A[1] * Ai[3] + A[2] * Ai[6];
-    if (!(fabs(det) > 0))
+    if (!basis(x1, A) || !basis(x2, B) || !(fabs(tvg__inv3(A, Ai)) > 0))
         return 0;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {

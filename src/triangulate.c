@@ -74,20 +74,8 @@ int tvg_fundamental_from_cameras(const double P1u[12], const double P2u[12], dou
                 s += P1[4 * i + k] * P1[4 * j + k];
             PPt[3 * i + j] = s;
         }
-    {
-        const double c0 = PPt[4] * PPt[8] - PPt[5] * PPt[7], c1 = PPt[5] * PPt[6] - PPt[3] * PPt[8],
-                     c2 = PPt[3] * PPt[7] - PPt[4] * PPt[6];
-        const double det = PPt[0] * c0 + PPt[1] * c1 + PPt[2] * c2;
-        inv[0] = c0 / det;
-        inv[1] = (PPt[2] * PPt[7] - PPt[1] * PPt[8]) / det;
-        inv[2] = (PPt[1] * PPt[5] - PPt[2] * PPt[4]) / det;
-        inv[3] = c1 / det;
-        inv[4] = (PPt[0] * PPt[8] - PPt[2] * PPt[6]) / det;
-        inv[5] = (PPt[2] * PPt[3] - PPt[0] * PPt[5]) / det;
-        inv[6] = c2 / det;
-        inv[7] = (PPt[1] * PPt[6] - PPt[0] * PPt[7]) / det;
-        inv[8] = (PPt[0] * PPt[4] - PPt[1] * PPt[3]) / det;
-    }
+    if (!(fabs(tvg__inv3(PPt, inv)) > 0))
+        return TVG_EDEGENERATE;
     for (i = 0; i < 4; i++) /* Pp = P1^+, 4x3 */
         for (j = 0; j < 3; j++)
             Pp[3 * i + j] = P1[i] * inv[j] + P1[4 + i] * inv[3 + j] + P1[8 + i] * inv[6 + j];

@@ -160,6 +160,10 @@ int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double
    the epipole coordinates f, f': a[0..6], lowest degree first. */
 void tvg__hs_sextic(double a, double b, double c, double d, double f, double fp, double g[7]);
 
+/* ---- mat3.c ----------------------------------------------------------------------------------- */
+/* inv = a^-1 (row-major); returns det(a), 0 (inv untouched) when a is singular. */
+double tvg__inv3(const double a[9], double inv[9]);
+
 /* ---- dlt.c ------------------------------------------------------------------------------------ */
 int tvg__dlt(const double *p1, const double *p2, size_t n, double H[9]);
 
