@@ -114,12 +114,71 @@ int tvg_fundamental_from_cameras(const double P1u[12], const double P2u[12], dou
     return TVG_OK;
 }
 
+/* The right singular vector of the smallest singular value of the row-major 4x4 A, by one-sided
+   Jacobi (Hestenes): rotate pairs of columns of A until they are orthogonal, accumulating the
+   rotations in V; the singular values are then the column norms. It keeps the relative accuracy
+   that forming A^T A would square away, and for 4x4 it is several times faster than a LAPACK
+   call. Unit norm, last coordinate >= 0. */
+static void null_vector4(const double A[16], double X[4])
+{
+    double U[16], V[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, best = HUGE_VAL, n = 0;
+    int sweep, p, q, k, jmin = 3;
+    memcpy(U, A, sizeof U);
+    for (sweep = 0; sweep < 30; sweep++) {
+        double off = 0;
+        for (p = 0; p < 3; p++)
+            for (q = p + 1; q < 4; q++) {
+                double a = 0, b = 0, g = 0, zeta, t, c, sn;
+                for (k = 0; k < 4; k++) {
+                    a += U[4 * k + p] * U[4 * k + p];
+                    b += U[4 * k + q] * U[4 * k + q];
+                    g += U[4 * k + p] * U[4 * k + q];
+                }
+                /* a pair orthogonal to working accuracy needs no rotation; a sweep without
+                   rotations ends the iteration */
+                if (g == 0 || fabs(g) <= 1e-15 * sqrt(a * b))
+                    continue;
+                off = 1;
+                zeta = (b - a) / (2 * g);
+                t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1 + zeta * zeta));
+                c = 1 / sqrt(1 + t * t);
+                sn = c * t;
+                for (k = 0; k < 4; k++) {
+                    const double up = U[4 * k + p], uq = U[4 * k + q];
+                    const double vp = V[4 * k + p], vq = V[4 * k + q];
+                    U[4 * k + p] = c * up - sn * uq;
+                    U[4 * k + q] = sn * up + c * uq;
+                    V[4 * k + p] = c * vp - sn * vq;
+                    V[4 * k + q] = sn * vp + c * vq;
+                }
+            }
+        if (off == 0)
+            break;
+    }
+    for (q = 0; q < 4; q++) {
+        double s2 = 0;
+        for (k = 0; k < 4; k++)
+            s2 += U[4 * k + q] * U[4 * k + q];
+        if (s2 < best) {
+            best = s2;
+            jmin = q;
+        }
+    }
+    for (k = 0; k < 4; k++)
+        n += V[4 * k + jmin] * V[4 * k + jmin];
+    n = sqrt(n);
+    if (V[12 + jmin] < 0)
+        n = -n;
+    for (k = 0; k < 4; k++)
+        X[k] = V[4 * k + jmin] / n;
+}
+
 /* One point: the smallest right singular vector of the 4x4 system, rows normalised. */
 static int dlt_point(const double P1[12], const double P2[12], const double x1[2],
                      const double x2[2], double X[4])
 {
-    double A[16], s[4], vt[16], n = 0;
-    int r, k, st;
+    double A[16];
+    int r, k;
     const double *P[2] = {P1, P2}, *x[2] = {x1, x2};
     for (r = 0; r < 4; r++) {
         const double *Pc = P[r / 2], c = x[r / 2][r % 2];
@@ -138,20 +197,10 @@ static int dlt_point(const double P1[12], const double P2[12], const double x1[2
                 A[4 * r + k] /= rn;
         }
     }
-    st = tvg__svd_small(A, 4, 4, s, vt);
-    if (st != TVG_OK)
-        return st;
-    for (k = 0; k < 4; k++)
-        n += vt[12 + k] * vt[12 + k];
-    n = sqrt(n);
-    if (vt[15] < 0)
-        n = -n;
-    for (k = 0; k < 4; k++)
-        X[k] = vt[12 + k] / n;
+    null_vector4(A, X);
     return TVG_OK;
 }
 
-/* Validated, scaled copies of the cameras. */
 static int check_cameras(const double P1[12], const double P2[12], double S1[12], double S2[12])
 {
     int st;
