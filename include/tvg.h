@@ -30,7 +30,8 @@
  *
  * Threads: all functions are reentrant; concurrent calls are safe if they do not share output
  * buffers. There is no global or static mutable state. The LAPACK/BLAS backend may run its own
- * threads.
+ * threads, and must itself be safe for concurrent calls: reference LAPACK, ATLAS and the threaded
+ * OpenBLAS are; Debian's serial OpenBLAS (built without locking) is not.
  */
 #ifndef TVG_H
 #define TVG_H
