@@ -32,22 +32,27 @@ void tvg_homography_result_init(tvg_homography_result *res)
     res->struct_size = (uint32_t)sizeof *res;
 }
 
+/* The iteration options shared by the homography and correction structs. */
+static int iteration_ok(int32_t max_iter, double f0, double tol)
+{
+    return max_iter >= 1 && isfinite(f0) && f0 > 0 && isfinite(tol) && tol >= 0;
+}
+
+/* The read functions start from the init function's defaults, so that those live in one place. */
 int tvg__homography_options_read(const tvg_homography_options *opt, tvg__hopt *out)
 {
-    out->max_iter = 100;
-    out->f0 = 600.0;
-    out->tol = 1e-10;
-    out->fns_init = TVG_HOMOGRAPHY_HYPERLS;
+    tvg_homography_options d;
+    tvg_homography_options_init(&d);
     if (!opt)
-        return TVG_OK;
-    if (opt->struct_size < HOPT_V1_SIZE)
+        opt = &d;
+    else if (opt->struct_size < HOPT_V1_SIZE)
         return TVG_ESIZE;
-    if (opt->max_iter < 1 || !isfinite(opt->f0) || !(opt->f0 > 0) || !(opt->tol >= 0) ||
-        !isfinite(opt->tol))
+    if (!iteration_ok(opt->max_iter, opt->f0, opt->tol))
         return TVG_EINVAL;
     out->max_iter = opt->max_iter;
     out->f0 = opt->f0;
     out->tol = opt->tol;
+    out->fns_init = d.fns_init;
     if (FITS(opt->struct_size, tvg_homography_options, fns_init)) {
         const int m = opt->fns_init;
         if (m != TVG_HOMOGRAPHY_LS && m != TVG_HOMOGRAPHY_DLT && m != TVG_HOMOGRAPHY_TAUBIN &&
@@ -97,15 +102,13 @@ void tvg_correct_result_init(tvg_correct_result *res)
 
 int tvg__correct_options_read(const tvg_correct_options *opt, tvg__copt *out)
 {
-    out->max_iter = 100;
-    out->f0 = 600.0;
-    out->tol = 1e-9;
+    tvg_correct_options d;
+    tvg_correct_options_init(&d);
     if (!opt)
-        return TVG_OK;
-    if (opt->struct_size < COPT_V1_SIZE)
+        opt = &d;
+    else if (opt->struct_size < COPT_V1_SIZE)
         return TVG_ESIZE;
-    if (opt->max_iter < 1 || !isfinite(opt->f0) || !(opt->f0 > 0) || !(opt->tol >= 0) ||
-        !isfinite(opt->tol))
+    if (!iteration_ok(opt->max_iter, opt->f0, opt->tol))
         return TVG_EINVAL;
     out->max_iter = opt->max_iter;
     out->f0 = opt->f0;
@@ -156,14 +159,11 @@ void tvg_robust_result_init(tvg_robust_result *res)
 
 int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
 {
-    out->max_trials = 2000;
-    out->threshold = 3.0;
-    out->confidence = 0.999;
-    out->seed = 0;
-    out->refine_method = TVG_HOMOGRAPHY_FNS;
+    tvg_robust_options d;
+    tvg_robust_options_init(&d);
     if (!opt)
-        return TVG_OK;
-    if (opt->struct_size < ROPT_V1_SIZE)
+        opt = &d;
+    else if (opt->struct_size < ROPT_V1_SIZE)
         return TVG_ESIZE;
     if (opt->max_trials < 1 || !isfinite(opt->threshold) || !(opt->threshold > 0) ||
         !(opt->confidence > 0 && opt->confidence < 1) || opt->refine_method < TVG_HOMOGRAPHY_LS ||
