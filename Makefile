@@ -278,13 +278,12 @@ abi-update: all
 	nm -D --defined-only $(SHARED) | awk '$$2 ~ /^[TDBRV]$$/ {print $$3}' | sort > abi/libtvg.symbols
 
 # ---- install ------------------------------------------------------------------------------------
-$(B)/tvg.pc: tvg.pc.in include/tvg.h
+# tvg.pc is written at every install: it depends on PREFIX, LIBDIR and INCLUDEDIR of this call.
+install: all
 	@mkdir -p $(B)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(patsubst $(PREFIX)%,$${prefix}%,$(LIBDIR))|' \
 	  -e 's|@INCLUDEDIR@|$(patsubst $(PREFIX)%,$${prefix}%,$(INCLUDEDIR))|' \
-	  -e 's|@VERSION@|$(VERSION)|' tvg.pc.in > $@
-
-install: all $(B)/tvg.pc
+	  -e 's|@VERSION@|$(VERSION)|' tvg.pc.in > $(B)/tvg.pc
 	install -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 644 include/tvg.h $(DESTDIR)$(INCLUDEDIR)/tvg.h
 	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/libtvg.a
