@@ -38,6 +38,7 @@ OPENCV_LIBS = $(shell pkg-config --libs opencv4 2>/dev/null)
 MULTIARCH := $(shell $(CC) -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
 RUN := LD_LIBRARY_PATH=/usr/lib/$(MULTIARCH)/lapack:/usr/lib/$(MULTIARCH)/blas$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH}
 
+SHELL := /bin/bash
 B := build
 SRC := $(wildcard src/*.c)
 OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(SRC))
@@ -121,6 +122,8 @@ python-test: all
 # Stage an install, then build and run the examples against it through pkg-config only.
 STAGE := $(abspath $(B)/stage)
 install-check: all
+	@awk '/^```c$$/{f=1;next} /^```$$/{if(f){exit}} f' README.md | diff - <(tail -n +3 examples/readme.c) \
+	  || { echo "install-check: examples/readme.c differs from the README's C example"; exit 1; }
 	rm -rf $(STAGE)
 	$(MAKE) install DESTDIR=$(STAGE) PREFIX=/usr/local
 	@mkdir -p $(B)/examples
