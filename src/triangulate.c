@@ -49,19 +49,23 @@ static int camera_ok(const double P[12])
     return (s[2] > 1e-12 * s[0]) ? TVG_OK : TVG_EDEGENERATE;
 }
 
-int tvg_fundamental_from_cameras(const double P1u[12], const double P2u[12], double F[9])
+/* Validated, scaled copies of the cameras. */
+static int check_cameras(const double P1[12], const double P2[12], double S1[12], double S2[12])
 {
-    double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn, P1[12], P2[12];
-    int i, j, k, st;
-    if (!P1u || !P2u || !F || !tvg__all_finite(P1u, 12) || !tvg__all_finite(P2u, 12))
+    int st;
+    if (!tvg__all_finite(P1, 12) || !tvg__all_finite(P2, 12))
         return TVG_EINVAL;
-    if (camera_scaled(P1u, P1) != TVG_OK || camera_scaled(P2u, P2) != TVG_OK)
-        return TVG_EDEGENERATE; /* a zero camera */
-    st = camera_ok(P1);
-    if (st == TVG_OK)
-        st = camera_ok(P2);
-    if (st != TVG_OK)
-        return st;
+    if (camera_scaled(P1, S1) != TVG_OK || camera_scaled(P2, S2) != TVG_OK)
+        return TVG_EDEGENERATE;
+    st = camera_ok(S1);
+    return st == TVG_OK ? camera_ok(S2) : st;
+}
+
+/* F of two validated, scaled cameras (check_cameras). */
+static int fundamental_scaled(const double P1[12], const double P2[12], double F[9])
+{
+    double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn;
+    int i, j, k;
     camera_centre(P1, C);
     /* e2 = P2 C1, the epipole in image 2. */
     for (i = 0; i < 3; i++)
@@ -112,6 +116,16 @@ int tvg_fundamental_from_cameras(const double P1u[12], const double P2u[12], dou
     for (i = 0; i < 9; i++)
         F[i] = sgn * M[i] / norm;
     return TVG_OK;
+}
+
+int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9])
+{
+    double S1[12], S2[12];
+    int st;
+    if (!P1 || !P2 || !F)
+        return TVG_EINVAL;
+    st = check_cameras(P1, P2, S1, S2);
+    return st == TVG_OK ? fundamental_scaled(S1, S2, F) : st;
 }
 
 /* The right singular vector of the smallest singular value of the row-major 4x4 A, by one-sided
@@ -201,17 +215,6 @@ static int dlt_point(const double P1[12], const double P2[12], const double x1[2
     return TVG_OK;
 }
 
-static int check_cameras(const double P1[12], const double P2[12], double S1[12], double S2[12])
-{
-    int st;
-    if (!tvg__all_finite(P1, 12) || !tvg__all_finite(P2, 12))
-        return TVG_EINVAL;
-    if (camera_scaled(P1, S1) != TVG_OK || camera_scaled(P2, S2) != TVG_OK)
-        return TVG_EDEGENERATE;
-    st = camera_ok(S1);
-    return st == TVG_OK ? camera_ok(S2) : st;
-}
-
 int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *p1,
                         const double *p2, size_t n, double *TVG_RESTRICT X)
 {
@@ -245,7 +248,7 @@ int tvg_triangulate_optimal(const double P1[12], const double P2[12], const doub
         return TVG_EINVAL;
     st = check_cameras(P1, P2, S1, S2);
     if (st == TVG_OK)
-        st = tvg_fundamental_from_cameras(P1, P2, F);
+        st = fundamental_scaled(S1, S2, F);
     if (st != TVG_OK)
         return st;
     q = malloc((4 * n + 1) * sizeof *q);
