@@ -71,7 +71,7 @@ deps:
 	  $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y $$missing; \
 	fi
 
-$(B)/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h
+$(B)/obj/%.o: src/%.c include/tvg.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
@@ -106,6 +106,9 @@ test check: deps
 	$(MAKE) all $(TEST_BIN) $(CERES_BIN)
 	$(RUN) $(TEST_BIN)
 	$(RUN) $(CERES_BIN)
+	$(CC) -std=c99 -Iinclude -Itests $(WARN) -Wno-conversion $(CFLAGS) tests/lapack_fail.c \
+	  -o $(B)/tests/lapack_fail $(STATIC) $(LAPACK_LIBS)
+	$(RUN) $(B)/tests/lapack_fail
 	bash tests/check_exports.sh $(SHARED)
 	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
 
@@ -202,11 +205,11 @@ TSAN_FLAGS := -O1 -g -fsanitize=thread
 SAN_OBJ := $(patsubst src/%.c,$(B)/san/obj/%.o,$(SRC))
 TSAN_OBJ := $(patsubst src/%.c,$(B)/tsan/obj/%.o,$(SRC))
 
-$(B)/san/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h src/simd.h
+$(B)/san/obj/%.o: src/%.c include/tvg.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(SAN_FLAGS) -c $< -o $@
 
-$(B)/tsan/obj/%.o: src/%.c include/tvg.h src/tvg_internal.h src/sym3.h src/simd.h
+$(B)/tsan/obj/%.o: src/%.c include/tvg.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(PROJ_CFLAGS) $(CPPFLAGS) $(TSAN_FLAGS) -c $< -o $@
 
@@ -240,7 +243,7 @@ FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_FLAGS := -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 
-$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_input.h $(SRC) include/tvg.h src/tvg_internal.h
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_input.h $(SRC) include/tvg.h $(wildcard src/*.h)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -Iinclude -Isrc -Itests/fuzz $< $(SRC) -o $@ $(LAPACK_LIBS)
 

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* make demo: the paper's Fig. 3 (paper 000) for SPEC.md configurations A and C.
+/* make demo: Fig. 3 of Niitsuma, Rangarajan and Kanatani, "High Accuracy Homography Computation
+   without Iterations" (SSII 2010), for the configurations A and C of docs/SPEC.md.
    For each sigma, 1000 noisy copies of the true correspondences; E of eq. 46 for every method
    against the KCR lower bound. Prints the tables and writes build/demo/fig3_<cfg>.dat for
    demo/fig3.gp. */

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// make demo: the paper's Figs. 3-5 (paper 001) for both camera set-ups of SPEC.md section 6,
+// make demo: Figs. 3-5 of Kanatani, Sugaya and Niitsuma, "Triangulation from Two Views:
+// Hartley-Sturm vs. Optimal Correction" (2008), for both camera set-ups of docs/SPEC.md section 6,
 // every tvg method beside OpenCV (cv::correctMatches, cv::triangulatePoints), and a table of the
 // epipole cases. Tables on stdout; build/demo/tri_*.dat for demo/triangulation.gp.
 #include <cmath>

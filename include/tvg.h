@@ -25,8 +25,23 @@
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
  *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released
  *    size gives TVG_ESIZE. Result structs follow the same rule; a NULL result means "not wanted".
- *  - Outputs are caller-allocated. On any status other than TVG_OK nothing is written, unless the
- *    function says otherwise.
+ *  - Outputs are caller-allocated; the library keeps no pointer to them after the call.
+ *
+ * Status rule (every function that returns int):
+ *  - TVG_OK (0) is success; anything else is a tvg_status, and tvg_strerror() describes it.
+ *  - A call-level failure is detected before any output is written, and then nothing is written,
+ *    neither the outputs nor the result struct: TVG_EINVAL, TVG_ESIZE and TVG_ENOMEM always, and
+ *    TVG_EDEGENERATE and TVG_ELAPACK when the input as a whole is at fault (points that do not
+ *    determine H, cameras of rank < 3, LAPACK failing on the call's matrices).
+ *  - The one exception: TVG_ENOCONVERGE from tvg_homography_estimate writes the last iterate.
+ *  - Per-point functions (tvg_correct_matches, tvg_triangulate_optimal) process every point once
+ *    the call is accepted. A point that cannot be done gets its own status in point_status and
+ *    q = p; the call then writes every output and returns the first point's status (TVG_OK if
+ *    none failed). Point statuses are TVG_EDEGENERATE (HARTLEY_STURM: a point at its epipole),
+ *    TVG_ENOCONVERGE and TVG_ELAPACK. The same value can also be a call-level failure; to tell
+ *    them apart, pass a result struct (tvg_correct_result_init sets n_failed = 0): it is written
+ *    exactly when the points were processed, so a failed call leaves n_failed == 0 and failed
+ *    points make it > 0. point_status is likewise written only when the points were processed.
  *
  * Threads: all functions are reentrant; concurrent calls are safe if they do not share output
  * buffers. There is no global or static mutable state. The LAPACK/BLAS backend may run its own
@@ -117,7 +132,6 @@ typedef struct tvg_homography_options {
     double f0;            /* scale constant in pixels, finite and > 0; default 600 */
     double tol;           /* FNS stops when ||h - h_prev|| < tol (unit h, signs aligned), >= 0;
                              default 1e-10 */
-    /* Since 0.1, after the fields of API.md: */
     int32_t fns_init;     /* the non-iterative method whose estimate starts FNS:
                              TVG_HOMOGRAPHY_HYPERLS (default), _LS, _DLT or _TAUBIN. The paper
                              started from LS, which fails to converge under strong perspective. */
@@ -273,7 +287,6 @@ typedef struct tvg_correct_result {
     int32_t max_iterations; /* the largest iteration count over the points (OPTIMAL; 1 for
                                FIRST_ORDER, 0 for HARTLEY_STURM) */
     uint64_t n_failed;      /* points whose status is not TVG_OK */
-    /* Since 0.1, after the fields of API.md: */
     uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 20
                                passes: grossly mismatched pairs in flat minima) and that were
                                finished exactly by the sextic method */
@@ -301,8 +314,10 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  *         epipole, where the method's rotation is undefined; OPTIMAL has no such singularity),
  *         TVG_ENOCONVERGE, TVG_ELAPACK; the call then returns the first such status, having still
  *         processed every point. Before any point is processed: TVG_EINVAL for NULL F/p1/p2/q1/q2,
- *         NaN/Inf in F or the points, an F that is zero or of rank 3 (enforce rank 2 first), an
- *         unknown method, bad options or overlapping buffers; TVG_ESIZE; then nothing is written.
+ *         NaN/Inf in F or the points, an F that is zero, of rank 1 or of rank 3 (its smallest
+ *         singular value above 1e-10 of its largest, taken on the f0-normalised F
+ *         diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown method, bad
+ *         options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is written.
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
@@ -331,8 +346,10 @@ TVG_API int tvg_triangulate_dlt(const double P1[12], const double P2[12], const 
  * @param[out] X      4n doubles as in tvg_triangulate_dlt. A point whose correction failed is
  *                    triangulated from its uncorrected pair; its point_status says why.
  * @param[out] sq_err, point_status  as in tvg_correct_matches (may be NULL).
- * @return as tvg_correct_matches, plus TVG_EDEGENERATE for cameras of rank < 3 or with the same
- *         centre, TVG_ENOMEM. Thread-safe. Since 0.1.
+ * @return as tvg_correct_matches, plus the call-level TVG_EDEGENERATE for cameras of rank < 3 or
+ *         with the same centre, and TVG_ENOMEM. On a call-level failure neither X nor sq_err nor
+ *         point_status is written (a point_status filled with -1 beforehand tells the two
+ *         meanings of TVG_EDEGENERATE apart). Thread-safe. Since 0.1.
  */
 TVG_API int tvg_triangulate_optimal(const double P1[12], const double P2[12], const double *p1,
                                     const double *p2, size_t n, int method,

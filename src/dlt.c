@@ -5,7 +5,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "tvg_internal.h"
+#include "dlt.h"
+#include "linalg.h"
+#include "tvg.h"
 
 typedef struct similarity {
     double s, cx, cy; /* normalised = s * (p - c) */

@@ -1,15 +1,19 @@
 /* SPDX-License-Identifier: MIT */
 /* The f0-normalised fundamental matrix and its epipoles, shared by all points of a call
-   (SPEC.md section 0: convert once at entry). */
+   (converted once per call). */
 #include <math.h>
 #include <string.h>
 
-#include "tvg_internal.h"
+#include "epipolar.h"
+#include "linalg.h"
+#include "small.h"
+#include "tvg.h"
+#include "validate.h"
 
 int tvg__epipolar_init(const double F[9], double f0, tvg__epipolar *ep)
 {
     const double d[3] = {f0, f0, 1};
-    double s[3], vt[9], Ft[9], norm = 0;
+    double s[3], vt[9], Ft[9];
     int i, j, st;
     if (!tvg__all_finite(F, 9))
         return TVG_EINVAL;
@@ -17,19 +21,14 @@ int tvg__epipolar_init(const double F[9], double f0, tvg__epipolar *ep)
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             ep->F[3 * i + j] = F[3 * i + j] * d[i] * d[j];
-    for (i = 0; i < 9; i++)
-        norm += ep->F[i] * ep->F[i];
-    if (!(norm > 0) || !isfinite(norm))
+    if (tvg__unit_norm(ep->F, 9) == 0)
         return TVG_EINVAL;
-    norm = sqrt(norm);
-    for (i = 0; i < 9; i++)
-        ep->F[i] /= norm;
     st = tvg__svd_small(ep->F, 3, 3, s, vt);
     if (st != TVG_OK)
         return st;
     /* A fundamental matrix has rank 2 exactly; an estimate that was never projected onto rank 2
        has no epipoles and no consistent correction. */
-    if (s[2] > 1e-10 * s[0] || !(s[1] > 1e-12 * s[0]))
+    if (s[2] > TVG__F_RANK2_TOL * s[0] || !(s[1] > 1e-12 * s[0]))
         return TVG_EINVAL;
     memcpy(ep->e1, vt + 6, 3 * sizeof *ep->e1); /* F e1 = 0 */
     for (i = 0; i < 3; i++)

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* Multi-constraint FNS (paper 000 ref. 14; SPEC.md section 1) in 3x3 form.
+/* Multi-constraint FNS (Niitsuma, Rangarajan and Kanatani, ref. 14;
+   SPEC.md section 1) in 3x3 form.
    With z = (x, y, 1), w = (x', y', 1) (normalised) and A = [w]x, the constraint vectors are
    xi_k = a_k (x) z (a_k the rows of A) and V0^(kl) = a_k a_l^T (x) P + [e_k]x P [e_l]x^T (x) z z^T,
    P = diag(1, 1, 0). So per point
@@ -10,7 +11,12 @@
 #include <math.h>
 #include <string.h>
 
-#include "tvg_internal.h"
+#include "fns.h"
+#include "linalg.h"
+#include "simd.h"
+#include "small.h"
+#include "sym3.h"
+#include "tvg.h"
 
 /* Index of the pair (i, j), i <= j, of a symmetric 3x3 matrix. */
 static const int PAIR[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};

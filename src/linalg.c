@@ -7,7 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tvg_internal.h"
+#include "linalg.h"
+#include "tvg.h"
+#include "validate.h"
 
 #define N9 9
 #define LWORK 1024

@@ -1,15 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
-#include <stddef.h>
 #include <string.h>
 
-#include "tvg_internal.h"
-
-/* The first released layout ends after tol (API.md); later fields are read only when the caller's
-   struct_size covers them, so that callers built against 0.1 headers keep working. */
-#define HOPT_V1_SIZE (offsetof(tvg_homography_options, tol) + sizeof(double))
-#define HRES_V1_SIZE (offsetof(tvg_homography_result, residual_rms) + sizeof(double))
-#define FITS(s, type, field) ((s) >= offsetof(type, field) + sizeof(((type *)0)->field))
+#include "correction.h"
+#include "options.h"
 
 void tvg_homography_options_init(tvg_homography_options *opt)
 {
@@ -38,36 +32,36 @@ static int iteration_ok(int32_t max_iter, double f0, double tol)
     return max_iter >= 1 && isfinite(f0) && f0 > 0 && isfinite(tol) && tol >= 0;
 }
 
-/* The read functions start from the init function's defaults, so that those live in one place. */
+static int fns_init_ok(int m)
+{
+    return m == TVG_HOMOGRAPHY_LS || m == TVG_HOMOGRAPHY_DLT || m == TVG_HOMOGRAPHY_TAUBIN ||
+           m == TVG_HOMOGRAPHY_HYPERLS;
+}
+
+/* NULL options are the init function's defaults, so that those live in one place. Every field
+   exists since the first release (0.1.0), so a smaller struct_size is TVG_ESIZE; fields added
+   later will be read only when struct_size covers them. */
 int tvg__homography_options_read(const tvg_homography_options *opt, tvg__hopt *out)
 {
     tvg_homography_options d;
-    tvg_homography_options_init(&d);
-    if (!opt)
+    if (!opt) {
+        tvg_homography_options_init(&d);
         opt = &d;
-    else if (opt->struct_size < HOPT_V1_SIZE)
+    } else if (opt->struct_size < sizeof *opt)
         return TVG_ESIZE;
-    if (!iteration_ok(opt->max_iter, opt->f0, opt->tol))
+    if (!iteration_ok(opt->max_iter, opt->f0, opt->tol) || !fns_init_ok(opt->fns_init) ||
+        opt->reserved != 0)
         return TVG_EINVAL;
     out->max_iter = opt->max_iter;
     out->f0 = opt->f0;
     out->tol = opt->tol;
-    out->fns_init = d.fns_init;
-    if (FITS(opt->struct_size, tvg_homography_options, fns_init)) {
-        const int m = opt->fns_init;
-        if (m != TVG_HOMOGRAPHY_LS && m != TVG_HOMOGRAPHY_DLT && m != TVG_HOMOGRAPHY_TAUBIN &&
-            m != TVG_HOMOGRAPHY_HYPERLS)
-            return TVG_EINVAL;
-        out->fns_init = m;
-    }
-    if (FITS(opt->struct_size, tvg_homography_options, reserved) && opt->reserved != 0)
-        return TVG_EINVAL;
+    out->fns_init = opt->fns_init;
     return TVG_OK;
 }
 
 int tvg__homography_result_check(const tvg_homography_result *res)
 {
-    return (!res || res->struct_size >= HRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+    return (!res || res->struct_size >= sizeof *res) ? TVG_OK : TVG_ESIZE;
 }
 
 void tvg__homography_result_write(tvg_homography_result *res, int iterations, double rms)
@@ -77,9 +71,6 @@ void tvg__homography_result_write(tvg_homography_result *res, int iterations, do
     res->iterations = iterations;
     res->residual_rms = rms;
 }
-
-#define COPT_V1_SIZE (offsetof(tvg_correct_options, tol) + sizeof(double))
-#define CRES_V1_SIZE (offsetof(tvg_correct_result, n_failed) + sizeof(uint64_t))
 
 void tvg_correct_options_init(tvg_correct_options *opt)
 {
@@ -103,10 +94,10 @@ void tvg_correct_result_init(tvg_correct_result *res)
 int tvg__correct_options_read(const tvg_correct_options *opt, tvg__copt *out)
 {
     tvg_correct_options d;
-    tvg_correct_options_init(&d);
-    if (!opt)
+    if (!opt) {
+        tvg_correct_options_init(&d);
         opt = &d;
-    else if (opt->struct_size < COPT_V1_SIZE)
+    } else if (opt->struct_size < sizeof *opt)
         return TVG_ESIZE;
     if (!iteration_ok(opt->max_iter, opt->f0, opt->tol))
         return TVG_EINVAL;
@@ -118,22 +109,17 @@ int tvg__correct_options_read(const tvg_correct_options *opt, tvg__copt *out)
 
 int tvg__correct_result_check(const tvg_correct_result *res)
 {
-    return (!res || res->struct_size >= CRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+    return (!res || res->struct_size >= sizeof *res) ? TVG_OK : TVG_ESIZE;
 }
 
-void tvg__correct_result_write(tvg_correct_result *res, int max_iterations, uint64_t n_failed,
-                               uint64_t n_exact)
+void tvg__correct_result_write(tvg_correct_result *res, const struct tvg__point_stats *stats)
 {
     if (!res)
         return;
-    res->max_iterations = max_iterations;
-    res->n_failed = n_failed;
-    if (FITS(res->struct_size, tvg_correct_result, n_exact))
-        res->n_exact = n_exact;
+    res->max_iterations = stats->max_passes;
+    res->n_failed = stats->n_failed;
+    res->n_exact = stats->n_exact;
 }
-
-#define ROPT_V1_SIZE (offsetof(tvg_robust_options, reserved) + sizeof(int32_t))
-#define RRES_V1_SIZE (offsetof(tvg_robust_result, inlier_rms) + sizeof(double))
 
 void tvg_robust_options_init(tvg_robust_options *opt)
 {
@@ -157,17 +143,22 @@ void tvg_robust_result_init(tvg_robust_result *res)
     res->struct_size = (uint32_t)sizeof *res;
 }
 
+static int homography_method_ok(int m)
+{
+    return m >= TVG_HOMOGRAPHY_LS && m <= TVG_HOMOGRAPHY_ONESTEP;
+}
+
 int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
 {
     tvg_robust_options d;
-    tvg_robust_options_init(&d);
-    if (!opt)
+    if (!opt) {
+        tvg_robust_options_init(&d);
         opt = &d;
-    else if (opt->struct_size < ROPT_V1_SIZE)
+    } else if (opt->struct_size < sizeof *opt)
         return TVG_ESIZE;
     if (opt->max_trials < 1 || !isfinite(opt->threshold) || !(opt->threshold > 0) ||
-        !(opt->confidence > 0 && opt->confidence < 1) || opt->refine_method < TVG_HOMOGRAPHY_LS ||
-        opt->refine_method > TVG_HOMOGRAPHY_ONESTEP || opt->reserved != 0)
+        !(opt->confidence > 0 && opt->confidence < 1) ||
+        !homography_method_ok(opt->refine_method) || opt->reserved != 0)
         return TVG_EINVAL;
     out->max_trials = opt->max_trials;
     out->threshold = opt->threshold;
@@ -179,7 +170,7 @@ int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
 
 int tvg__robust_result_check(const tvg_robust_result *res)
 {
-    return (!res || res->struct_size >= RRES_V1_SIZE) ? TVG_OK : TVG_ESIZE;
+    return (!res || res->struct_size >= sizeof *res) ? TVG_OK : TVG_ESIZE;
 }
 
 void tvg__robust_result_write(tvg_robust_result *res, int trials, size_t n_inliers, double rms)

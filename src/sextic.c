@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* Hartley-Sturm triangulation (paper 001, appendix; SPEC.md section 4) in the convention
+/* Hartley-Sturm triangulation (Kanatani, Sugaya and Niitsuma, appendix;
+   SPEC.md section 4) in the convention
    x2^T F x1 = 0 of Hartley and Zisserman (their algorithm 12.1), in f0-normalised coordinates.
    Each image is translated so that its point is at the origin and rotated so that its epipole is
    (1, 0, f); the epipolar lines through (0, t, 1) then form a pencil in t and the reprojection
@@ -7,7 +8,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "tvg_internal.h"
+#include "epipolar.h"
+#include "linalg.h"
+#include "tvg.h"
+#include "validate.h"
 
 /* Polynomials, lowest degree first. r = p q. */
 static void poly_mul(const double *p, int dp, const double *q, int dq, double *r)
@@ -77,51 +81,83 @@ static int rotated_epipole(const double e[3], const double x[2], double r[3])
     return 1;
 }
 
-int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double x2[2],
-                       double q1[2], double q2[2])
+/* The coefficients of the pencil after both points are moved to the origin and both epipoles
+   rotated onto the x axis: a, b, c, d of the rotated F and the epipole coordinates f, f'. */
+typedef struct pencil {
+    double a, b, c, d, f, fp;
+} pencil;
+
+/* Fr = R2 T2^-T F T1^-1 R1^T: F with both points moved to the origin, then rotated with
+   R = [[r0, r1, 0], [-r1, r0, 0], [0, 0, 1]] (steps 1-2 of the appendix). */
+static pencil rotated_pencil(const double F[9], const double x1[2], const double x2[2],
+                             const double r1[3], const double r2[3])
 {
-    double r1[3], r2[3], Ft[9], Fr[9], g[7], re[6], im[6], best_t = 0, best = HUGE_VAL, inf_cost;
-    double a, b, c, d, f, fp, gmax = 0, p1[2], p2[2];
-    int i, j, k, deg, best_inf;
-    if (!rotated_epipole(ep->e1, x1, r1) || !rotated_epipole(ep->e2, x2, r2))
-        return TVG_EDEGENERATE;
-    /* Ft = T2^-T F T1^-1: F with both points moved to the origin. */
+    const double R1[9] = {r1[0], r1[1], 0, -r1[1], r1[0], 0, 0, 0, 1};
+    const double R2[9] = {r2[0], r2[1], 0, -r2[1], r2[0], 0, 0, 0, 1};
+    double Ft[9], tmp[9], Fr[9];
+    pencil p;
+    int i, j, k;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
-            double v = ep->F[3 * i + j];
+            double v = F[3 * i + j];
             if (j == 2)
-                v += ep->F[3 * i] * x1[0] + ep->F[3 * i + 1] * x1[1];
+                v += F[3 * i] * x1[0] + F[3 * i + 1] * x1[1];
             Ft[3 * i + j] = v;
         }
     for (j = 0; j < 3; j++)
         Ft[6 + j] += Ft[j] * x2[0] + Ft[3 + j] * x2[1];
-    /* Fr = R2 Ft R1^T with R = [[r0, r1, 0], [-r1, r0, 0], [0, 0, 1]]. */
-    {
-        const double R1[9] = {r1[0], r1[1], 0, -r1[1], r1[0], 0, 0, 0, 1};
-        const double R2[9] = {r2[0], r2[1], 0, -r2[1], r2[0], 0, 0, 0, 1};
-        double tmp[9];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) {
-                double s = 0;
-                for (k = 0; k < 3; k++)
-                    s += Ft[3 * i + k] * R1[3 * j + k];
-                tmp[3 * i + j] = s;
-            }
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) {
-                double s = 0;
-                for (k = 0; k < 3; k++)
-                    s += R2[3 * i + k] * tmp[3 * k + j];
-                Fr[3 * i + j] = s;
-            }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double s = 0;
+            for (k = 0; k < 3; k++)
+                s += Ft[3 * i + k] * R1[3 * j + k];
+            tmp[3 * i + j] = s;
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double s = 0;
+            for (k = 0; k < 3; k++)
+                s += R2[3 * i + k] * tmp[3 * k + j];
+            Fr[3 * i + j] = s;
+        }
+    p.f = r1[2];
+    p.fp = r2[2];
+    p.a = Fr[4];
+    p.b = Fr[5];
+    p.c = Fr[7];
+    p.d = Fr[8];
+    return p;
+}
+
+/* Newton on g itself (not on E: SPEC.md section 4), to convergence, from an eigenvalue: those are
+   accurate to ~1e-7 px at worst, and the real part of a complex pair is only a start. An
+   unconverged iterate in a flat minimum can tie with the true root in E to rounding and be
+   chosen instead of it. */
+#define NEWTON_STEPS 40
+
+static double polish_root(const pencil *p, double t)
+{
+    int k;
+    for (k = 0; k < NEWTON_STEPS; k++) {
+        double dg, v = sextic_factored(t, p->a, p->b, p->c, p->d, p->f, p->fp, &dg), step;
+        if (!(dg != 0) || !isfinite(v / dg))
+            break;
+        step = v / dg;
+        t -= step;
+        if (fabs(step) <= 1e-15 * (1 + fabs(t)))
+            break;
     }
-    f = r1[2];
-    fp = r2[2];
-    a = Fr[4];
-    b = Fr[5];
-    c = Fr[7];
-    d = Fr[8];
-    tvg__hs_sextic(a, b, c, d, f, fp, g);
+    return t;
+}
+
+/* The real root of the sextic with the least cost s(t): *best = +inf when there is none. */
+static int best_root(const pencil *p, double *best_t, double *best)
+{
+    double g[7], re[6], im[6], gmax = 0;
+    int i, deg;
+    *best = HUGE_VAL;
+    *best_t = 0;
+    tvg__hs_sextic(p->a, p->b, p->c, p->d, p->f, p->fp, g);
     if (!tvg__all_finite(g, 7))
         return TVG_EDEGENERATE; /* overflow: coordinates far beyond f0 */
     for (i = 0; i <= 6; i++)
@@ -135,45 +171,51 @@ int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double
         if (st != TVG_OK)
             return st;
         for (i = 0; i < deg; i++) {
-            double t = re[i], s;
-            /* Newton on g itself (not on E: SPEC.md section 4), to convergence: the eigenvalues
-               are accurate to ~1e-7 px at worst, and the real part of a complex pair is only a
-               start. An unconverged iterate in a flat minimum can tie with the true root in E
-               to rounding and be chosen instead of it. */
-            for (k = 0; k < 40; k++) {
-                double dg, v = sextic_factored(t, a, b, c, d, f, fp, &dg), step;
-                if (!(dg != 0) || !isfinite(v / dg))
-                    break;
-                step = v / dg;
-                t -= step;
-                if (fabs(step) <= 1e-15 * (1 + fabs(t)))
-                    break;
-            }
-            s = cost(t, a, b, c, d, f, fp);
-            if (s < best) {
-                best = s;
-                best_t = t;
+            const double t = polish_root(p, re[i]);
+            const double s = cost(t, p->a, p->b, p->c, p->d, p->f, p->fp);
+            if (s < *best) {
+                *best = s;
+                *best_t = t;
             }
         }
     }
-    inf_cost = (f != 0 ? 1 / (f * f) : HUGE_VAL) +
-               ((a * a + fp * fp * c * c) > 0 ? c * c / (a * a + fp * fp * c * c) : HUGE_VAL);
+    return TVG_OK;
+}
+
+int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double x2[2],
+                       double q1[2], double q2[2])
+{
+    double r1[3], r2[3], best_t, best, inf_cost, p1[2], p2[2];
+    pencil p;
+    int st, best_inf;
+    if (!rotated_epipole(ep->e1, x1, r1) || !rotated_epipole(ep->e2, x2, r2))
+        return TVG_EDEGENERATE;
+    p = rotated_pencil(ep->F, x1, x2, r1, r2);
+    st = best_root(&p, &best_t, &best);
+    if (st != TVG_OK)
+        return st;
+    {
+        const double a = p.a, c = p.c, f = p.f, fp = p.fp;
+        inf_cost = (f != 0 ? 1 / (f * f) : HUGE_VAL) +
+                   ((a * a + fp * fp * c * c) > 0 ? c * c / (a * a + fp * fp * c * c) : HUGE_VAL);
+    }
     best_inf = !(best <= inf_cost);
     if (best_inf && !(inf_cost < HUGE_VAL))
         return TVG_EDEGENERATE; /* no finite cost: F and the pair are inconsistent */
     /* The feet of the perpendiculars from the origin onto the chosen epipolar lines. */
     if (!best_inf) {
-        const double t = best_t, l = c * t + d, m = a * t + b, den2 = m * m + fp * fp * l * l;
-        p1[0] = t * t * f / (1 + f * f * t * t);
-        p1[1] = t / (1 + f * f * t * t);
-        p2[0] = fp * l * l / den2;
+        const double t = best_t, l = p.c * t + p.d, m = p.a * t + p.b;
+        const double den2 = m * m + p.fp * p.fp * l * l;
+        p1[0] = t * t * p.f / (1 + p.f * p.f * t * t);
+        p1[1] = t / (1 + p.f * p.f * t * t);
+        p2[0] = p.fp * l * l / den2;
         p2[1] = -m * l / den2;
     } else {
-        const double den2 = a * a + fp * fp * c * c;
-        p1[0] = 1 / f;
+        const double den2 = p.a * p.a + p.fp * p.fp * p.c * p.c;
+        p1[0] = 1 / p.f;
         p1[1] = 0;
-        p2[0] = fp * c * c / den2;
-        p2[1] = -a * c / den2;
+        p2[0] = p.fp * p.c * p.c / den2;
+        p2[1] = -p.a * p.c / den2;
     }
     /* Back: x = T^-1 R^T p. */
     q1[0] = x1[0] + r1[0] * p1[0] - r1[1] * p1[1];

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 
-#include "tvg_internal.h"
+#include "tvg.h"
+#include "validate.h"
 
 int tvg__all_finite(const double *v, size_t count)
 {
@@ -16,6 +17,8 @@ int tvg__all_finite(const double *v, size_t count)
    about the centroid so that points far from the origin are judged by their spread alone. The
    threshold says: the spread across the best line is below 1e-10 of the spread along it, i.e. the
    points are on a line to about the rounding of their coordinates. */
+#define COLLINEAR_RATIO 1e-20 /* smallest over largest eigenvalue of the scatter (squared spread) */
+
 int tvg__collinear(const double *p, size_t n)
 {
     double mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0, tr, det, disc, lmax, lmin;
@@ -39,18 +42,24 @@ int tvg__collinear(const double *p, size_t n)
     disc = sqrt(fmax(0.25 * tr * tr - det, 0.0));
     lmax = 0.5 * tr + disc;
     lmin = det / lmax; /* avoids the cancellation of 0.5 tr - disc */
-    return lmin <= 1e-20 * lmax;
+    return lmin <= COLLINEAR_RATIO * lmax;
 }
 
-/* Coordinates must be finite and, relative to the scale f0, below 1e30: the moments of the
-   homography estimators are sixth powers of x / f0, and anything larger overflows before any
-   geometry is done. */
 int tvg__coords_ok(const double *p, size_t count, double f0)
 {
-    const double lim = 1e30 * f0;
+    const double lim = TVG__MAX_COORD_F0 * f0;
     size_t i;
     for (i = 0; i < count; i++)
         if (!(fabs(p[i]) <= lim))
             return 0;
     return 1;
+}
+
+int tvg__check_points(const double *p1, const double *p2, size_t n, size_t n_min, double f0)
+{
+    if (!p1 || !p2 || n < n_min || n > TVG__MAX_POINTS)
+        return TVG_EINVAL;
+    if (!tvg__coords_ok(p1, 2 * n, f0) || !tvg__coords_ok(p2, 2 * n, f0))
+        return TVG_EINVAL;
+    return TVG_OK;
 }

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-#include "tvg_internal.h"
+#include "tvg.h"
 
 unsigned tvg_version_number(void)
 {

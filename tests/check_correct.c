@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "tvg_internal.h"
+#include "tvg.h"
 
 #define NP SIM_N
 

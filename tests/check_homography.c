@@ -5,7 +5,11 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "tvg_internal.h"
+#include "fns.h"
+#include "homography_fit.h"
+#include "hyperls.h"
+#include "linalg.h"
+#include "small.h"
 
 static const int METHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
                               TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
@@ -407,7 +411,7 @@ START_TEST(test_linalg_fallbacks)
         {
             const double Vp[6] = {V[0], V[1], V[2], V[4], V[5], V[8]};
             double Wp[6];
-            ck_assert_int_eq(tvg__sym3_pinv2(Vp, Wp), 0);
+            ck_assert_int_eq(tvg__sym3_pinv2(Vp, Wp), 1);
             W[0] = Wp[0];
             W[1] = W[3] = Wp[1];
             W[2] = W[6] = Wp[2];
@@ -506,11 +510,11 @@ START_TEST(test_bad_input)
     tvg_homography_result_init(&res);
     res.struct_size = 4;
     ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 3, NULL, H, &res), TVG_ESIZE);
-    /* A caller built against the first layout (no fns_init) is accepted. */
+    /* Every field exists since the first release: a struct one field short is too small. */
     tvg_homography_options_init(&o);
-    o.struct_size = (uint32_t)(offsetof(tvg_homography_options, tol) + sizeof(double));
-    o.fns_init = 99;
-    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 4, &o, H, NULL), TVG_OK);
+    o.struct_size = (uint32_t)offsetof(tvg_homography_options, reserved);
+    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H, NULL),
+                     TVG_ESIZE);
 
     /* tvg_homography_kcr and tvg_homography_error */
     ck_assert_int_eq(tvg_homography_kcr(NULL, p2, SIM_N, H, 600, &rms, NULL), TVG_EINVAL);

@@ -1,0 +1,77 @@
+/* SPDX-License-Identifier: MIT */
+/* The sample-consensus engine (src/consensus.c): minimal samples scored by MSAC on a squared
+   distance, local optimisation of near-best samples, and a final refit re-evaluated until the
+   inlier set is stable. It knows a model only through tvg__model, so that each robust estimator
+   is a model table and a thin entry point. */
+#ifndef TVG_CONSENSUS_H
+#define TVG_CONSENSUS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "options.h"
+
+#define TVG__MODEL_MAX 9     /* doubles per model */
+#define TVG__SAMPLE_MAX 8    /* points per minimal sample */
+#define TVG__SOLUTIONS_MAX 3 /* models per minimal sample */
+
+typedef struct tvg__consensus tvg__consensus;
+
+/* A model. Points handed to degenerate, solve and residuals are f0-normalised. */
+typedef struct tvg__model {
+    int sample_size; /* points per minimal sample, <= TVG__SAMPLE_MAX */
+    int min_support; /* fewest inliers an accepted model has */
+    /* 1 when the minimal sample cannot be all inliers or fixes no model. */
+    int (*degenerate)(const tvg__consensus *c, const double *s1, const double *s2);
+    /* The models of a minimal sample, TVG__MODEL_MAX doubles apart; returns their count. */
+    int (*solve)(const double *s1, const double *s2, double *models);
+    /* The squared distances d2[i] of n points from model m (the scoring distance). */
+    void (*residuals)(const double *m, const double *x1, const double *x2, size_t n, double *d2);
+    /* Local optimisation: a quick fit m to the points of mask; a tvg status. */
+    int (*fit)(const tvg__consensus *c, const unsigned char *mask, double *m);
+    /* The final refit to the points of mask: the model as returned to the caller in out, and the
+       squared distances of all n points from it in d2; a tvg status (not TVG_OK: the call
+       fails with it). */
+    int (*refit)(const tvg__consensus *c, const unsigned char *mask, double *out, double *d2);
+} tvg__model;
+
+/* The state of one call. Models read it; only the engine writes it. */
+struct tvg__consensus {
+    const tvg__model *model;
+    const void *model_ctx;  /* the model's own parameters (refit options) */
+    const double *p1, *p2;  /* the caller's points, pixels */
+    size_t n;
+    double f0;              /* x = p / f0 */
+    double *x1, *x2;        /* the normalised points */
+    double *g1, *g2;        /* scratch for tvg__consensus_gather */
+    double *d2;             /* scratch: n squared distances */
+    unsigned char *mask;    /* scratch: n flags */
+    double scale2;          /* mean squared distance of x1 from its centroid */
+    double t2, ts2;         /* squared thresholds (normalised): inlier, scoring */
+    double confidence;
+    int max_trials;
+    uint64_t rng[4];        /* xoshiro256** state */
+    /* the best locally optimised model so far */
+    double best[TVG__MODEL_MAX];
+    double best_cost, best_raw; /* its MSAC cost; the least cost of a raw sample */
+    size_t best_count;
+    double need;            /* trials needed for the confidence at the best inlier ratio */
+};
+
+/* Copies the pixel points of mask into c->g1, c->g2; returns how many. */
+size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask);
+
+typedef struct tvg__consensus_result {
+    int trials;
+    size_t n_inliers;
+    double inlier_rms; /* pixels */
+} tvg__consensus_result;
+
+/* Robust estimation of model from the n validated correspondences p1, p2 (pixels) with scale f0:
+   out (the refit's model), mask_out (n bytes, may be NULL) and res are written on TVG_OK only.
+   TVG_EDEGENERATE when no model reaches min_support; TVG_ENOMEM; or the refit's failure. */
+int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const double *p1,
+                       const double *p2, size_t n, double f0, const tvg__ropt *o, double *out,
+                       unsigned char *mask_out, tvg__consensus_result *res);
+
+#endif /* TVG_CONSENSUS_H */

@@ -1,0 +1,32 @@
+/* SPDX-License-Identifier: MIT */
+/* Small dense linear algebra without LAPACK (src/small.c): 3x3 inverse, the rank-2
+   pseudo-inverse of a symmetric 3x3 matrix, the null vector of a 4x4 system, the pseudo-inverse of
+   a symmetric 9x9 matrix from its eigenpairs, and the two scalings every module uses. Row-major
+   unless stated. */
+#ifndef TVG_SMALL_H
+#define TVG_SMALL_H
+
+/* inv = a^-1; returns det(a), and 0 (inv untouched) when a is singular. */
+double tvg__inv3(const double a[9], double inv[9]);
+
+/* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (V with its smallest
+   eigenvalue dropped), both packed as (s00, s01, s02, s11, s12, s22). Returns 1, or 0 (W zeroed)
+   when V has rank < 2. */
+int tvg__sym3_pinv2(const double V[6], double W[6]);
+
+/* The right singular vector of the smallest singular value of the 4x4 A, unit norm, X[3] >= 0. */
+void tvg__null_vector4(const double A[16], double X[4]);
+
+/* G = sum_{k >= drop} Z_k Z_k^T / w_k: the pseudo-inverse of the symmetric 9x9 matrix with
+   eigenvalues w (ascending) and eigenvectors Z_k = Z[9k .. 9k+8], its `drop` smallest eigenvalues
+   dropped. */
+void tvg__sym9_pinv(const double w[9], const double Z[81], int drop, double G[81]);
+
+/* v divided by its largest magnitude, which is returned; 0 (v untouched) when v is zero or not
+   finite. Keeps products of entries near the overflow or underflow threshold representable. */
+double tvg__scale_by_max(double *v, int count);
+/* v divided by its Euclidean norm, which is returned; 0 (v untouched) when the norm is zero or not
+   finite. */
+double tvg__unit_norm(double *v, int count);
+
+#endif /* TVG_SMALL_H */
