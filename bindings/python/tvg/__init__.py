@@ -7,12 +7,24 @@
     q1, q2, sq_err = tvg.correct_matches(F, p1, p2)        # the exact reprojection-error minimum
     X = tvg.triangulate(P1, P2, p1, p2, method="optimal")  # (n, 4) homogeneous
 """
+from importlib import metadata
+
 from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, TvgError, correct_matches,
                   fundamental_from_cameras, homography, homography_error, homography_kcr,
                   homography_robust,
                   triangulate, version)
 
-__version__ = "0.1.0"
+
+def _installed_version():
+    """The version pip recorded at install, which setup.py read from include/tvg.h: the one
+    source of the version, not repeated here."""
+    try:
+        return metadata.version("tvg")
+    except metadata.PackageNotFoundError:  # imported from a source tree never built or installed
+        return "0+unknown"
+
+
+__version__ = _installed_version()
 
 __all__ = ["TvgError", "homography", "homography_robust", "homography_kcr", "homography_error", "correct_matches",
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
