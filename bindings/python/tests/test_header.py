@@ -4,6 +4,8 @@ itself here, so that the Python side cannot drift from it unnoticed."""
 import pathlib
 import re
 
+import pytest
+
 import tvg
 from tvg import _lib
 
@@ -19,6 +21,36 @@ def define(name):
     m = re.search(r"^#define %s (.+?)\s*$" % name, header_text(), re.M)
     assert m, "no #define %s in %s" % (name, HEADER)
     return m.group(1)
+
+
+def header_enums():
+    """{enum name: {member name: value}} of every enum in tvg.h, by C's rules (a member without
+    "= value" is the previous one plus 1)."""
+    enums = {}
+    for name, body in re.findall(r"enum\s+(\w+)\s*\{(.*?)\}", header_text(), re.S):
+        members, value = {}, -1
+        for item in filter(None, (i.strip() for i in body.split(","))):
+            member, _, given = (x.strip() for x in item.partition("="))
+            value = int(given, 0) if given else value + 1
+            members[member] = value
+        enums[name] = members
+    return enums
+
+
+# C enum -> (Python enum, the prefix of its C member names)
+MIRRORS = {"tvg_status": (tvg.Status, "TVG_"),
+           "tvg_homography_method": (tvg.HomographyMethod, "TVG_HOMOGRAPHY_"),
+           "tvg_correct_method": (tvg.CorrectMethod, "TVG_CORRECT_")}
+
+
+def test_every_header_enum_is_mirrored():
+    assert set(header_enums()) == set(MIRRORS)
+
+
+@pytest.mark.parametrize("c_name", sorted(MIRRORS))
+def test_enum_names_and_values_are_the_headers(c_name):
+    kind, prefix = MIRRORS[c_name]
+    assert {prefix + m.name: m.value for m in kind} == header_enums()[c_name]
 
 
 def test_version_is_the_headers():

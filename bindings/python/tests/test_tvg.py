@@ -183,3 +183,34 @@ def test_bad_input_raises():
     assert status[0] == 3 and (status[1:] == 0).all() and np.array_equal(q1[0], p[0])
     with pytest.raises(tvg.TvgError):
         tvg.correct_matches(F, p, x2, method="hartley_sturm")
+
+
+def test_method_names_and_enums():
+    # the string names users write stay those of the first bindings
+    assert list(tvg.HOMOGRAPHY_METHODS) == ["ls", "dlt", "taubin", "hyperls", "fns", "onestep"]
+    assert list(tvg.CORRECT_METHODS) == ["optimal", "first_order", "hartley_sturm"]
+    assert tvg.HOMOGRAPHY_METHODS["hyperls"] is tvg.HomographyMethod.HYPERLS
+    p1, p2, _ = config_a()
+    assert np.array_equal(tvg.homography(p1, p2, method=tvg.HomographyMethod.FNS),
+                          tvg.homography(p1, p2, method="fns"))
+    P1, P2, X, x1, x2 = stereo()
+    assert np.array_equal(tvg.triangulate(P1, P2, x1, x2, method=tvg.CorrectMethod.FIRST_ORDER),
+                          tvg.triangulate(P1, P2, x1, x2, method="first_order"))
+    # a member of the other enum, or a bare int, is a mistake: IntEnums equal any int
+    for wrong in [tvg.CorrectMethod.FIRST_ORDER, 1, "HYPERLS"]:
+        with pytest.raises(ValueError):
+            tvg.homography(p1, p2, method=wrong)
+    with pytest.raises(ValueError):
+        tvg.triangulate(P1, P2, x1, x2, method=tvg.HomographyMethod.DLT)
+
+
+def test_status_enum_and_old_names():
+    from tvg import api
+    assert api.OK is tvg.Status.OK and api.EDEGENERATE == 3 and api.ENOMEM is tvg.Status.ENOMEM
+    p1, p2, _ = config_a()
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(p1[:3], p2[:3])
+    assert e.value.status is tvg.Status.EINVAL
+    unknown = tvg.TvgError(99)  # a code newer than the bindings stays an int
+    assert unknown.status == 99 and not isinstance(unknown.status, tvg.Status)
+    assert str(unknown) == _lib.lib.tvg_strerror(99).decode()

@@ -1,13 +1,47 @@
 # SPDX-License-Identifier: MIT
-"""Loading libtvg and the ctypes prototype of every exported function, in one place."""
+"""Loading libtvg, and the C declarations the bindings mirror (enums, structs, the ctypes
+prototype of every exported function), in one place. tests/test_header.py checks the enums
+against tvg.h."""
 import ctypes
 import ctypes.util
+import enum
 import os
 import pathlib
 
 import numpy as np
 
-MAJOR = 0  # the major version these bindings speak; checked against the library at load
+# The major version (ABI) whose declarations these bindings mirror, checked against the library
+# at load. Not the package version: it is written here on purpose, so that a major bump in tvg.h
+# fails (tests/test_header.py) until the declarations below have been reviewed.
+MAJOR = 0
+
+
+class Status(enum.IntEnum):
+    """enum tvg_status: TVG_OK, TVG_EINVAL, ..."""
+    OK = 0
+    EINVAL = 1
+    ESIZE = 2
+    EDEGENERATE = 3
+    ENOCONVERGE = 4
+    ELAPACK = 5
+    ENOMEM = 6
+
+
+class HomographyMethod(enum.IntEnum):
+    """enum tvg_homography_method: TVG_HOMOGRAPHY_LS, ..."""
+    LS = 0
+    DLT = 1
+    TAUBIN = 2
+    HYPERLS = 3
+    FNS = 4
+    ONESTEP = 5
+
+
+class CorrectMethod(enum.IntEnum):
+    """enum tvg_correct_method: TVG_CORRECT_OPTIMAL, ..."""
+    OPTIMAL = 0
+    FIRST_ORDER = 1
+    HARTLEY_STURM = 2
 
 
 class HomographyOptions(ctypes.Structure):

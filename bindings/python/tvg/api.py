@@ -5,19 +5,33 @@ import ctypes
 import numpy as np
 
 from . import _lib
+from ._lib import CorrectMethod, HomographyMethod, Status
 
-HOMOGRAPHY_METHODS = {"ls": 0, "dlt": 1, "taubin": 2, "hyperls": 3, "fns": 4, "onestep": 5}
-CORRECT_METHODS = {"optimal": 0, "first_order": 1, "hartley_sturm": 2}
+# The module-level names of the statuses, kept for code written before Status.
+OK, EINVAL, ESIZE = Status.OK, Status.EINVAL, Status.ESIZE
+EDEGENERATE, ENOCONVERGE, ELAPACK, ENOMEM = (Status.EDEGENERATE, Status.ENOCONVERGE,
+                                             Status.ELAPACK, Status.ENOMEM)
 
-OK, EINVAL, ESIZE, EDEGENERATE, ENOCONVERGE, ELAPACK, ENOMEM = range(7)
+
+def _names(kind):
+    """The string names of an enum's members: the lower-case suffixes of the C names."""
+    return {m.name.lower(): m for m in kind}
+
+
+HOMOGRAPHY_METHODS = _names(HomographyMethod)
+CORRECT_METHODS = _names(CorrectMethod)
 
 
 class TvgError(Exception):
-    """A tvg status other than TVG_OK: .status holds the code, str() the tvg_strerror text."""
+    """A tvg status other than TVG_OK: .status holds the code (a Status member, or the int for a
+    code newer than these bindings), str() the tvg_strerror text."""
 
     def __init__(self, status):
-        self.status = int(status)
-        super().__init__(_lib.lib.tvg_strerror(self.status).decode())
+        try:
+            self.status = Status(status)
+        except ValueError:
+            self.status = int(status)
+        super().__init__(_lib.lib.tvg_strerror(int(status)).decode())
 
 
 def _check(status):
@@ -39,11 +53,16 @@ def _matrix(m, shape, name):
     return a
 
 
-def _method(table, method):
-    try:
+def _method(kind, method):
+    """The member of kind for a name ("hyperls") or a member. Other ints are refused, as a
+    member of the other method enum would be: an IntEnum compares equal to any int."""
+    if isinstance(method, kind):
+        return method
+    table = _names(kind)
+    if isinstance(method, str) and method in table:
         return table[method]
-    except KeyError:
-        raise ValueError("unknown method %r; one of %s" % (method, ", ".join(table))) from None
+    raise ValueError("unknown method %r; a %s or one of %s"
+                     % (method, kind.__name__, ", ".join(table)))
 
 
 def _pair(p1, p2):
@@ -69,10 +88,10 @@ def homography(p1, p2, method="hyperls", f0=600.0, max_iter=None, tol=None, fns_
     if tol is not None:
         opt.tol = tol
     if fns_init is not None:
-        opt.fns_init = _method(HOMOGRAPHY_METHODS, fns_init)
+        opt.fns_init = _method(HomographyMethod, fns_init)
     res = _lib.homography_result()
     H = np.empty((3, 3))
-    st = _lib.lib.tvg_homography_estimate(a, b, a.shape[0], _method(HOMOGRAPHY_METHODS, method),
+    st = _lib.lib.tvg_homography_estimate(a, b, a.shape[0], _method(HomographyMethod, method),
                                           ctypes.byref(opt), H, ctypes.byref(res))
     _check(st)
     return (H, res.iterations, res.residual_rms) if full_output else H
@@ -85,7 +104,7 @@ def homography_robust(p1, p2, threshold=3.0, confidence=0.999, max_trials=2000, 
     a, b = _pair(p1, p2)
     opt = _lib.robust_options()
     opt.threshold, opt.confidence, opt.max_trials, opt.seed = threshold, confidence, max_trials, seed
-    opt.refine_method = _method(HOMOGRAPHY_METHODS, refine)
+    opt.refine_method = _method(HomographyMethod, refine)
     hopt = _lib.homography_options()
     hopt.f0 = f0
     res = _lib.robust_result()
@@ -137,7 +156,7 @@ def correct_matches(F, p1, p2, method="optimal", f0=600.0, max_iter=None, tol=No
         opt.tol = tol
     q1, q2, e = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
     ps = np.empty(n, dtype=np.intc)
-    st = _lib.lib.tvg_correct_matches(Fm, a, b, n, _method(CORRECT_METHODS, method),
+    st = _lib.lib.tvg_correct_matches(Fm, a, b, n, _method(CorrectMethod, method),
                                       ctypes.byref(opt), q1, q2, e.ctypes.data_as(_lib._d),
                                       ps.ctypes.data_as(_lib._i), None)
     if full_output and st in (OK, EDEGENERATE, ENOCONVERGE, ELAPACK):
@@ -165,6 +184,6 @@ def triangulate(P1, P2, p1, p2, method="optimal", f0=600.0):
         return X
     opt = _lib.correct_options()
     opt.f0 = f0
-    _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CORRECT_METHODS, method),
+    _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CorrectMethod, method),
                                             ctypes.byref(opt), X, None, None))
     return X
