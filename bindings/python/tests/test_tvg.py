@@ -214,3 +214,40 @@ def test_status_enum_and_old_names():
     unknown = tvg.TvgError(99)  # a code newer than the bindings stays an int
     assert unknown.status == 99 and not isinstance(unknown.status, tvg.Status)
     assert str(unknown) == _lib.lib.tvg_strerror(99).decode()
+
+
+def test_defaults_are_the_librarys():
+    # no option default is written in Python: each is None ("the library's"), a method name or a
+    # flag, so that the *_options_init functions are the one source
+    import inspect
+    for name in tvg.__all__:
+        f = getattr(tvg, name)
+        if inspect.isfunction(f):
+            for p in inspect.signature(f).parameters.values():
+                if p.default is not inspect.Parameter.empty:
+                    assert p.default is None or isinstance(p.default, (bool, str)), (name, p)
+    # and the defaults give the C calls with NULL options
+    p1, p2, H = config_a()
+    rng = np.random.default_rng(4)
+    q2 = p2 + rng.normal(0, 0.5, p2.shape)
+    H_raw = np.empty((3, 3))
+    assert _lib.lib.tvg_homography_robust(p1, q2, len(p1), None, None, H_raw, None, None) == 0
+    assert np.array_equal(tvg.homography_robust(p1, q2)[0], H_raw)
+    f0 = _lib.homography_options().f0
+    assert tvg.homography_kcr(p1, p2, H) == tvg.homography_kcr(p1, p2, H, f0=f0)
+    assert tvg.homography_error(H_raw, H) == tvg.homography_error(H_raw, H, f0=f0)
+
+
+def test_given_options_override_only_their_fields():
+    from tvg import api
+    default, opt = _lib.correct_options(), api._options(_lib.correct_options, tol=1e-3, f0=None)
+    assert opt.tol == 1e-3 and (opt.f0, opt.max_iter) == (default.f0, default.max_iter)
+    ropt = api._options(_lib.robust_options, seed=5, refine_method=tvg.HomographyMethod.DLT)
+    assert (ropt.seed, ropt.refine_method) == (5, 1)
+    assert ropt.threshold == _lib.robust_options().threshold
+    # an option given through the API reaches the library: one FNS iteration cannot converge
+    p1, p2, _ = config_a()
+    rng = np.random.default_rng(5)
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(p1 + rng.normal(0, 1, p1.shape), p2, method="fns", max_iter=1)
+    assert e.value.status is tvg.Status.ENOCONVERGE

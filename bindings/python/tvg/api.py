@@ -72,23 +72,38 @@ def _pair(p1, p2):
     return a, b
 
 
+def _options(make, **given):
+    """An options struct from its C *_options_init (make), then the fields the caller gave. None
+    means "the library's default", so that no default is repeated in Python."""
+    opt = make()
+    for name, value in given.items():
+        if value is not None:
+            setattr(opt, name, value)
+    return opt
+
+
+def _optional_method(kind, method):
+    return None if method is None else _method(kind, method)
+
+
+def _f0(f0):
+    """f0 as given, else the default of tvg_homography_options_init (the functions taking f0 as
+    an argument have no options struct)."""
+    return _lib.homography_options().f0 if f0 is None else f0
+
+
 def version():
     return _lib.lib.tvg_version_string().decode()
 
 
-def homography(p1, p2, method="hyperls", f0=600.0, max_iter=None, tol=None, fns_init=None,
+def homography(p1, p2, method="hyperls", f0=None, max_iter=None, tol=None, fns_init=None,
                full_output=False):
     """H (3, 3), (x2, y2, 1) ~ H (x1, y1, 1), unit norm, H[2, 2] >= 0, from (n, 2) point arrays.
-    With full_output, returns (H, iterations, residual_rms)."""
+    Options left None take the library's defaults. With full_output, returns (H, iterations,
+    residual_rms)."""
     a, b = _pair(p1, p2)
-    opt = _lib.homography_options()
-    opt.f0 = f0
-    if max_iter is not None:
-        opt.max_iter = max_iter
-    if tol is not None:
-        opt.tol = tol
-    if fns_init is not None:
-        opt.fns_init = _method(HomographyMethod, fns_init)
+    opt = _options(_lib.homography_options, f0=f0, max_iter=max_iter, tol=tol,
+                   fns_init=_optional_method(HomographyMethod, fns_init))
     res = _lib.homography_result()
     H = np.empty((3, 3))
     st = _lib.lib.tvg_homography_estimate(a, b, a.shape[0], _method(HomographyMethod, method),
@@ -97,16 +112,15 @@ def homography(p1, p2, method="hyperls", f0=600.0, max_iter=None, tol=None, fns_
     return (H, res.iterations, res.residual_rms) if full_output else H
 
 
-def homography_robust(p1, p2, threshold=3.0, confidence=0.999, max_trials=2000, seed=0,
-                      refine="fns", f0=600.0, full_output=False):
+def homography_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None,
+                      refine=None, f0=None, full_output=False):
     """Robust H (3, 3) and the inlier mask (n,) bool; with full_output also (trials, n_inliers,
-    inlier_rms)."""
+    inlier_rms). Options left None take the library's defaults."""
     a, b = _pair(p1, p2)
-    opt = _lib.robust_options()
-    opt.threshold, opt.confidence, opt.max_trials, opt.seed = threshold, confidence, max_trials, seed
-    opt.refine_method = _method(HomographyMethod, refine)
-    hopt = _lib.homography_options()
-    hopt.f0 = f0
+    opt = _options(_lib.robust_options, threshold=threshold, confidence=confidence,
+                   max_trials=max_trials, seed=seed,
+                   refine_method=_optional_method(HomographyMethod, refine))
+    hopt = _options(_lib.homography_options, f0=f0)
     res = _lib.robust_result()
     H = np.empty((3, 3))
     mask = np.zeros(a.shape[0], dtype=np.uint8)
@@ -118,42 +132,38 @@ def homography_robust(p1, p2, threshold=3.0, confidence=0.999, max_trials=2000, 
     return H, mask.astype(bool)
 
 
-def homography_kcr(p1, p2, H, f0=600.0, cov=False):
+def homography_kcr(p1, p2, H, f0=None, cov=False):
     """KCR bound per unit pixel sigma for TRUE points and TRUE H (float); with cov, also the 9x9
     bound covariance per unit sigma^2."""
     a, b = _pair(p1, p2)
     Hm = _matrix(H, (3, 3), "H")
     rms = ctypes.c_double()
     c = np.empty((9, 9)) if cov else None
-    st = _lib.lib.tvg_homography_kcr(a, b, a.shape[0], Hm, f0, ctypes.byref(rms),
+    st = _lib.lib.tvg_homography_kcr(a, b, a.shape[0], Hm, _f0(f0), ctypes.byref(rms),
                                      c.ctypes.data_as(_lib._d) if cov else None)
     _check(st)
     return (rms.value, c) if cov else rms.value
 
 
-def homography_error(H, H_true, f0=600.0):
+def homography_error(H, H_true, f0=None):
     """The paper's error measure (eq. 45) between an estimate and the truth."""
     err = ctypes.c_double()
     _check(_lib.lib.tvg_homography_error(_matrix(H, (3, 3), "H"),
-                                         _matrix(H_true, (3, 3), "H_true"), f0,
+                                         _matrix(H_true, (3, 3), "H_true"), _f0(f0),
                                          ctypes.byref(err)))
     return err.value
 
 
-def correct_matches(F, p1, p2, method="optimal", f0=600.0, max_iter=None, tol=None,
+def correct_matches(F, p1, p2, method="optimal", f0=None, max_iter=None, tol=None,
                     full_output=False):
-    """Moves each pair the least distance onto x2^T F x1 = 0. Returns (q1, q2, sq_err); with
+    """Moves each pair the least distance onto x2^T F x1 = 0; options left None take the
+    library's defaults. Returns (q1, q2, sq_err); with
     full_output also the per-point status array. Raises TvgError if any point failed (unless
     full_output, which reports the statuses instead)."""
     Fm = _matrix(F, (3, 3), "F")
     a, b = _pair(p1, p2)
     n = a.shape[0]
-    opt = _lib.correct_options()
-    opt.f0 = f0
-    if max_iter is not None:
-        opt.max_iter = max_iter
-    if tol is not None:
-        opt.tol = tol
+    opt = _options(_lib.correct_options, f0=f0, max_iter=max_iter, tol=tol)
     q1, q2, e = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
     ps = np.empty(n, dtype=np.intc)
     st = _lib.lib.tvg_correct_matches(Fm, a, b, n, _method(CorrectMethod, method),
@@ -172,9 +182,10 @@ def fundamental_from_cameras(P1, P2):
     return F
 
 
-def triangulate(P1, P2, p1, p2, method="optimal", f0=600.0):
+def triangulate(P1, P2, p1, p2, method="optimal", f0=None):
     """Homogeneous 3-D points (n, 4), unit norm, last coordinate >= 0. method: "dlt" or one of
-    the correction methods ("optimal", "first_order", "hartley_sturm")."""
+    the correction methods ("optimal", "first_order", "hartley_sturm"). f0 None is the library's
+    default."""
     A, B = _matrix(P1, (3, 4), "P1"), _matrix(P2, (3, 4), "P2")
     a, b = _pair(p1, p2)
     n = a.shape[0]
@@ -182,8 +193,7 @@ def triangulate(P1, P2, p1, p2, method="optimal", f0=600.0):
     if method == "dlt":
         _check(_lib.lib.tvg_triangulate_dlt(A, B, a, b, n, X))
         return X
-    opt = _lib.correct_options()
-    opt.f0 = f0
+    opt = _options(_lib.correct_options, f0=f0)
     _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CorrectMethod, method),
                                             ctypes.byref(opt), X, None, None))
     return X
