@@ -251,3 +251,67 @@ def test_given_options_override_only_their_fields():
     with pytest.raises(tvg.TvgError) as e:
         tvg.homography(p1 + rng.normal(0, 1, p1.shape), p2, method="fns", max_iter=1)
     assert e.value.status is tvg.Status.ENOCONVERGE
+
+
+def epipole_case():
+    """F of stereo() and its points, the first moved onto the epipole of image 1."""
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    e1 = P1 @ np.linalg.svd(P2)[2][-1]  # the image of P2's centre
+    p = x1.copy()
+    p[0] = e1[:2] / e1[2]
+    return F, p, x2
+
+
+def test_correct_full_output_raises_on_call_failures():
+    # full_output reports the points' statuses, never hides a failure of the call itself
+    F, p, x2 = epipole_case()
+    rank1 = np.outer([1.0, 2.0, 3.0], [1e-3, -2e-3, 1.0])
+    for bad_F in [F + np.eye(3), rank1]:
+        with pytest.raises(tvg.TvgError) as e:
+            tvg.correct_matches(bad_F, p, x2, method="hartley_sturm", full_output=True)
+        assert e.value.status is tvg.Status.EINVAL
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.correct_matches(F, p, x2, tol=-1.0, full_output=True)
+    assert e.value.status is tvg.Status.EINVAL
+
+
+def test_correct_full_output_reports_point_failures():
+    F, p, x2 = epipole_case()
+    q1, q2, err, status = tvg.correct_matches(F, p, x2, method="hartley_sturm", full_output=True)
+    assert status[0] == tvg.Status.EDEGENERATE and (status[1:] == tvg.Status.OK).all()
+    assert np.array_equal(q1[0], p[0]) and np.array_equal(q2[0], x2[0]) and err[0] == 0
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.correct_matches(F, p, x2, method="hartley_sturm")
+    assert e.value.status is tvg.Status.EDEGENERATE
+    # optimal correction has no singularity at the epipole
+    assert (tvg.correct_matches(F, p, x2, full_output=True)[3] == tvg.Status.OK).all()
+
+
+@pytest.mark.parametrize("bad", [False, True])
+def test_correct_result_rule(bad):
+    """The C rule the binding relies on: a call that fails leaves the result struct as
+    tvg_correct_result_init made it; a processed call counts its failed points."""
+    F, p, x2 = epipole_case()
+    F = F + np.eye(3) if bad else F
+    res = _lib.correct_result()
+    q1, q2 = np.empty_like(p), np.empty_like(x2)
+    st = _lib.lib.tvg_correct_matches(F, p, x2, len(p), tvg.CorrectMethod.HARTLEY_STURM, None,
+                                      q1, q2, None, None, ctypes.byref(res))
+    if bad:
+        assert st == tvg.Status.EINVAL and res.n_failed == 0 and res.max_iterations == 0
+    else:
+        assert st == tvg.Status.EDEGENERATE and res.n_failed == 1
+
+
+def test_points_processed_by_n_failed_not_by_status():
+    # the codes a point can fail with are also call-level codes; n_failed decides
+    from tvg import api
+    res = _lib.correct_result()
+    for st in [tvg.Status.ELAPACK, tvg.Status.EDEGENERATE, tvg.Status.ENOCONVERGE]:
+        res.n_failed = 0
+        assert not api._points_processed(st, res)
+        res.n_failed = 1
+        assert api._points_processed(st, res)
+    res.n_failed = 0
+    assert api._points_processed(tvg.Status.OK, res)

@@ -157,22 +157,32 @@ def homography_error(H, H_true, f0=None):
 def correct_matches(F, p1, p2, method="optimal", f0=None, max_iter=None, tol=None,
                     full_output=False):
     """Moves each pair the least distance onto x2^T F x1 = 0; options left None take the
-    library's defaults. Returns (q1, q2, sq_err); with
-    full_output also the per-point status array. Raises TvgError if any point failed (unless
-    full_output, which reports the statuses instead)."""
+    library's defaults. Returns (q1, q2, sq_err). Raises TvgError if the call failed (bad F,
+    options, ...) or, unless full_output, if any point failed; with full_output, when the points
+    were processed, returns (q1, q2, sq_err, status): each point's status, a failed point's q
+    being its p."""
     Fm = _matrix(F, (3, 3), "F")
     a, b = _pair(p1, p2)
     n = a.shape[0]
     opt = _options(_lib.correct_options, f0=f0, max_iter=max_iter, tol=tol)
     q1, q2, e = np.empty((n, 2)), np.empty((n, 2)), np.empty(n)
     ps = np.empty(n, dtype=np.intc)
+    res = _lib.correct_result()
     st = _lib.lib.tvg_correct_matches(Fm, a, b, n, _method(CorrectMethod, method),
                                       ctypes.byref(opt), q1, q2, e.ctypes.data_as(_lib._d),
-                                      ps.ctypes.data_as(_lib._i), None)
-    if full_output and st in (OK, EDEGENERATE, ENOCONVERGE, ELAPACK):
+                                      ps.ctypes.data_as(_lib._i), ctypes.byref(res))
+    if full_output and _points_processed(st, res):
         return q1, q2, e, ps
     _check(st)
     return q1, q2, e
+
+
+def _points_processed(st, res):
+    """Whether tvg_correct_matches processed the points, writing every output. The status alone
+    cannot tell: a point's status and a call-level failure share codes (ELAPACK, ...). A call that
+    fails writes nothing, so res keeps the n_failed = 0 of tvg_correct_result_init; otherwise it
+    returns OK, or the first point's failure with n_failed > 0."""
+    return st == OK or res.n_failed > 0
 
 
 def fundamental_from_cameras(P1, P2):
