@@ -183,3 +183,135 @@ def test_bad_input_raises():
     assert status[0] == 3 and (status[1:] == 0).all() and np.array_equal(q1[0], p[0])
     with pytest.raises(tvg.TvgError):
         tvg.correct_matches(F, p, x2, method="hartley_sturm")
+
+
+def test_method_names_and_enums():
+    # the string names users write stay those of the first bindings
+    assert list(tvg.HOMOGRAPHY_METHODS) == ["ls", "dlt", "taubin", "hyperls", "fns", "onestep"]
+    assert list(tvg.CORRECT_METHODS) == ["optimal", "first_order", "hartley_sturm"]
+    assert tvg.HOMOGRAPHY_METHODS["hyperls"] is tvg.HomographyMethod.HYPERLS
+    p1, p2, _ = config_a()
+    assert np.array_equal(tvg.homography(p1, p2, method=tvg.HomographyMethod.FNS),
+                          tvg.homography(p1, p2, method="fns"))
+    P1, P2, X, x1, x2 = stereo()
+    assert np.array_equal(tvg.triangulate(P1, P2, x1, x2, method=tvg.CorrectMethod.FIRST_ORDER),
+                          tvg.triangulate(P1, P2, x1, x2, method="first_order"))
+    # a member of the other enum, or a bare int, is a mistake: IntEnums equal any int
+    for wrong in [tvg.CorrectMethod.FIRST_ORDER, 1, "HYPERLS"]:
+        with pytest.raises(ValueError):
+            tvg.homography(p1, p2, method=wrong)
+    with pytest.raises(ValueError):
+        tvg.triangulate(P1, P2, x1, x2, method=tvg.HomographyMethod.DLT)
+
+
+def test_status_enum_and_old_names():
+    from tvg import api
+    assert api.OK is tvg.Status.OK and api.EDEGENERATE == 3 and api.ENOMEM is tvg.Status.ENOMEM
+    p1, p2, _ = config_a()
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(p1[:3], p2[:3])
+    assert e.value.status is tvg.Status.EINVAL
+    unknown = tvg.TvgError(99)  # a code newer than the bindings stays an int
+    assert unknown.status == 99 and not isinstance(unknown.status, tvg.Status)
+    assert str(unknown) == _lib.lib.tvg_strerror(99).decode()
+
+
+def test_defaults_are_the_librarys():
+    # no option default is written in Python: each is None ("the library's"), a method name or a
+    # flag, so that the *_options_init functions are the one source
+    import inspect
+    for name in tvg.__all__:
+        f = getattr(tvg, name)
+        if inspect.isfunction(f):
+            for p in inspect.signature(f).parameters.values():
+                if p.default is not inspect.Parameter.empty:
+                    assert p.default is None or isinstance(p.default, (bool, str)), (name, p)
+    # and the defaults give the C calls with NULL options
+    p1, p2, H = config_a()
+    rng = np.random.default_rng(4)
+    q2 = p2 + rng.normal(0, 0.5, p2.shape)
+    H_raw = np.empty((3, 3))
+    assert _lib.lib.tvg_homography_robust(p1, q2, len(p1), None, None, H_raw, None, None) == 0
+    assert np.array_equal(tvg.homography_robust(p1, q2)[0], H_raw)
+    f0 = _lib.homography_options().f0
+    assert tvg.homography_kcr(p1, p2, H) == tvg.homography_kcr(p1, p2, H, f0=f0)
+    assert tvg.homography_error(H_raw, H) == tvg.homography_error(H_raw, H, f0=f0)
+
+
+def test_given_options_override_only_their_fields():
+    from tvg import api
+    default, opt = _lib.correct_options(), api._options(_lib.correct_options, tol=1e-3, f0=None)
+    assert opt.tol == 1e-3 and (opt.f0, opt.max_iter) == (default.f0, default.max_iter)
+    ropt = api._options(_lib.robust_options, seed=5, refine_method=tvg.HomographyMethod.DLT)
+    assert (ropt.seed, ropt.refine_method) == (5, 1)
+    assert ropt.threshold == _lib.robust_options().threshold
+    # an option given through the API reaches the library: one FNS iteration cannot converge
+    p1, p2, _ = config_a()
+    rng = np.random.default_rng(5)
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.homography(p1 + rng.normal(0, 1, p1.shape), p2, method="fns", max_iter=1)
+    assert e.value.status is tvg.Status.ENOCONVERGE
+
+
+def epipole_case():
+    """F of stereo() and its points, the first moved onto the epipole of image 1."""
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    e1 = P1 @ np.linalg.svd(P2)[2][-1]  # the image of P2's centre
+    p = x1.copy()
+    p[0] = e1[:2] / e1[2]
+    return F, p, x2
+
+
+def test_correct_full_output_raises_on_call_failures():
+    # full_output reports the points' statuses, never hides a failure of the call itself
+    F, p, x2 = epipole_case()
+    rank1 = np.outer([1.0, 2.0, 3.0], [1e-3, -2e-3, 1.0])
+    for bad_F in [F + np.eye(3), rank1]:
+        with pytest.raises(tvg.TvgError) as e:
+            tvg.correct_matches(bad_F, p, x2, method="hartley_sturm", full_output=True)
+        assert e.value.status is tvg.Status.EINVAL
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.correct_matches(F, p, x2, tol=-1.0, full_output=True)
+    assert e.value.status is tvg.Status.EINVAL
+
+
+def test_correct_full_output_reports_point_failures():
+    F, p, x2 = epipole_case()
+    q1, q2, err, status = tvg.correct_matches(F, p, x2, method="hartley_sturm", full_output=True)
+    assert status[0] == tvg.Status.EDEGENERATE and (status[1:] == tvg.Status.OK).all()
+    assert np.array_equal(q1[0], p[0]) and np.array_equal(q2[0], x2[0]) and err[0] == 0
+    with pytest.raises(tvg.TvgError) as e:
+        tvg.correct_matches(F, p, x2, method="hartley_sturm")
+    assert e.value.status is tvg.Status.EDEGENERATE
+    # optimal correction has no singularity at the epipole
+    assert (tvg.correct_matches(F, p, x2, full_output=True)[3] == tvg.Status.OK).all()
+
+
+@pytest.mark.parametrize("bad", [False, True])
+def test_correct_result_rule(bad):
+    """The C rule the binding relies on: a call that fails leaves the result struct as
+    tvg_correct_result_init made it; a processed call counts its failed points."""
+    F, p, x2 = epipole_case()
+    F = F + np.eye(3) if bad else F
+    res = _lib.correct_result()
+    q1, q2 = np.empty_like(p), np.empty_like(x2)
+    st = _lib.lib.tvg_correct_matches(F, p, x2, len(p), tvg.CorrectMethod.HARTLEY_STURM, None,
+                                      q1, q2, None, None, ctypes.byref(res))
+    if bad:
+        assert st == tvg.Status.EINVAL and res.n_failed == 0 and res.max_iterations == 0
+    else:
+        assert st == tvg.Status.EDEGENERATE and res.n_failed == 1
+
+
+def test_points_processed_by_n_failed_not_by_status():
+    # the codes a point can fail with are also call-level codes; n_failed decides
+    from tvg import api
+    res = _lib.correct_result()
+    for st in [tvg.Status.ELAPACK, tvg.Status.EDEGENERATE, tvg.Status.ENOCONVERGE]:
+        res.n_failed = 0
+        assert not api._points_processed(st, res)
+        res.n_failed = 1
+        assert api._points_processed(st, res)
+    res.n_failed = 0
+    assert api._points_processed(tvg.Status.OK, res)

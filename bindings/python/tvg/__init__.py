@@ -6,14 +6,29 @@
     H, mask = tvg.homography_robust(p1, p2, threshold=3.0, seed=0)
     q1, q2, sq_err = tvg.correct_matches(F, p1, p2)        # the exact reprojection-error minimum
     X = tvg.triangulate(P1, P2, p1, p2, method="optimal")  # (n, 4) homogeneous
+
+Methods are names ("hyperls") or members of HomographyMethod and CorrectMethod; statuses are
+Status members, the enums of tvg.h.
 """
-from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, TvgError, correct_matches,
-                  fundamental_from_cameras, homography, homography_error, homography_kcr,
-                  homography_robust,
-                  triangulate, version)
+from importlib import metadata
 
-__version__ = "0.1.0"
+from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, CorrectMethod, HomographyMethod, Status,
+                  TvgError, correct_matches, fundamental_from_cameras, homography,
+                  homography_error, homography_kcr, homography_robust, triangulate, version)
 
-__all__ = ["TvgError", "homography", "homography_robust", "homography_kcr", "homography_error", "correct_matches",
+
+def _installed_version():
+    """The version pip recorded at install, which setup.py read from include/tvg.h: the one
+    source of the version, not repeated here."""
+    try:
+        return metadata.version("tvg")
+    except metadata.PackageNotFoundError:  # imported from a source tree never built or installed
+        return "0+unknown"
+
+
+__version__ = _installed_version()
+
+__all__ = ["TvgError", "Status", "HomographyMethod", "CorrectMethod", "homography",
+           "homography_robust", "homography_kcr", "homography_error", "correct_matches",
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
            "CORRECT_METHODS", "__version__"]
