@@ -70,70 +70,54 @@ static void pinv2_fix_lanes(const tvg__vec V[6], tvg__vec W[6], tvg__mask bad)
     }
 }
 
-void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
-                         const double hn[9], int want_l, double X[81], double *sampson,
-                         double *d2_each)
+/* One lane pair of points: the weight congruence S (with L's term when want_l) added to the
+   Kronecker accumulators, and each point's squared Sampson distance di. */
+TVG__INLINE tvg__vec accumulate_pair(const double hn[9], tvg__vec x, tvg__vec y, tvg__vec u,
+                                     tvg__vec v, tvg__vec wt, int want_l, tvg__vec acc[6][6],
+                                     tvg__vec accr[6])
 {
-    tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
-    const double s = 1.0 / f0;
-    size_t a;
-    int p, q, i, j, r, t;
+    const tvg__vec zz[5] = {x * x, x * y, x, y * y, y};
+    const tvg__vec hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
+                            hn[6] * x + hn[7] * y + hn[8]};
+    /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
+    const tvg__vec e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
+    const tvg__vec g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
+    const tvg__vec g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
+    tvg__vec V[6], W[6], vw[3], S[6], di;
+    tvg__mask bad;
+    int i, p, q;
+    for (i = 0; i < 6; i++)
+        V[i] = TVG__VDUP(0.0);
+    add_outer_sym(g0, V);
+    add_outer_sym(g1, V);
+    add_cross_gram(hz, 1, V);
+    bad = tvg__sym3_pinv2_fast(V, W);
+    if (TVG__ANY(bad))
+        pinv2_fix_lanes(V, W, bad);
+    vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
+    vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
+    vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
+    di = e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2];
+    skew_congruence(W, u, v, S);
+    if (want_l) {
+        const tvg__vec rv[3] = {wt * (vw[1] - vw[2] * v), wt * (vw[2] * u - vw[0]),
+                                wt * (vw[0] * v - vw[1] * u)}; /* A^T v = v x w */
+        add_cross_gram(vw, -1, S);
+        add_outer_sym(rv, accr);
+    }
     for (p = 0; p < 6; p++) {
-        accr[p] = TVG__VDUP(0.0);
-        for (q = 0; q < 6; q++)
-            acc[p][q] = TVG__VDUP(0.0);
+        const tvg__vec sp = wt * S[p];
+        for (q = 0; q < 5; q++)
+            acc[p][q] += sp * zz[q];
+        acc[p][5] += sp;
     }
-    for (a = 0; a < n; a += TVG__LANES) {
-        /* An odd last point fills both lanes and counts once. */
-        const size_t b = (a + 1 < n) ? a + 1 : a;
-        const tvg__vec wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
-        const tvg__vec x = tvg__vset(p1[2 * a], p1[2 * b]) * s;
-        const tvg__vec y = tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s;
-        const tvg__vec u = tvg__vset(p2[2 * a], p2[2 * b]) * s;
-        const tvg__vec v = tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s;
-        const tvg__vec zz[5] = {x * x, x * y, x, y * y, y};
-        const tvg__vec hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
-                                hn[6] * x + hn[7] * y + hn[8]};
-        /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
-        const tvg__vec e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
-        const tvg__vec g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
-        const tvg__vec g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
-        tvg__vec V[6], W[6], vw[3], S[6];
-        tvg__mask bad;
-        for (i = 0; i < 6; i++)
-            V[i] = TVG__VDUP(0.0);
-        add_outer_sym(g0, V);
-        add_outer_sym(g1, V);
-        add_cross_gram(hz, 1, V);
-        bad = tvg__sym3_pinv2_fast(V, W);
-        if (TVG__ANY(bad))
-            pinv2_fix_lanes(V, W, bad);
-        vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
-        vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
-        vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
-        {
-            const tvg__vec di = e[0] * vw[0] + e[1] * vw[1] + e[2] * vw[2];
-            d2 += wt * di;
-            if (d2_each) {
-                d2_each[a] = TVG__LANE(di, 0);
-                if (TVG__LANES > 1 && b != a)
-                    d2_each[b] = TVG__LANE(di, TVG__LANES - 1);
-            }
-        }
-        skew_congruence(W, u, v, S);
-        if (want_l) {
-            const tvg__vec rv[3] = {wt * (vw[1] - vw[2] * v), wt * (vw[2] * u - vw[0]),
-                                    wt * (vw[0] * v - vw[1] * u)}; /* A^T v = v x w */
-            add_cross_gram(vw, -1, S);
-            add_outer_sym(rv, accr);
-        }
-        for (p = 0; p < 6; p++) {
-            const tvg__vec sp = wt * S[p];
-            for (q = 0; q < 5; q++)
-                acc[p][q] += sp * zz[q];
-            acc[p][5] += sp;
-        }
-    }
+    return di;
+}
+
+/* X from the accumulated Kronecker factors, both lanes summed. */
+static void expand_kronecker(tvg__vec acc[6][6], const tvg__vec accr[6], int want_l, double X[81])
+{
+    int i, j, r, t;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (r = 0; r < 3; r++)
@@ -148,6 +132,38 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
                     }
                     X[9 * (3 * i + r) + 3 * j + t] = xv;
                 }
+}
+
+void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
+                         const double hn[9], int want_l, double X[81], double *sampson,
+                         double *d2_each)
+{
+    tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
+    const double s = 1.0 / f0;
+    size_t a;
+    int p, q;
+    for (p = 0; p < 6; p++) {
+        accr[p] = TVG__VDUP(0.0);
+        for (q = 0; q < 6; q++)
+            acc[p][q] = TVG__VDUP(0.0);
+    }
+    for (a = 0; a < n; a += TVG__LANES) {
+        /* An odd last point fills both lanes and counts once. */
+        const size_t b = (a + 1 < n) ? a + 1 : a;
+        const tvg__vec wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
+        const tvg__vec di = accumulate_pair(hn, tvg__vset(p1[2 * a], p1[2 * b]) * s,
+                                            tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s,
+                                            tvg__vset(p2[2 * a], p2[2 * b]) * s,
+                                            tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s, wt,
+                                            want_l, acc, accr);
+        d2 += wt * di;
+        if (d2_each) {
+            d2_each[a] = TVG__LANE(di, 0);
+            if (TVG__LANES > 1 && b != a)
+                d2_each[b] = TVG__LANE(di, TVG__LANES - 1);
+        }
+    }
+    expand_kronecker(acc, accr, want_l, X);
     if (sampson) {
         double sum = 0;
         int lane;
