@@ -67,7 +67,7 @@ int tvg__cameras_fundamental(const double P1[12], const double P2[12], double F[
                 s += P1[4 * i + k] * P1[4 * j + k];
             PPt[3 * i + j] = s;
         }
-    if (!(fabs(tvg__inv3(PPt, inv)) > 0))
+    if (!tvg__inv3(PPt, inv))
         return TVG_EDEGENERATE;
     for (i = 0; i < 4; i++) /* Pp = P1^+, 4x3 */
         for (j = 0; j < 3; j++)

@@ -54,7 +54,7 @@ static int basis(const double *x, double A[9])
     const double m[9] = {x[0], x[2], x[4], x[1], x[3], x[5], 1, 1, 1};
     double inv[9], l[3];
     int i, j;
-    if (!(fabs(tvg__inv3(m, inv)) > 0))
+    if (!tvg__inv3(m, inv))
         return 0;
     for (i = 0; i < 3; i++)
         l[i] = inv[3 * i] * x[6] + inv[3 * i + 1] * x[7] + inv[3 * i + 2];
@@ -69,7 +69,7 @@ static int solve(const double *x1, const double *x2, double *h)
 {
     double A[9], B[9], Ai[9];
     int i, j, k;
-    if (!basis(x1, A) || !basis(x2, B) || !(fabs(tvg__inv3(A, Ai)) > 0))
+    if (!basis(x1, A) || !basis(x2, B) || !tvg__inv3(A, Ai))
         return 0;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {

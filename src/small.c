@@ -8,7 +8,7 @@
 #include "small.h"
 #include "sym3.h"
 
-double tvg__inv3(const double a[9], double inv[9])
+int tvg__inv3(const double a[9], double inv[9])
 {
     const double c0 = a[4] * a[8] - a[5] * a[7], c1 = a[5] * a[6] - a[3] * a[8],
                  c2 = a[3] * a[7] - a[4] * a[6];
@@ -24,7 +24,7 @@ double tvg__inv3(const double a[9], double inv[9])
     inv[6] = c2 / det;
     inv[7] = (a[1] * a[6] - a[0] * a[7]) / det;
     inv[8] = (a[0] * a[4] - a[1] * a[3]) / det;
-    return det;
+    return fabs(det) > 0;
 }
 
 /* Cyclic Jacobi: eigenvalues d, eigenvectors in the columns of e (row-major). */

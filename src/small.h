@@ -6,8 +6,8 @@
 #ifndef TVG_SMALL_H
 #define TVG_SMALL_H
 
-/* inv = a^-1; returns det(a), and 0 (inv untouched) when a is singular. */
-double tvg__inv3(const double a[9], double inv[9]);
+/* inv = a^-1: returns 1, or 0 when det(a) is zero (inv untouched) or not finite. */
+int tvg__inv3(const double a[9], double inv[9]);
 
 /* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (V with its smallest
    eigenvalue dropped), both packed as (s00, s01, s02, s11, s12, s22). Returns 1, or 0 (W zeroed)
