@@ -16,7 +16,7 @@ START_TEST(test_strerror)
     }
     ck_assert_str_eq(tvg_strerror(99), "unknown error");
     ck_assert_str_ne(tvg_strerror(TVG_EINVAL), tvg_strerror(TVG_EDEGENERATE));
-    /* Pinned values (API.md). */
+    /* Pinned values: tvg.h says they never change (append only). */
     ck_assert_int_eq(TVG_OK, 0);
     ck_assert_int_eq(TVG_EINVAL, 1);
     ck_assert_int_eq(TVG_ESIZE, 2);

@@ -1,5 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Correction to the epipolar constraint and triangulation (paper 001; SPEC.md sections 3-6). */
+/* Correction to the epipolar constraint and triangulation (Kanatani, Sugaya and Niitsuma,
+   "Triangulation from Two Views Revisited: Hartley-Sturm vs. Optimal Correction", BMVC 2008;
+   SPEC.md sections 3-6). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -54,7 +54,8 @@ static inline double sim_gauss(sim_rng *r)
     return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
 }
 
-/* The paper's true normalised homography and scale constant. */
+/* The true normalised homography and scale constant of Niitsuma, Rangarajan and Kanatani
+   (SSII 2010). */
 static const double SIM_HN[9] = {0.431, 0.260, -0.433, 0.260, 0.431, -0.433, 0.209, 0.209, -0.178};
 #define SIM_F0 600.0
 
@@ -135,9 +136,10 @@ static inline void sim_noise(sim_rng *r, const double *p, double *q, size_t n, d
         q[i] = p[i] + sigma * sim_gauss(r);
 }
 
-/* ---- paper 001 (SPEC.md section 6): two cameras viewing a planar 11x11 grid ------------------ */
-/* 400x400 images, focal length 1200 px, principal point at the centre (200, 200), pixel origin at
-   the top-left corner; camera 1 at the origin looking along +Z; the grid on the plane
+/* ---- SPEC.md section 6: two cameras viewing a planar 11x11 grid ------------------------------ */
+/* The set-up of Kanatani, Sugaya and Niitsuma (BMVC 2008): 400x400 images, focal length 1200 px,
+   principal point at the centre (200, 200), pixel origin at the top-left corner; camera 1 at the
+   origin looking along +Z; the grid on the plane
    Z = 10 + 0.1 X, X, Y in [-1.2, 1.2]. P = K R [I | -C]:
    SIM_LATERAL: camera 2 at C = (2, 0.2, 0.3), turned 11 degrees about Y towards the grid: both
    epipoles far outside the images ("stable").
