@@ -206,21 +206,75 @@ START_TEST(test_nearly_rank2_camera)
 }
 END_TEST
 
-/* Coordinates beyond 1e30 f0, which would overflow, are refused. */
+/* Coordinates beyond 1e30 f0 are refused (TVG_EINVAL) by every entry point that takes points: the
+   homography moments are sixth powers of x / f0 and would overflow. The value used, 1e33 with
+   f0 = 600 (1.7e30 f0), is just past that limit, where the arithmetic does not yet overflow: only
+   the coordinate check can refuse it (with that check disabled, every case here fails: the
+   homography calls return EDEGENERATE or OK, the others OK). At 1e300 the homography moments
+   overflow and the linear algebra's finiteness checks refuse them anyway, so a test there passes
+   without the coordinate check. Each entry point is first called on the valid data (TVG_OK), then
+   with one coordinate of image 1, then of image 2, replaced; the outputs are separate buffers
+   overlapping no input (tvg_correct_matches refuses overlap before it looks at coordinates), and
+   nothing may be written. */
+enum { ABS_ESTIMATE, ABS_KCR, ABS_ROBUST, ABS_CORRECT, ABS_DLT, ABS_OPTIMAL, ABS_N };
+static const char *const ABS_NAME[ABS_N] = {"tvg_homography_estimate", "tvg_homography_kcr",
+                                            "tvg_homography_robust",   "tvg_correct_matches",
+                                            "tvg_triangulate_dlt",     "tvg_triangulate_optimal"};
+#define ABS_SENT 31337.0
+#define ABS_OUT (4 * SIM_N)
+
+static int absurd_call(int entry, const double *p1, const double *p2, const double Ht[9],
+                       const sim_stereo *s, const double F[9], double *out)
+{
+    switch (entry) {
+    case ABS_ESTIMATE:
+        return tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, out, NULL);
+    case ABS_KCR:
+        return tvg_homography_kcr(p1, p2, SIM_N, Ht, SIM_F0, out, out + 1);
+    case ABS_ROBUST:
+        return tvg_homography_robust(p1, p2, SIM_N, NULL, NULL, out, NULL, NULL);
+    case ABS_CORRECT:
+        return tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, out,
+                                   out + 2 * SIM_N, NULL, NULL, NULL);
+    case ABS_DLT:
+        return tvg_triangulate_dlt(s->P1, s->P2, p1, p2, SIM_N, out);
+    default:
+        return tvg_triangulate_optimal(s->P1, s->P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL,
+                                       out, NULL, NULL);
+    }
+}
+
 START_TEST(test_absurd_coordinates)
 {
-    double p1[2 * SIM_N], p2[2 * SIM_N], Ht[9], H[9], q1[2 * SIM_N], q2[2 * SIM_N], F[9];
+    static const double bad[2] = {1e33, -1e33}; /* image 1, image 2 */
+    static const int index[2] = {7, 12};          /* y of point 3, x of point 6 */
+    const int entry = _i;
+    double a1[2 * SIM_N], a2[2 * SIM_N], Ht[9], F[9], q1[2 * SIM_N], q2[2 * SIM_N], out[ABS_OUT];
+    const double *p1 = a1, *p2 = a2;
     sim_stereo s;
-    sim_config_A(p1, p2, Ht);
-    p1[7] = 1e300;
-    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, NULL),
-                     TVG_EINVAL);
+    int img, i, st;
+    sim_config_A(a1, a2, Ht);
     sim_stereo_config(SIM_LATERAL, &s);
-    tvg_fundamental_from_cameras(s.P1, s.P2, F);
-    memcpy(q1, s.p1, sizeof q1);
-    q1[3] = -1e200;
-    ck_assert_int_eq(tvg_correct_matches(F, q1, s.p2, SIM_N, 0, NULL, q2, q2, NULL, NULL, NULL),
-                     TVG_EINVAL);
+    ck_assert_int_eq(tvg_fundamental_from_cameras(s.P1, s.P2, F), TVG_OK);
+    if (entry >= ABS_CORRECT) {
+        p1 = s.p1;
+        p2 = s.p2;
+    }
+    st = absurd_call(entry, p1, p2, Ht, &s, F, out);
+    ck_assert_msg(st == TVG_OK, "%s, valid data (control): status %d", ABS_NAME[entry], st);
+    for (img = 0; img < 2; img++) {
+        memcpy(q1, p1, sizeof q1);
+        memcpy(q2, p2, sizeof q2);
+        (img == 0 ? q1 : q2)[index[img]] = bad[img];
+        for (i = 0; i < ABS_OUT; i++)
+            out[i] = ABS_SENT;
+        st = absurd_call(entry, q1, q2, Ht, &s, F, out);
+        ck_assert_msg(st == TVG_EINVAL, "%s, coordinate %g in image %d: status %d, want EINVAL",
+                      ABS_NAME[entry], bad[img], img + 1, st);
+        for (i = 0; i < ABS_OUT; i++)
+            ck_assert_msg(out[i] == ABS_SENT, "%s, coordinate %g in image %d: output written",
+                          ABS_NAME[entry], bad[img], img + 1);
+    }
 }
 END_TEST
 
@@ -235,7 +289,7 @@ Suite *edges_suite(void)
     tcase_add_test(tc, test_homography_nearly_coincident);
     tcase_add_test(tc, test_correct_megapixel_coordinates);
     tcase_add_test(tc, test_nearly_rank2_camera);
-    tcase_add_test(tc, test_absurd_coordinates);
+    tcase_add_loop_test(tc, test_absurd_coordinates, 0, ABS_N);
     suite_add_tcase(s, tc);
     return s;
 }
