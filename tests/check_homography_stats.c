@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Statistical accuracy with fixed seeds (SPEC.md section 2): E of eq. 46 over Monte-Carlo trials
-   against the KCR lower bound. The bounds asserted are the issue's; the Monte-Carlo spread of E
-   at 500 trials is about 3%. */
+   against the KCR lower bound. Each test says what its bounds rest on; the Monte-Carlo spread of
+   E at 500 trials is about 3%. */
 #include <math.h>
 #include <stdio.h>
 
@@ -57,17 +57,40 @@ START_TEST(test_config_a_sigma1_bounds)
 }
 END_TEST
 
+/* Configuration C (strong perspective): FNS started from HyperLS converges in every trial, and the
+   ratios E/KCR are what the theory says (SPEC.md section 2, the README's "Which method" table):
+   - FNS, the maximum-likelihood estimate, attains the KCR bound to first order: 0.85 <= E/KCR <=
+     1.10, 1.10 being 3 Monte-Carlo spreads above the bound. The bound holds for unbiased
+     estimators and ML is unbiased only to first order, so at these sigma E may fall a little
+     below it, never far (measured here 1.01-1.04; over 40 other seeds of 500 trials 0.92-1.08).
+     Non-convergence, or a wrong step, leaves E near HyperLS's 2.
+   - HyperLS shares the first-order covariance of the algebraic methods (eq. 34), which predicts
+     1.98 KCR in C ("about 2x" in the README): 1.7 <= E/KCR <= 2.3, i.e. that prediction +-15%
+     (measured 1.98-2.14; over 40 seeds 1.87-2.17). Above it means an accuracy regression; below,
+     that HyperLS no longer is the method documented.
+   - LS is dominated by its bias in C (SPEC.md: 6.3 KCR at sigma 0.5, 17.8 at 1):
+     E_LS >= 2 E_HyperLS (measured 3.1-8.8 times; over 40 seeds at least 2.9). HyperLS below LS
+     is the paper's claim.
+   No method may fail on these data (the non-iterative ones have no failure mode here). */
 START_TEST(test_config_c_fns_from_hyperls_converges)
 {
-    const int methods[1] = {TVG_HOMOGRAPHY_FNS};
+    const int methods[3] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS};
     static const double sigmas[] = {0.5, 1.0, 1.5};
-    double E, kcr;
-    int nc, k;
+    double E[3], kcr;
+    int nc[3], k;
     for (k = 0; k < 3; k++) {
-        run(sim_config_C, sigmas[k], methods, 1, &E, &nc, &kcr, 77 + (uint64_t)k);
-        printf("config C, sigma %.1f: FNS from HyperLS failed %d of %d, E/KCR %.3f\n",
-               sigmas[k], nc, TRIALS, E / kcr);
-        ck_assert_int_eq(nc, 0);
+        const double s = sigmas[k];
+        run(sim_config_C, s, methods, 3, E, nc, &kcr, 77 + (uint64_t)k);
+        printf("config C, sigma %.1f: FNS from HyperLS failed %d of %d; E/KCR LS %.3f HyperLS "
+               "%.3f FNS %.3f\n", s, nc[2], TRIALS, E[0] / kcr, E[1] / kcr, E[2] / kcr);
+        ck_assert_msg(nc[2] == 0, "C %.1f: FNS failed in %d trials", s, nc[2]);
+        ck_assert_msg(nc[0] + nc[1] == 0, "C %.1f: LS failed %d, HyperLS %d", s, nc[0], nc[1]);
+        ck_assert_msg(E[2] <= 1.10 * kcr && E[2] >= 0.85 * kcr, "C %.1f: FNS %g KCR", s,
+                      E[2] / kcr);
+        ck_assert_msg(E[1] <= 2.3 * kcr && E[1] >= 1.7 * kcr, "C %.1f: HyperLS %g KCR", s,
+                      E[1] / kcr);
+        ck_assert_msg(E[0] >= 2 * E[1], "C %.1f: LS %g KCR not above 2x HyperLS %g KCR", s,
+                      E[0] / kcr, E[1] / kcr);
     }
 }
 END_TEST
