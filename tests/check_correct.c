@@ -11,6 +11,9 @@
 
 #define NP SIM_N
 
+static const int CMETHODS[3] = {TVG_CORRECT_OPTIMAL, TVG_CORRECT_FIRST_ORDER,
+                                TVG_CORRECT_HARTLEY_STURM};
+
 /* F = K^-T [t]x R K^-1 with t = -R C: the textbook formula, independent of the library's
    [e2]x P2 P1^+. */
 static void textbook_f(const sim_stereo *s, double F[9])
@@ -96,8 +99,8 @@ START_TEST(test_noise_free_points_stay)
     for (cfg = 0; cfg < 2; cfg++) {
         setup(cfg, &s, F);
         for (m = 0; m < 3; m++) {
-            ck_assert_int_eq(tvg_correct_matches(F, s.p1, s.p2, NP, m, NULL, q1, q2, e, NULL, NULL),
-                             TVG_OK);
+            ck_assert_int_eq(tvg_correct_matches(F, s.p1, s.p2, NP, CMETHODS[m], NULL, q1, q2, e,
+                                                 NULL, NULL), TVG_OK);
             ck_assert(max_abs_diff(q1, s.p1, 2 * NP) < 1e-9 && max_abs_diff(q2, s.p2, 2 * NP) < 1e-9);
             for (i = 0; i < NP; i++)
                 ck_assert(e[i] < 1e-18);
@@ -276,11 +279,13 @@ START_TEST(test_in_place)
     sim_noise(&r, s.p1, p1, NP, 1.0);
     sim_noise(&r, s.p2, p2, NP, 1.0);
     for (m = 0; m < 3; m++) {
+        const int method = CMETHODS[m];
         memcpy(a, p1, sizeof a);
         memcpy(b, p2, sizeof b);
-        ck_assert_int_eq(tvg_correct_matches(F, p1, p2, NP, m, NULL, q1, q2, NULL, NULL, NULL),
+        ck_assert_int_eq(
+            tvg_correct_matches(F, p1, p2, NP, method, NULL, q1, q2, NULL, NULL, NULL), TVG_OK);
+        ck_assert_int_eq(tvg_correct_matches(F, a, b, NP, method, NULL, a, b, NULL, NULL, NULL),
                          TVG_OK);
-        ck_assert_int_eq(tvg_correct_matches(F, a, b, NP, m, NULL, a, b, NULL, NULL, NULL), TVG_OK);
         ck_assert(memcmp(a, q1, sizeof a) == 0 && memcmp(b, q2, sizeof b) == 0);
     }
 }
@@ -297,10 +302,10 @@ START_TEST(test_triangulation)
         setup(cfg, &s, F);
         /* noise-free: both methods recover the true points */
         ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, s.p1, s.p2, NP, X), TVG_OK);
-        for (m = -1; m < 3; m++) {
+        for (m = -1; m < 3; m++) { /* -1: the DLT result above, then each method */
             if (m >= 0)
-                ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, s.p1, s.p2, NP, m, NULL, X,
-                                                         NULL, NULL), TVG_OK);
+                ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, s.p1, s.p2, NP, CMETHODS[m],
+                                                         NULL, X, NULL, NULL), TVG_OK);
             for (i = 0; i < NP; i++) {
                 const double *Xt = s.X + 4 * i, nt = sqrt(Xt[0] * Xt[0] + Xt[1] * Xt[1] +
                                                           Xt[2] * Xt[2] + 1);

@@ -11,6 +11,8 @@
 
 static const int HMETHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
                                TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
+static const int CMETHODS[] = {TVG_CORRECT_OPTIMAL, TVG_CORRECT_FIRST_ORDER,
+                               TVG_CORRECT_HARTLEY_STURM};
 
 static void mat3(const double A[9], const double B[9], double C[9])
 {
@@ -56,7 +58,7 @@ START_TEST(test_homography_megapixel_coordinates)
     for (m = 0; m < 6; m++) {
         ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, HMETHODS[m], &o, H, NULL), TVG_OK);
         ck_assert_int_eq(tvg_homography_error(H, Ht, o.f0, &err), TVG_OK);
-        ck_assert_msg(err < 1e-9, "method %d: %g", m, err);
+        ck_assert_msg(err < 1e-9, "method %d: %g", HMETHODS[m], err);
     }
 }
 END_TEST
@@ -125,7 +127,7 @@ START_TEST(test_homography_nearly_coincident)
         for (m = 0; m < 6; m++) {
             const int st = tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL);
             if (eps < 1e-6)
-                ck_assert_msg(st == TVG_EDEGENERATE, "eps %g method %d: %d", eps, m, st);
+                ck_assert_msg(st == TVG_EDEGENERATE, "eps %g method %d: %d", eps, HMETHODS[m], st);
             else
                 expect_bounded(st, H, Ht, 600, 1e-2, "nearly coincident", HMETHODS[m]);
         }
@@ -158,13 +160,14 @@ START_TEST(test_correct_megapixel_coordinates)
     o.f0 = 600 * k;
     o.tol = 1e-9 * k;
     for (m = 0; m < 3; m++) {
-        ck_assert_int_eq(tvg_correct_matches(F, p1, p2, SIM_N, m, NULL, q1, q2, NULL, NULL, NULL),
-                         TVG_OK);
-        ck_assert_int_eq(tvg_correct_matches(Fs, a1, a2, SIM_N, m, &o, b1, b2, NULL, NULL, NULL),
-                         TVG_OK);
+        const int method = CMETHODS[m];
+        ck_assert_int_eq(
+            tvg_correct_matches(F, p1, p2, SIM_N, method, NULL, q1, q2, NULL, NULL, NULL), TVG_OK);
+        ck_assert_int_eq(
+            tvg_correct_matches(Fs, a1, a2, SIM_N, method, &o, b1, b2, NULL, NULL, NULL), TVG_OK);
         for (i = 0; i < 2 * SIM_N; i++) {
-            ck_assert_msg(fabs(b1[i] / k - q1[i]) < 1e-8, "method %d", m);
-            ck_assert_msg(fabs(b2[i] / k - q2[i]) < 1e-8, "method %d", m);
+            ck_assert_msg(fabs(b1[i] / k - q1[i]) < 1e-8, "method %d", method);
+            ck_assert_msg(fabs(b2[i] / k - q2[i]) < 1e-8, "method %d", method);
         }
     }
 }

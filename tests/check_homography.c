@@ -326,6 +326,8 @@ END_TEST
 
 START_TEST(test_fns_options)
 {
+    static const int starts[4] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
+                                  TVG_HOMOGRAPHY_HYPERLS};
     double q1[2 * SIM_N], q2[2 * SIM_N], H[9], H2[9];
     tvg_homography_options o;
     tvg_homography_result res;
@@ -340,12 +342,12 @@ START_TEST(test_fns_options)
     /* Every start converges to the same ML solution. */
     for (init = 0; init < 4; init++) {
         double c1[9], c2[9];
-        o.fns_init = init;
+        o.fns_init = starts[init];
         ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H2, NULL),
                          TVG_OK);
         canon_h(H, c1);
         canon_h(H2, c2);
-        ck_assert_msg(max_abs_diff(c1, c2, 9) < 1e-9, "init %d", init);
+        ck_assert_msg(max_abs_diff(c1, c2, 9) < 1e-9, "fns_init %d", starts[init]);
     }
     o.fns_init = TVG_HOMOGRAPHY_FNS;
     ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_FNS, &o, H2, NULL),

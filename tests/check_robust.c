@@ -135,7 +135,7 @@ START_TEST(test_robust_bad_input)
     o.confidence = 1;
     ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_EINVAL);
     tvg_robust_options_init(&o);
-    o.refine_method = 9;
+    o.refine_method = TVG_HOMOGRAPHY_ONESTEP + 4;
     ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_EINVAL);
     tvg_robust_options_init(&o);
     o.struct_size = 8;

@@ -34,7 +34,7 @@ static void work(job *jb)
     sim_noise(&r, q2, p2, SIM_N, 1.0);
     tvg_homography_options_init(&ho);
     tvg_homography_result_init(&hr);
-    for (m = 0; m <= TVG_HOMOGRAPHY_ONESTEP; m++) {
+    for (m = TVG_HOMOGRAPHY_LS; m <= TVG_HOMOGRAPHY_ONESTEP; m++) {
         *s++ = tvg_homography_estimate(p1, p2, SIM_N, m, &ho, H, &hr);
         memcpy(o, H, sizeof H);
         o += 9;
@@ -65,7 +65,7 @@ static void work(job *jb)
     o += 9;
     tvg_correct_options_init(&co);
     tvg_correct_result_init(&cr);
-    for (m = 0; m <= TVG_CORRECT_HARTLEY_STURM; m++) {
+    for (m = TVG_CORRECT_OPTIMAL; m <= TVG_CORRECT_HARTLEY_STURM; m++) {
         *s++ = tvg_correct_matches(H, p1, p2, SIM_N, m, &co, q1, q2, o + 4 * SIM_N, NULL, &cr);
         memcpy(o, q1, sizeof q1);
         memcpy(o + 2 * SIM_N, q2, sizeof q2);

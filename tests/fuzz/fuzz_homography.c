@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Fuzz target: tvg_homography_estimate (every method and option), tvg_homography_robust,
-   tvg_homography_kcr and tvg_homography_error. Besides not crashing, a success must return a finite, unit-norm H. */
+   tvg_homography_kcr and tvg_homography_error. Besides not crashing, a success must return a
+   finite, unit-norm H. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -16,7 +17,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_input in = {data, size, {0, 0, 0, 0}};
     double p1[2 * MAXN], p2[2 * MAXN], H[9] = {0}, H2[9], rms, cov[81], err;
     const size_t n = fuzz_byte(&in) % (MAXN + 1);
-    const int method = (int)(fuzz_byte(&in) % 8) - 1;
+    /* every method and one number outside the enum on either side: LS - 1 .. ONESTEP + 1 */
+    const int method = TVG_HOMOGRAPHY_LS - 1 +
+                       (int)(fuzz_byte(&in) % (TVG_HOMOGRAPHY_ONESTEP - TVG_HOMOGRAPHY_LS + 3));
     const unsigned flags = fuzz_byte(&in);
     tvg_homography_options opt;
     tvg_homography_result res;
@@ -29,8 +32,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         opt.tol = fuzz_double(&in);
     if (flags & 4)
         opt.max_iter = (int32_t)(fuzz_byte(&in) % 8) - 1;
-    if (flags & 8)
-        opt.fns_init = (int32_t)(fuzz_byte(&in) % 7) - 1;
+    if (flags & 8) /* LS - 1 .. ONESTEP: the valid starts LS .. HYPERLS and invalid ones */
+        opt.fns_init = TVG_HOMOGRAPHY_LS - 1 +
+                       (int32_t)(fuzz_byte(&in) % (TVG_HOMOGRAPHY_ONESTEP - TVG_HOMOGRAPHY_LS + 2));
     if (flags & 16)
         opt.struct_size = (uint32_t)fuzz_byte(&in);
     fuzz_fill(&in, p1, 2 * n);
