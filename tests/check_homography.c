@@ -423,114 +423,375 @@ START_TEST(test_linalg_fallbacks)
 }
 END_TEST
 
-/* ---- bad input: its status, and nothing written ------------------------------------------------ */
-static void fill_sentinel(double *H, tvg_homography_result *res)
+/* ---- bad input: tables of cases, each its status and nothing written ------------------------- */
+/* Each case starts from valid arguments (configuration A, every method, default options, an H
+   and a result to write), changes one thing and names it; the first row is the unchanged
+   control, which must succeed, so that each other row fails by its change alone. */
+#define HSENT 12345.0
+
+typedef struct hcall {
+    const double *p1, *p2;
+    size_t n;
+    int method;
+    const tvg_homography_options *opt;
+    double *H;
+    tvg_homography_result *res;
+    /* the valid data, and storage a case may point the arguments at */
+    double b1[2 * SIM_N], b2[2 * SIM_N], Ht[9];
+    double q[2 * SIM_N], a1[2 * 12], a2[2 * 12], Hbuf[9];
+    tvg_homography_options o;
+    tvg_homography_result r;
+} hcall;
+
+static void hcall_setup(hcall *c, int method)
 {
     int i;
+    sim_config_A(c->b1, c->b2, c->Ht);
+    c->p1 = c->b1;
+    c->p2 = c->b2;
+    c->n = SIM_N;
+    c->method = method;
+    c->opt = NULL;
     for (i = 0; i < 9; i++)
-        H[i] = 12345.0;
-    tvg_homography_result_init(res);
-    res->iterations = -7;
-    res->residual_rms = -7;
+        c->Hbuf[i] = HSENT;
+    c->H = c->Hbuf;
+    tvg_homography_result_init(&c->r);
+    c->r.iterations = -7;
+    c->r.residual_rms = -7;
+    c->res = &c->r;
+    tvg_homography_options_init(&c->o);
 }
 
-static void expect_status(const double *p1, const double *p2, size_t n, int method,
-                          const tvg_homography_options *o, int want, const char *what)
+static void h_valid(hcall *c) { (void)c; }
+static void h_null_p1(hcall *c) { c->p1 = NULL; }
+static void h_null_p2(hcall *c) { c->p2 = NULL; }
+static void h_null_h(hcall *c) { c->H = NULL; }
+static void h_n3(hcall *c) { c->n = 3; }
+static void h_n0(hcall *c) { c->n = 0; }
+static void h_nan(hcall *c)
 {
-    double H[9];
-    tvg_homography_result res;
+    memcpy(c->q, c->b1, sizeof c->q);
+    c->q[17] = NAN;
+    c->p1 = c->q;
+}
+static void h_inf(hcall *c)
+{
+    memcpy(c->q, c->b2, sizeof c->q);
+    c->q[17] = -INFINITY;
+    c->p2 = c->q;
+}
+static void h_line(double *q)
+{
     int i;
-    fill_sentinel(H, &res);
-    i = tvg_homography_estimate(p1, p2, n, method, o, H, &res);
-    ck_assert_msg(i == want, "%s: status %d, want %d", what, i, want);
-    for (i = 0; i < 9; i++)
-        ck_assert_msg(H[i] == 12345.0, "%s: H written", what);
-    ck_assert_msg(res.iterations == -7 && res.residual_rms == -7, "%s: result written", what);
+    for (i = 0; i < SIM_N; i++) {
+        q[2 * i] = 3.0 * i;
+        q[2 * i + 1] = 10.0 + 0.5 * i;
+    }
+}
+static void h_collinear1(hcall *c)
+{
+    h_line(c->q);
+    c->p1 = c->q;
+}
+static void h_collinear2(hcall *c)
+{
+    h_line(c->q);
+    c->p2 = c->q;
+}
+static void h_coincident(hcall *c)
+{
+    int i;
+    for (i = 0; i < SIM_N; i++) {
+        c->q[2 * i] = 5;
+        c->q[2 * i + 1] = 7;
+    }
+    c->p1 = c->p2 = c->q;
+}
+/* only three distinct correspondences (not collinear), each repeated: h is not determined */
+static void h_three_distinct(hcall *c)
+{
+    int i;
+    for (i = 0; i < 12; i++) {
+        memcpy(c->a1 + 2 * i, c->b1 + 2 * (i % 3) * 13, 2 * sizeof(double));
+        memcpy(c->a2 + 2 * i, c->b2 + 2 * (i % 3) * 13, 2 * sizeof(double));
+    }
+    c->p1 = c->a1;
+    c->p2 = c->a2;
+    c->n = 12;
+}
+static void h_unknown_method(hcall *c) { c->method = TVG_HOMOGRAPHY_ONESTEP + 1; }
+static void h_negative_method(hcall *c) { c->method = TVG_HOMOGRAPHY_LS - 1; }
+static void h_opt_size(hcall *c)
+{
+    c->o.struct_size = 8;
+    c->opt = &c->o;
+}
+static void h_f0_zero(hcall *c)
+{
+    c->o.f0 = 0;
+    c->opt = &c->o;
+}
+static void h_f0_nan(hcall *c)
+{
+    c->o.f0 = NAN;
+    c->opt = &c->o;
+}
+static void h_f0_inf(hcall *c)
+{
+    c->o.f0 = INFINITY;
+    c->opt = &c->o;
+}
+static void h_max_iter_zero(hcall *c)
+{
+    c->o.max_iter = 0;
+    c->opt = &c->o;
+}
+static void h_tol_negative(hcall *c)
+{
+    c->o.tol = -1;
+    c->opt = &c->o;
+}
+static void h_tol_nan(hcall *c)
+{
+    c->o.tol = NAN;
+    c->opt = &c->o;
+}
+static void h_fns_init_fns(hcall *c)
+{
+    c->o.fns_init = TVG_HOMOGRAPHY_FNS;
+    c->opt = &c->o;
+}
+static void h_fns_init_negative(hcall *c)
+{
+    c->o.fns_init = TVG_HOMOGRAPHY_LS - 1;
+    c->opt = &c->o;
+}
+static void h_reserved(hcall *c)
+{
+    c->o.reserved = 1;
+    c->opt = &c->o;
+}
+static void h_res_size(hcall *c) { c->r.struct_size = 4; }
+/* A caller built against the first layout (no fns_init) is accepted: the fields past its
+   struct_size are not read. */
+static void h_first_layout(hcall *c)
+{
+    c->o.struct_size = (uint32_t)(offsetof(tvg_homography_options, tol) + sizeof(double));
+    c->o.fns_init = 99; /* not a method: must be ignored */
+    c->o.reserved = 99;
+    c->opt = &c->o;
 }
 
+static const struct {
+    const char *name;
+    void (*mutate)(hcall *);
+    int want;
+} HBAD[] = {
+    {"valid arguments (control)", h_valid, TVG_OK},
+    {"NULL p1", h_null_p1, TVG_EINVAL},
+    {"NULL p2", h_null_p2, TVG_EINVAL},
+    {"NULL H", h_null_h, TVG_EINVAL},
+    {"n = 3", h_n3, TVG_EINVAL},
+    {"n = 0", h_n0, TVG_EINVAL},
+    {"NaN in image 1", h_nan, TVG_EINVAL},
+    {"-Inf in image 2", h_inf, TVG_EINVAL},
+    {"collinear in image 1", h_collinear1, TVG_EDEGENERATE},
+    {"collinear in image 2", h_collinear2, TVG_EDEGENERATE},
+    {"all points coincide", h_coincident, TVG_EDEGENERATE},
+    {"3 distinct correspondences", h_three_distinct, TVG_EDEGENERATE},
+    {"unknown method (ONESTEP + 1)", h_unknown_method, TVG_EINVAL},
+    {"negative method (LS - 1)", h_negative_method, TVG_EINVAL},
+    {"options struct_size 8", h_opt_size, TVG_ESIZE},
+    {"f0 = 0", h_f0_zero, TVG_EINVAL},
+    {"f0 = NaN", h_f0_nan, TVG_EINVAL},
+    {"f0 = Inf", h_f0_inf, TVG_EINVAL},
+    {"max_iter = 0", h_max_iter_zero, TVG_EINVAL},
+    {"tol < 0", h_tol_negative, TVG_EINVAL},
+    {"tol = NaN", h_tol_nan, TVG_EINVAL},
+    {"fns_init = FNS", h_fns_init_fns, TVG_EINVAL},
+    {"fns_init = LS - 1", h_fns_init_negative, TVG_EINVAL},
+    {"reserved = 1", h_reserved, TVG_EINVAL},
+    {"result struct_size 4", h_res_size, TVG_ESIZE},
+    {"options of the first layout (fns_init, reserved past struct_size)", h_first_layout, TVG_OK},
+};
+#define N_HBAD ((int)(sizeof HBAD / sizeof HBAD[0]))
+
+/* Case _i with every method (the method cases replace it: the same call six times). */
 START_TEST(test_bad_input)
 {
-    double p1[2 * SIM_N], p2[2 * SIM_N], H[9], q[2 * SIM_N], rms = -1, err = -1;
-    tvg_homography_options o;
-    tvg_homography_result res;
-    int m, i;
-    sim_config_A(p1, p2, H);
+    int m, i, st;
     for (m = 0; m < NMETHODS; m++) {
-        expect_status(NULL, p2, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NULL p1");
-        expect_status(p1, NULL, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NULL p2");
-        expect_status(p1, p2, 3, METHODS[m], NULL, TVG_EINVAL, "n = 3");
-        expect_status(p1, p2, 0, METHODS[m], NULL, TVG_EINVAL, "n = 0");
-        memcpy(q, p1, sizeof q);
-        q[17] = NAN;
-        expect_status(q, p2, SIM_N, METHODS[m], NULL, TVG_EINVAL, "NaN");
-        q[17] = -INFINITY;
-        expect_status(p2, q, SIM_N, METHODS[m], NULL, TVG_EINVAL, "Inf");
-        /* collinear in image 1, then in image 2 */
-        for (i = 0; i < SIM_N; i++) {
-            q[2 * i] = 3.0 * i;
-            q[2 * i + 1] = 10.0 + 0.5 * i;
-        }
-        expect_status(q, p2, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "collinear 1");
-        expect_status(p1, q, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "collinear 2");
-        /* all points coincide */
-        for (i = 0; i < SIM_N; i++) {
-            q[2 * i] = 5;
-            q[2 * i + 1] = 7;
-        }
-        expect_status(q, q, SIM_N, METHODS[m], NULL, TVG_EDEGENERATE, "coincident");
-        /* only three distinct correspondences (not collinear): h is not determined */
-        {
-            double a1[2 * 12], a2[2 * 12];
-            for (i = 0; i < 12; i++) {
-                memcpy(a1 + 2 * i, p1 + 2 * (i % 3) * 13, 2 * sizeof(double));
-                memcpy(a2 + 2 * i, p2 + 2 * (i % 3) * 13, 2 * sizeof(double));
-            }
-            expect_status(a1, a2, 12, METHODS[m], NULL, TVG_EDEGENERATE, "3 distinct");
-        }
-        tvg_homography_options_init(&o);
-        o.struct_size = 8;
-        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_ESIZE, "struct_size");
-        tvg_homography_options_init(&o);
-        o.f0 = 0;
-        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "f0 = 0");
-        o.f0 = NAN;
-        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "f0 = NaN");
-        tvg_homography_options_init(&o);
-        o.max_iter = 0;
-        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "max_iter = 0");
-        tvg_homography_options_init(&o);
-        o.tol = -1;
-        expect_status(p1, p2, SIM_N, METHODS[m], &o, TVG_EINVAL, "tol < 0");
+        hcall c;
+        hcall_setup(&c, METHODS[m]);
+        HBAD[_i].mutate(&c);
+        st = tvg_homography_estimate(c.p1, c.p2, c.n, c.method, c.opt, c.H, c.res);
+        ck_assert_msg(st == HBAD[_i].want, "%s, method %d: status %d, want %d", HBAD[_i].name,
+                      METHODS[m], st, HBAD[_i].want);
+        if (st == TVG_OK)
+            continue;
+        for (i = 0; i < 9; i++)
+            ck_assert_msg(c.Hbuf[i] == HSENT, "%s, method %d: H written", HBAD[_i].name,
+                          METHODS[m]);
+        ck_assert_msg(c.r.iterations == -7 && c.r.residual_rms == -7,
+                      "%s, method %d: result written", HBAD[_i].name, METHODS[m]);
     }
-    expect_status(p1, p2, SIM_N, 6, NULL, TVG_EINVAL, "unknown method");
-    expect_status(p1, p2, SIM_N, -1, NULL, TVG_EINVAL, "negative method");
-    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 3, NULL, NULL, NULL), TVG_EINVAL);
-    tvg_homography_result_init(&res);
-    res.struct_size = 4;
-    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 3, NULL, H, &res), TVG_ESIZE);
-    /* A caller built against the first layout (no fns_init) is accepted. */
-    tvg_homography_options_init(&o);
-    o.struct_size = (uint32_t)(offsetof(tvg_homography_options, tol) + sizeof(double));
-    o.fns_init = 99;
-    ck_assert_int_eq(tvg_homography_estimate(p1, p2, SIM_N, 4, &o, H, NULL), TVG_OK);
+}
+END_TEST
 
-    /* tvg_homography_kcr and tvg_homography_error */
-    ck_assert_int_eq(tvg_homography_kcr(NULL, p2, SIM_N, H, 600, &rms, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_kcr(p1, p2, 3, H, 600, &rms, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, H, 0, &rms, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, H, 600, NULL, NULL), TVG_EINVAL);
-    memset(q, 0, 9 * sizeof *q);
-    ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, q, 600, &rms, NULL), TVG_EINVAL);
-    ck_assert(rms == -1);
-    ck_assert_int_eq(tvg_homography_error(H, q, 600, &err), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_error(q, H, 600, &err), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_error(H, H, -1, &err), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_error(H, H, 600, NULL), TVG_EINVAL);
-    q[0] = NAN;
-    ck_assert_int_eq(tvg_homography_error(H, q, 600, &err), TVG_EINVAL);
-    ck_assert(err == -1);
-    ck_assert_int_eq(tvg_homography_error(H, H, 600, &err), TVG_OK);
-    ck_assert(err < 1e-15);
+/* tvg_homography_kcr: the true points and H of configuration A, rms and cov to write. */
+typedef struct kcall {
+    const double *p1, *p2, *H;
+    size_t n;
+    double f0, *rms, *cov;
+    double b1[2 * SIM_N], b2[2 * SIM_N], Ht[9], q[2 * SIM_N], G[9], out[82];
+} kcall;
+
+static void k_valid(kcall *c) { (void)c; }
+static void k_null_p1(kcall *c) { c->p1 = NULL; }
+static void k_null_p2(kcall *c) { c->p2 = NULL; }
+static void k_null_h(kcall *c) { c->H = NULL; }
+static void k_null_rms(kcall *c) { c->rms = NULL; }
+static void k_n3(kcall *c) { c->n = 3; }
+static void k_f0_zero(kcall *c) { c->f0 = 0; }
+static void k_f0_nan(kcall *c) { c->f0 = NAN; }
+static void k_zero_h(kcall *c)
+{
+    memset(c->G, 0, sizeof c->G);
+    c->H = c->G;
+}
+static void k_nan_h(kcall *c)
+{
+    memcpy(c->G, c->Ht, sizeof c->G);
+    c->G[4] = NAN;
+    c->H = c->G;
+}
+static void k_inf_point(kcall *c)
+{
+    memcpy(c->q, c->b2, sizeof c->q);
+    c->q[30] = INFINITY;
+    c->p2 = c->q;
+}
+static void k_collinear(kcall *c)
+{
+    h_line(c->q);
+    c->p1 = c->q;
+}
+
+static const struct {
+    const char *name;
+    void (*mutate)(kcall *);
+    int want;
+} KBAD[] = {
+    {"valid arguments (control)", k_valid, TVG_OK},
+    {"NULL p1", k_null_p1, TVG_EINVAL},
+    {"NULL p2", k_null_p2, TVG_EINVAL},
+    {"NULL H", k_null_h, TVG_EINVAL},
+    {"NULL rms", k_null_rms, TVG_EINVAL},
+    {"n = 3", k_n3, TVG_EINVAL},
+    {"f0 = 0", k_f0_zero, TVG_EINVAL},
+    {"f0 = NaN", k_f0_nan, TVG_EINVAL},
+    {"zero H", k_zero_h, TVG_EINVAL},
+    {"NaN in H", k_nan_h, TVG_EINVAL},
+    {"Inf in image 2", k_inf_point, TVG_EINVAL},
+    {"collinear in image 1", k_collinear, TVG_EDEGENERATE},
+};
+#define N_KBAD ((int)(sizeof KBAD / sizeof KBAD[0]))
+
+START_TEST(test_kcr_bad_input)
+{
+    kcall c;
+    int i, st;
+    sim_config_A(c.b1, c.b2, c.Ht);
+    c.p1 = c.b1;
+    c.p2 = c.b2;
+    c.H = c.Ht;
+    c.n = SIM_N;
+    c.f0 = SIM_F0;
+    for (i = 0; i < 82; i++)
+        c.out[i] = HSENT;
+    c.rms = c.out;
+    c.cov = c.out + 1;
+    KBAD[_i].mutate(&c);
+    st = tvg_homography_kcr(c.p1, c.p2, c.n, c.H, c.f0, c.rms, c.cov);
+    ck_assert_msg(st == KBAD[_i].want, "kcr, %s: status %d, want %d", KBAD[_i].name, st,
+                  KBAD[_i].want);
+    if (st != TVG_OK)
+        for (i = 0; i < 82; i++)
+            ck_assert_msg(c.out[i] == HSENT, "kcr, %s: rms or cov written", KBAD[_i].name);
+}
+END_TEST
+
+/* tvg_homography_error: the true H against itself (error 0), err to write. */
+typedef struct ecall {
+    const double *H, *Ht;
+    double f0, *err;
+    double b[9], G[9], errbuf;
+} ecall;
+
+static void e_valid(ecall *c) { (void)c; }
+static void e_null_h(ecall *c) { c->H = NULL; }
+static void e_null_ht(ecall *c) { c->Ht = NULL; }
+static void e_null_err(ecall *c) { c->err = NULL; }
+static void e_f0_negative(ecall *c) { c->f0 = -1; }
+static void e_zero_h(ecall *c)
+{
+    memset(c->G, 0, sizeof c->G);
+    c->H = c->G;
+}
+static void e_zero_ht(ecall *c)
+{
+    memset(c->G, 0, sizeof c->G);
+    c->Ht = c->G;
+}
+static void e_nan_ht(ecall *c)
+{
+    memset(c->G, 0, sizeof c->G);
+    c->G[0] = NAN;
+    c->Ht = c->G;
+}
+static void e_inf_h(ecall *c)
+{
+    memcpy(c->G, c->b, sizeof c->G);
+    c->G[8] = -INFINITY;
+    c->H = c->G;
+}
+
+static const struct {
+    const char *name;
+    void (*mutate)(ecall *);
+    int want;
+} EBAD[] = {
+    {"valid arguments (control)", e_valid, TVG_OK},
+    {"NULL H", e_null_h, TVG_EINVAL},
+    {"NULL H_true", e_null_ht, TVG_EINVAL},
+    {"NULL err", e_null_err, TVG_EINVAL},
+    {"f0 = -1", e_f0_negative, TVG_EINVAL},
+    {"zero H", e_zero_h, TVG_EINVAL},
+    {"zero H_true", e_zero_ht, TVG_EINVAL},
+    {"NaN in H_true", e_nan_ht, TVG_EINVAL},
+    {"-Inf in H", e_inf_h, TVG_EINVAL},
+};
+#define N_EBAD ((int)(sizeof EBAD / sizeof EBAD[0]))
+
+START_TEST(test_error_bad_input)
+{
+    double p1[2 * SIM_N], p2[2 * SIM_N];
+    ecall c;
+    int st;
+    sim_config_A(p1, p2, c.b);
+    c.H = c.Ht = c.b;
+    c.f0 = SIM_F0;
+    c.errbuf = HSENT;
+    c.err = &c.errbuf;
+    EBAD[_i].mutate(&c);
+    st = tvg_homography_error(c.H, c.Ht, c.f0, c.err);
+    ck_assert_msg(st == EBAD[_i].want, "error, %s: status %d, want %d", EBAD[_i].name, st,
+                  EBAD[_i].want);
+    if (st == TVG_OK)
+        ck_assert_msg(c.errbuf < 1e-15, "error, %s: %g for H against itself", EBAD[_i].name,
+                      c.errbuf);
+    else
+        ck_assert_msg(c.errbuf == HSENT, "error, %s: err written", EBAD[_i].name);
 }
 END_TEST
 
@@ -571,7 +832,9 @@ Suite *homography_suite(void)
     tcase_add_test(tc, test_residual_is_sampson_distance);
     tcase_add_test(tc, test_fns_options);
     tcase_add_test(tc, test_linalg_fallbacks);
-    tcase_add_test(tc, test_bad_input);
+    tcase_add_loop_test(tc, test_bad_input, 0, N_HBAD);
+    tcase_add_loop_test(tc, test_kcr_bad_input, 0, N_KBAD);
+    tcase_add_loop_test(tc, test_error_bad_input, 0, N_EBAD);
     tcase_add_test(tc, test_error_measure);
     suite_add_tcase(s, tc);
     return s;
