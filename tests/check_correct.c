@@ -334,121 +334,371 @@ START_TEST(test_triangulation)
 }
 END_TEST
 
-/* ---- bad input ------------------------------------------------------------------------------- */
+/* ---- bad input: tables of cases, each its status and nothing written ------------------------- */
+/* Each case starts from valid arguments (the lateral pair, its first 8 points, every method,
+   separate output buffers filled with a sentinel), changes one thing and names it; row 0 is the
+   unchanged control, which must succeed, so that each other row fails by its change alone. A
+   failing call must leave the whole call record - every buffer any argument can point at -
+   byte-for-byte as it was. */
 #define SENT 4242.0
+#define NB 8
+
 static void fill(double *a, size_t n)
 {
     size_t i;
     for (i = 0; i < n; i++)
         a[i] = SENT;
 }
-static int untouched(const double *a, size_t n)
-{
-    size_t i;
-    for (i = 0; i < n; i++)
-        if (a[i] != SENT)
-            return 0;
-    return 1;
-}
 
-static void expect_correct(const double *F, const double *p1, const double *p2, size_t n, int m,
-                           const tvg_correct_options *o, int want, const char *what)
-{
-    double q1[2 * 8], q2[2 * 8], e[8];
-    int ps[8] = {-9, -9, -9, -9, -9, -9, -9, -9}, st, i;
-    fill(q1, 16);
-    fill(q2, 16);
-    fill(e, 8);
-    st = tvg_correct_matches(F, p1, p2, n, m, o, q1, q2, e, ps, NULL);
-    ck_assert_msg(st == want, "%s: %d, want %d", what, st, want);
-    ck_assert_msg(untouched(q1, 16) && untouched(q2, 16) && untouched(e, 8), "%s: written", what);
-    for (i = 0; i < 8; i++)
-        ck_assert_msg(ps[i] == -9, "%s: status written", what);
-}
+typedef struct ccall {
+    const double *F, *p1, *p2;
+    size_t n;
+    int method;
+    const tvg_correct_options *opt;
+    double *q1, *q2, *sq_err;
+    int *ps;
+    tvg_correct_result *res;
+    /* the valid data, and storage a case may point the arguments at */
+    double Fb[9], b1[2 * NB], b2[2 * NB], G[9], pt[2 * NB], buf[64];
+    double q1b[2 * NB], q2b[2 * NB], eb[NB];
+    int psb[NB];
+    tvg_correct_options o;
+    tvg_correct_result r;
+} ccall;
 
-START_TEST(test_bad_input)
+static void ccall_setup(ccall *c, int method)
 {
     sim_stereo s;
-    double F[9], G[9], p1[16], p2[16], X[32], P[12], buf[64];
-    tvg_correct_options o;
-    tvg_correct_result res;
-    int m, i;
-    setup(SIM_LATERAL, &s, F);
-    memcpy(p1, s.p1, sizeof p1);
-    memcpy(p2, s.p2, sizeof p2);
+    int i;
+    memset(c, 0, sizeof *c);
+    setup(SIM_LATERAL, &s, c->Fb);
+    memcpy(c->b1, s.p1, sizeof c->b1);
+    memcpy(c->b2, s.p2, sizeof c->b2);
+    c->F = c->Fb;
+    c->p1 = c->b1;
+    c->p2 = c->b2;
+    c->n = NB;
+    c->method = method;
+    c->opt = NULL;
+    fill(c->q1b, 2 * NB);
+    fill(c->q2b, 2 * NB);
+    fill(c->eb, NB);
+    for (i = 0; i < NB; i++)
+        c->psb[i] = -9;
+    c->q1 = c->q1b;
+    c->q2 = c->q2b;
+    c->sq_err = c->eb;
+    c->ps = c->psb;
+    tvg_correct_result_init(&c->r);
+    c->r.max_iterations = -7;
+    c->r.n_failed = c->r.n_exact = 77;
+    c->res = &c->r;
+    tvg_correct_options_init(&c->o);
+}
+
+static void c_valid(ccall *c) { (void)c; }
+static void c_null_f(ccall *c) { c->F = NULL; }
+static void c_null_p1(ccall *c) { c->p1 = NULL; }
+static void c_null_p2(ccall *c) { c->p2 = NULL; }
+static void c_null_q1(ccall *c) { c->q1 = NULL; }
+static void c_null_q2(ccall *c) { c->q2 = NULL; }
+static void c_zero_f(ccall *c)
+{
+    memset(c->G, 0, sizeof c->G);
+    c->F = c->G;
+}
+static void c_nan_f(ccall *c)
+{
+    memcpy(c->G, c->Fb, sizeof c->G);
+    c->G[4] = NAN;
+    c->F = c->G;
+}
+static void c_inf_f(ccall *c)
+{
+    memcpy(c->G, c->Fb, sizeof c->G);
+    c->G[7] = -INFINITY;
+    c->F = c->G;
+}
+static void c_rank3_f(ccall *c)
+{
+    memcpy(c->G, c->Fb, sizeof c->G);
+    c->G[0] += 0.1;
+    c->F = c->G;
+}
+static void c_inf_point(ccall *c)
+{
+    memcpy(c->pt, c->b1, sizeof c->pt);
+    c->pt[5] = INFINITY;
+    c->p1 = c->pt;
+}
+static void c_nan_point(ccall *c)
+{
+    memcpy(c->pt, c->b2, sizeof c->pt);
+    c->pt[0] = NAN;
+    c->p2 = c->pt;
+}
+static void c_unknown_method(ccall *c) { c->method = TVG_CORRECT_HARTLEY_STURM + 1; }
+static void c_negative_method(ccall *c) { c->method = TVG_CORRECT_OPTIMAL - 1; }
+static void c_opt_size(ccall *c)
+{
+    c->o.struct_size = 4;
+    c->opt = &c->o;
+}
+static void c_f0_negative(ccall *c)
+{
+    c->o.f0 = -1;
+    c->opt = &c->o;
+}
+static void c_max_iter_zero(ccall *c)
+{
+    c->o.max_iter = 0;
+    c->opt = &c->o;
+}
+static void c_tol_negative(ccall *c)
+{
+    c->o.tol = -1e-9;
+    c->opt = &c->o;
+}
+static void c_res_size(ccall *c) { c->r.struct_size = 8; }
+/* inputs p1 = buf[0..16), p2 = buf[16..32) */
+static void c_inputs_in_buf(ccall *c)
+{
+    memcpy(c->buf, c->b1, sizeof c->b1);
+    memcpy(c->buf + 16, c->b2, sizeof c->b2);
+    c->p1 = c->buf;
+    c->p2 = c->buf + 16;
+}
+static void c_q1_overlaps_p1(ccall *c)
+{
+    c_inputs_in_buf(c);
+    c->q1 = c->buf + 1;
+    c->q2 = c->buf + 32;
+}
+static void c_q1_overlaps_q2(ccall *c)
+{
+    c_inputs_in_buf(c);
+    c->q1 = c->buf + 32;
+    c->q2 = c->buf + 40;
+}
+static void c_sq_err_overlaps_q2(ccall *c) { c->sq_err = c->q2 + 3; }
+
+static const struct {
+    const char *name;
+    void (*mutate)(ccall *);
+    int want;
+} CBAD[] = {
+    {"valid arguments (control)", c_valid, TVG_OK},
+    {"NULL F", c_null_f, TVG_EINVAL},
+    {"NULL p1", c_null_p1, TVG_EINVAL},
+    {"NULL p2", c_null_p2, TVG_EINVAL},
+    {"NULL q1", c_null_q1, TVG_EINVAL},
+    {"NULL q2", c_null_q2, TVG_EINVAL},
+    {"zero F", c_zero_f, TVG_EINVAL},
+    {"NaN in F", c_nan_f, TVG_EINVAL},
+    {"-Inf in F", c_inf_f, TVG_EINVAL},
+    {"rank-3 F", c_rank3_f, TVG_EINVAL},
+    {"Inf point in image 1", c_inf_point, TVG_EINVAL},
+    {"NaN point in image 2", c_nan_point, TVG_EINVAL},
+    {"unknown method (HARTLEY_STURM + 1)", c_unknown_method, TVG_EINVAL},
+    {"negative method (OPTIMAL - 1)", c_negative_method, TVG_EINVAL},
+    {"options struct_size 4", c_opt_size, TVG_ESIZE},
+    {"f0 = -1", c_f0_negative, TVG_EINVAL},
+    {"max_iter = 0", c_max_iter_zero, TVG_EINVAL},
+    {"tol < 0", c_tol_negative, TVG_EINVAL},
+    {"result struct_size 8", c_res_size, TVG_ESIZE},
+    {"q1 partly overlapping p1", c_q1_overlaps_p1, TVG_EINVAL},
+    {"q1 and q2 overlapping", c_q1_overlaps_q2, TVG_EINVAL},
+    {"sq_err overlapping q2", c_sq_err_overlaps_q2, TVG_EINVAL},
+};
+#define N_CBAD ((int)(sizeof CBAD / sizeof CBAD[0]))
+
+/* Case _i with every method (the method cases replace it: the same call three times). */
+START_TEST(test_bad_input)
+{
+    static ccall c, before;
+    int m, st;
     for (m = 0; m < 3; m++) {
-        expect_correct(NULL, p1, p2, 8, m, NULL, TVG_EINVAL, "NULL F");
-        expect_correct(F, NULL, p2, 8, m, NULL, TVG_EINVAL, "NULL p1");
-        expect_correct(F, p1, NULL, 8, m, NULL, TVG_EINVAL, "NULL p2");
-        memset(G, 0, sizeof G);
-        expect_correct(G, p1, p2, 8, m, NULL, TVG_EINVAL, "zero F");
-        memcpy(G, F, sizeof G);
-        G[4] = NAN;
-        expect_correct(G, p1, p2, 8, m, NULL, TVG_EINVAL, "NaN F");
-        memcpy(G, F, sizeof G);
-        G[0] += 0.1; /* rank 3 */
-        expect_correct(G, p1, p2, 8, m, NULL, TVG_EINVAL, "rank-3 F");
-        p1[5] = INFINITY;
-        expect_correct(F, p1, p2, 8, m, NULL, TVG_EINVAL, "Inf point");
-        p1[5] = s.p1[5];
-        p2[0] = NAN;
-        expect_correct(F, p1, p2, 8, m, NULL, TVG_EINVAL, "NaN point");
-        p2[0] = s.p2[0];
-        tvg_correct_options_init(&o);
-        o.struct_size = 4;
-        expect_correct(F, p1, p2, 8, m, &o, TVG_ESIZE, "struct_size");
-        tvg_correct_options_init(&o);
-        o.f0 = -1;
-        expect_correct(F, p1, p2, 8, m, &o, TVG_EINVAL, "f0");
-        tvg_correct_options_init(&o);
-        o.max_iter = 0;
-        expect_correct(F, p1, p2, 8, m, &o, TVG_EINVAL, "max_iter");
+        ccall_setup(&c, CMETHODS[m]);
+        CBAD[_i].mutate(&c);
+        memcpy(&before, &c, sizeof c);
+        st = tvg_correct_matches(c.F, c.p1, c.p2, c.n, c.method, c.opt, c.q1, c.q2, c.sq_err, c.ps,
+                                 c.res);
+        ck_assert_msg(st == CBAD[_i].want, "%s, method %d: status %d, want %d", CBAD[_i].name,
+                      CMETHODS[m], st, CBAD[_i].want);
+        if (st != TVG_OK)
+            ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s, method %d: something written",
+                          CBAD[_i].name, CMETHODS[m]);
     }
-    expect_correct(F, p1, p2, 8, 3, NULL, TVG_EINVAL, "unknown method");
-    ck_assert_int_eq(tvg_correct_matches(F, p1, p2, 8, 0, NULL, NULL, p2, NULL, NULL, NULL),
-                     TVG_EINVAL);
-    /* partial overlap of an output with an input */
-    memcpy(buf, p1, sizeof p1);
-    memcpy(buf + 16, p2, sizeof p2);
-    ck_assert_int_eq(tvg_correct_matches(F, buf, buf + 16, 8, 0, NULL, buf + 1, buf + 32, NULL,
-                                         NULL, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_correct_matches(F, buf, buf + 16, 8, 0, NULL, buf + 32, buf + 40, NULL,
-                                         NULL, NULL), TVG_EINVAL); /* q1, q2 overlap */
-    /* n = 0: nothing to do */
+}
+END_TEST
+
+/* The cameras: tvg_triangulate_dlt, tvg_triangulate_optimal and tvg_fundamental_from_cameras
+   from the lateral pair's cameras and first 8 points; each case applies to the functions that
+   take what it changes. */
+enum { T_DLT = 1, T_OPTIMAL = 2, T_FUNDAMENTAL = 4, T_POINTS = T_DLT | T_OPTIMAL,
+       T_ALL = T_DLT | T_OPTIMAL | T_FUNDAMENTAL };
+
+typedef struct tcall {
+    const double *P1, *P2, *p1, *p2;
+    size_t n;
+    int method;
+    const tvg_correct_options *opt;
+    double *X, *F, *sq_err;
+    int *ps;
+    /* the valid data, and storage a case may point the arguments at */
+    double C1[12], C2[12], b1[2 * NB], b2[2 * NB], P[12], pt[2 * NB];
+    double Xb[4 * NB], Fb[9], eb[NB];
+    int psb[NB];
+    tvg_correct_options o;
+} tcall;
+
+static void tcall_setup(tcall *c)
+{
+    sim_stereo s;
+    int i;
+    memset(c, 0, sizeof *c);
+    sim_stereo_config(SIM_LATERAL, &s);
+    memcpy(c->C1, s.P1, sizeof c->C1);
+    memcpy(c->C2, s.P2, sizeof c->C2);
+    memcpy(c->b1, s.p1, sizeof c->b1);
+    memcpy(c->b2, s.p2, sizeof c->b2);
+    c->P1 = c->C1;
+    c->P2 = c->C2;
+    c->p1 = c->b1;
+    c->p2 = c->b2;
+    c->n = NB;
+    c->method = TVG_CORRECT_OPTIMAL;
+    c->opt = NULL;
+    fill(c->Xb, 4 * NB);
+    fill(c->Fb, 9);
+    fill(c->eb, NB);
+    for (i = 0; i < NB; i++)
+        c->psb[i] = -9;
+    c->X = c->Xb;
+    c->F = c->Fb;
+    c->sq_err = c->eb;
+    c->ps = c->psb;
+    tvg_correct_options_init(&c->o);
+}
+
+static void t_valid(tcall *c) { (void)c; }
+static void t_rank2(const double *P, double *out)
+{
+    int i;
+    memcpy(out, P, 12 * sizeof *out);
+    for (i = 0; i < 4; i++)
+        out[8 + i] = out[i] + out[4 + i];
+}
+static void t_rank2_p1(tcall *c)
+{
+    t_rank2(c->C1, c->P);
+    c->P1 = c->P;
+}
+static void t_rank2_p2(tcall *c)
+{
+    t_rank2(c->C2, c->P);
+    c->P2 = c->P;
+}
+static void t_same_centre(tcall *c) { c->P2 = c->C1; }
+static void t_nan_p1(tcall *c)
+{
+    memcpy(c->P, c->C1, sizeof c->P);
+    c->P[8] = NAN;
+    c->P1 = c->P;
+}
+static void t_inf_p2(tcall *c)
+{
+    memcpy(c->P, c->C2, sizeof c->P);
+    c->P[3] = INFINITY;
+    c->P2 = c->P;
+}
+static void t_null_p1cam(tcall *c) { c->P1 = NULL; }
+static void t_null_p2cam(tcall *c) { c->P2 = NULL; }
+static void t_null_x(tcall *c) { c->X = NULL; }
+static void t_null_f(tcall *c) { c->F = NULL; }
+static void t_nan_point(tcall *c)
+{
+    memcpy(c->pt, c->b1, sizeof c->pt);
+    c->pt[3] = NAN;
+    c->p1 = c->pt;
+}
+static void t_inf_point(tcall *c)
+{
+    memcpy(c->pt, c->b2, sizeof c->pt);
+    c->pt[10] = -INFINITY;
+    c->p2 = c->pt;
+}
+static void t_unknown_method(tcall *c) { c->method = TVG_CORRECT_HARTLEY_STURM + 5; }
+static void t_f0_zero(tcall *c)
+{
+    c->o.f0 = 0;
+    c->opt = &c->o;
+}
+
+static const struct {
+    const char *name;
+    void (*mutate)(tcall *);
+    int want, entries;
+} TBAD[] = {
+    {"valid arguments (control)", t_valid, TVG_OK, T_ALL},
+    {"P1 of rank 2", t_rank2_p1, TVG_EDEGENERATE, T_ALL},
+    {"P2 of rank 2", t_rank2_p2, TVG_EDEGENERATE, T_ALL},
+    {"P2 with the centre of P1", t_same_centre, TVG_EDEGENERATE, T_OPTIMAL | T_FUNDAMENTAL},
+    {"NaN in P1", t_nan_p1, TVG_EINVAL, T_ALL},
+    {"Inf in P2", t_inf_p2, TVG_EINVAL, T_ALL},
+    {"NULL P1", t_null_p1cam, TVG_EINVAL, T_ALL},
+    {"NULL P2", t_null_p2cam, TVG_EINVAL, T_ALL},
+    {"NULL X", t_null_x, TVG_EINVAL, T_POINTS},
+    {"NULL F", t_null_f, TVG_EINVAL, T_FUNDAMENTAL},
+    {"NaN point in image 1", t_nan_point, TVG_EINVAL, T_POINTS},
+    {"-Inf point in image 2", t_inf_point, TVG_EINVAL, T_POINTS},
+    {"unknown method (HARTLEY_STURM + 5)", t_unknown_method, TVG_EINVAL, T_OPTIMAL},
+    {"f0 = 0", t_f0_zero, TVG_EINVAL, T_OPTIMAL},
+};
+#define N_TBAD ((int)(sizeof TBAD / sizeof TBAD[0]))
+
+START_TEST(test_camera_bad_input)
+{
+    static const char *const fn[3] = {"tvg_triangulate_dlt", "tvg_triangulate_optimal",
+                                      "tvg_fundamental_from_cameras"};
+    static tcall c, before;
+    int e, st;
+    for (e = 0; e < 3; e++) {
+        if (!(TBAD[_i].entries & (1 << e)))
+            continue;
+        tcall_setup(&c);
+        TBAD[_i].mutate(&c);
+        memcpy(&before, &c, sizeof c);
+        if (e == 0)
+            st = tvg_triangulate_dlt(c.P1, c.P2, c.p1, c.p2, c.n, c.X);
+        else if (e == 1)
+            st = tvg_triangulate_optimal(c.P1, c.P2, c.p1, c.p2, c.n, c.method, c.opt, c.X,
+                                         c.sq_err, c.ps);
+        else
+            st = tvg_fundamental_from_cameras(c.P1, c.P2, c.F);
+        ck_assert_msg(st == TBAD[_i].want, "%s, %s: status %d, want %d", fn[e], TBAD[_i].name,
+                      st, TBAD[_i].want);
+        if (st != TVG_OK)
+            ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s, %s: something written", fn[e],
+                          TBAD[_i].name);
+    }
+}
+END_TEST
+
+/* n = 0 is valid: nothing to do, the correction's result zeroed. */
+START_TEST(test_zero_points)
+{
+    sim_stereo s;
+    double F[9], X[32];
+    tvg_correct_result res;
+    setup(SIM_LATERAL, &s, F);
+    fill(X, 32);
     tvg_correct_result_init(&res);
     res.max_iterations = 5;
-    ck_assert_int_eq(tvg_correct_matches(F, p1, p2, 0, 0, NULL, X, X + 8, NULL, NULL, &res), TVG_OK);
+    ck_assert_int_eq(tvg_correct_matches(F, s.p1, s.p2, 0, TVG_CORRECT_OPTIMAL, NULL, X, X + 8,
+                                         NULL, NULL, &res), TVG_OK);
     ck_assert_int_eq(res.max_iterations, 0);
-    res.struct_size = 8;
-    ck_assert_int_eq(tvg_correct_matches(F, p1, p2, 8, 0, NULL, X, X + 16, NULL, NULL, &res),
-                     TVG_ESIZE);
-
-    /* cameras */
-    fill(X, 32);
-    memcpy(P, s.P1, sizeof P);
-    for (i = 0; i < 4; i++)
-        P[8 + i] = P[i] + P[4 + i]; /* rank 2 */
-    ck_assert_int_eq(tvg_triangulate_dlt(P, s.P2, p1, p2, 8, X), TVG_EDEGENERATE);
-    ck_assert_int_eq(tvg_triangulate_optimal(s.P1, P, p1, p2, 8, 0, NULL, X, NULL, NULL),
-                     TVG_EDEGENERATE);
-    ck_assert_int_eq(tvg_fundamental_from_cameras(P, s.P2, G), TVG_EDEGENERATE);
-    ck_assert_int_eq(tvg_fundamental_from_cameras(s.P1, s.P1, G), TVG_EDEGENERATE); /* one centre */
-    ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P1, p1, p2, 8, 0, NULL, X, NULL, NULL),
-                     TVG_EDEGENERATE);
-    P[8] = NAN;
-    ck_assert_int_eq(tvg_triangulate_dlt(P, s.P2, p1, p2, 8, X), TVG_EINVAL);
-    ck_assert_int_eq(tvg_fundamental_from_cameras(P, s.P2, G), TVG_EINVAL);
-    ck_assert_int_eq(tvg_triangulate_dlt(NULL, s.P2, p1, p2, 8, X), TVG_EINVAL);
-    ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, p1, p2, 8, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_fundamental_from_cameras(s.P1, s.P2, NULL), TVG_EINVAL);
-    p1[3] = NAN;
-    ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, p1, p2, 8, X), TVG_EINVAL);
-    ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, p1, p2, 8, 0, NULL, X, NULL, NULL),
-                     TVG_EINVAL);
-    ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, p1, p2, 8, 7, NULL, X, NULL, NULL),
-                     TVG_EINVAL);
-    ck_assert(untouched(X, 32));
-    ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, p1, p2, 0, X), TVG_OK);
+    ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, s.p1, s.p2, 0, X), TVG_OK);
 }
 END_TEST
 
@@ -465,7 +715,9 @@ Suite *correct_suite(void)
     tcase_add_test(tc, test_epipoles);
     tcase_add_test(tc, test_in_place);
     tcase_add_test(tc, test_triangulation);
-    tcase_add_test(tc, test_bad_input);
+    tcase_add_loop_test(tc, test_bad_input, 0, N_CBAD);
+    tcase_add_loop_test(tc, test_camera_bad_input, 0, N_TBAD);
+    tcase_add_test(tc, test_zero_points);
     suite_add_tcase(s, tc);
     return s;
 }
