@@ -112,54 +112,179 @@ START_TEST(test_same_seed_same_result)
 }
 END_TEST
 
-START_TEST(test_robust_bad_input)
-{
-    double p1[2 * NR], p2[2 * NR], Ht[9], H[9], q[2 * NR];
-    unsigned char truth[NR], mask[NR];
+/* ---- bad input: a table of cases, each its status and nothing written ------------------------ */
+/* Each case starts from valid arguments (a dataset with 30% outliers, default options, H, mask
+   and result to write), changes one thing and names it; row 0 is the unchanged control, which
+   must succeed, so that each other row fails by its change alone. A failing call must leave the
+   whole call record (every buffer an argument can point at) byte-identical. */
+typedef struct rcall {
+    const double *p1, *p2;
+    size_t n;
+    const tvg_robust_options *opt;
+    const tvg_homography_options *hopt;
+    double *H;
+    unsigned char *mask;
+    tvg_robust_result *res;
+    /* the valid data, and storage a case may point the arguments at */
+    double b1[2 * NR], b2[2 * NR], Ht[9], q[2 * NR], Hb[9];
+    unsigned char truth[NR], maskb[NR];
     tvg_robust_options o;
-    tvg_robust_result res;
+    tvg_homography_options ho;
+    tvg_robust_result r;
+} rcall;
+
+static void rcall_setup(rcall *c)
+{
     sim_rng r;
     int i;
+    memset(c, 0, sizeof *c);
     sim_seed(&r, 6);
-    dataset(&r, 0.3, p1, p2, truth, Ht);
+    dataset(&r, 0.3, c->b1, c->b2, c->truth, c->Ht);
+    c->p1 = c->b1;
+    c->p2 = c->b2;
+    c->n = NR;
     for (i = 0; i < 9; i++)
-        H[i] = 77;
-    memset(mask, 9, sizeof mask);
-    ck_assert_int_eq(tvg_homography_robust(NULL, p2, NR, NULL, NULL, H, mask, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, 3, NULL, NULL, H, mask, NULL), TVG_EINVAL);
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, NULL, NULL, NULL, mask, NULL), TVG_EINVAL);
-    tvg_robust_options_init(&o);
-    o.threshold = 0;
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_EINVAL);
-    tvg_robust_options_init(&o);
-    o.confidence = 1;
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_EINVAL);
-    tvg_robust_options_init(&o);
-    o.refine_method = TVG_HOMOGRAPHY_ONESTEP + 4;
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_EINVAL);
-    tvg_robust_options_init(&o);
-    o.struct_size = 8;
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, &o, NULL, H, mask, NULL), TVG_ESIZE);
-    tvg_robust_result_init(&res);
-    res.struct_size = 4;
-    ck_assert_int_eq(tvg_homography_robust(p1, p2, NR, NULL, NULL, H, mask, &res), TVG_ESIZE);
-    memcpy(q, p1, sizeof q);
-    q[11] = NAN;
-    ck_assert_int_eq(tvg_homography_robust(q, p2, NR, NULL, NULL, H, mask, NULL), TVG_EINVAL);
-    /* no inliers: unrelated random points */
+        c->Hb[i] = 77;
+    memset(c->maskb, 9, sizeof c->maskb);
+    c->H = c->Hb;
+    c->mask = c->maskb;
+    tvg_robust_result_init(&c->r);
+    c->r.trials = -7;
+    c->res = &c->r;
+    tvg_robust_options_init(&c->o);
+    tvg_homography_options_init(&c->ho);
+}
+
+static void r_valid(rcall *c) { (void)c; }
+static void r_null_p1(rcall *c) { c->p1 = NULL; }
+static void r_null_p2(rcall *c) { c->p2 = NULL; }
+static void r_null_h(rcall *c) { c->H = NULL; }
+static void r_n3(rcall *c) { c->n = 3; }
+static void r_max_trials_zero(rcall *c)
+{
+    c->o.max_trials = 0;
+    c->opt = &c->o;
+}
+static void r_threshold_zero(rcall *c)
+{
+    c->o.threshold = 0;
+    c->opt = &c->o;
+}
+static void r_threshold_nan(rcall *c)
+{
+    c->o.threshold = NAN;
+    c->opt = &c->o;
+}
+static void r_confidence_one(rcall *c)
+{
+    c->o.confidence = 1;
+    c->opt = &c->o;
+}
+static void r_confidence_zero(rcall *c)
+{
+    c->o.confidence = 0;
+    c->opt = &c->o;
+}
+static void r_refine_unknown(rcall *c)
+{
+    c->o.refine_method = TVG_HOMOGRAPHY_ONESTEP + 4;
+    c->opt = &c->o;
+}
+static void r_refine_negative(rcall *c)
+{
+    c->o.refine_method = TVG_HOMOGRAPHY_LS - 1;
+    c->opt = &c->o;
+}
+static void r_reserved(rcall *c)
+{
+    c->o.reserved = 1;
+    c->opt = &c->o;
+}
+static void r_opt_size(rcall *c)
+{
+    c->o.struct_size = 8;
+    c->opt = &c->o;
+}
+static void r_hopt_f0_zero(rcall *c)
+{
+    c->ho.f0 = 0;
+    c->hopt = &c->ho;
+}
+static void r_res_size(rcall *c) { c->r.struct_size = 4; }
+static void r_nan_point(rcall *c)
+{
+    memcpy(c->q, c->b1, sizeof c->q);
+    c->q[11] = NAN;
+    c->p1 = c->q;
+}
+static void r_inf_point(rcall *c)
+{
+    memcpy(c->q, c->b2, sizeof c->q);
+    c->q[40] = -INFINITY;
+    c->p2 = c->q;
+}
+/* no inliers: image 2 unrelated random points */
+static void r_no_inliers(rcall *c)
+{
+    sim_rng r;
+    int i;
+    sim_seed(&r, 7);
     for (i = 0; i < 2 * NR; i++)
-        q[i] = 800 * sim_uniform(&r);
-    ck_assert_int_eq(tvg_homography_robust(p1, q, NR, NULL, NULL, H, mask, NULL), TVG_EDEGENERATE);
-    /* all degenerate: every point on one line */
+        c->q[i] = 800 * sim_uniform(&r);
+    c->p2 = c->q;
+}
+/* all degenerate: every point on one line, in both images */
+static void r_collinear(rcall *c)
+{
+    int i;
     for (i = 0; i < NR; i++) {
-        q[2 * i] = 3.0 * i;
-        q[2 * i + 1] = 1.0 * i + 5;
+        c->q[2 * i] = 3.0 * i;
+        c->q[2 * i + 1] = 1.0 * i + 5;
     }
-    ck_assert_int_eq(tvg_homography_robust(q, q, NR, NULL, NULL, H, mask, NULL), TVG_EDEGENERATE);
-    for (i = 0; i < 9; i++)
-        ck_assert(H[i] == 77);
-    for (i = 0; i < NR; i++)
-        ck_assert(mask[i] == 9);
+    c->p1 = c->p2 = c->q;
+}
+
+static const struct {
+    const char *name;
+    void (*mutate)(rcall *);
+    int want;
+} RBAD[] = {
+    {"valid arguments (control)", r_valid, TVG_OK},
+    {"NULL p1", r_null_p1, TVG_EINVAL},
+    {"NULL p2", r_null_p2, TVG_EINVAL},
+    {"NULL H", r_null_h, TVG_EINVAL},
+    {"n = 3", r_n3, TVG_EINVAL},
+    {"max_trials = 0", r_max_trials_zero, TVG_EINVAL},
+    {"threshold = 0", r_threshold_zero, TVG_EINVAL},
+    {"threshold = NaN", r_threshold_nan, TVG_EINVAL},
+    {"confidence = 1", r_confidence_one, TVG_EINVAL},
+    {"confidence = 0", r_confidence_zero, TVG_EINVAL},
+    {"refine_method = ONESTEP + 4", r_refine_unknown, TVG_EINVAL},
+    {"refine_method = LS - 1", r_refine_negative, TVG_EINVAL},
+    {"reserved = 1", r_reserved, TVG_EINVAL},
+    {"options struct_size 8", r_opt_size, TVG_ESIZE},
+    {"homography options f0 = 0", r_hopt_f0_zero, TVG_EINVAL},
+    {"result struct_size 4", r_res_size, TVG_ESIZE},
+    {"NaN point in image 1", r_nan_point, TVG_EINVAL},
+    {"-Inf point in image 2", r_inf_point, TVG_EINVAL},
+    {"no inliers", r_no_inliers, TVG_EDEGENERATE},
+    {"all points on one line", r_collinear, TVG_EDEGENERATE},
+};
+#define N_RBAD ((int)(sizeof RBAD / sizeof RBAD[0]))
+
+START_TEST(test_robust_bad_input)
+{
+    static rcall c, before;
+    int st;
+    rcall_setup(&c);
+    RBAD[_i].mutate(&c);
+    memcpy(&before, &c, sizeof c);
+    st = tvg_homography_robust(c.p1, c.p2, c.n, c.opt, c.hopt, c.H, c.mask, c.res);
+    ck_assert_msg(st == RBAD[_i].want, "%s: status %d, want %d", RBAD[_i].name, st,
+                  RBAD[_i].want);
+    if (st != TVG_OK)
+        ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s: something written",
+                      RBAD[_i].name);
 }
 END_TEST
 
@@ -170,7 +295,7 @@ Suite *robust_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_outliers_found_and_h_as_good_as_fns_on_the_true_inliers);
     tcase_add_test(tc, test_same_seed_same_result);
-    tcase_add_test(tc, test_robust_bad_input);
+    tcase_add_loop_test(tc, test_robust_bad_input, 0, N_RBAD);
     suite_add_tcase(s, tc);
     return s;
 }
