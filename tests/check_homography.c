@@ -446,6 +446,7 @@ typedef struct hcall {
 static void hcall_setup(hcall *c, int method)
 {
     int i;
+    memset(c, 0, sizeof *c); /* padding too: the record is compared bytewise */
     sim_config_A(c->b1, c->b2, c->Ht);
     c->p1 = c->b1;
     c->p2 = c->b2;
@@ -616,24 +617,23 @@ static const struct {
 };
 #define N_HBAD ((int)(sizeof HBAD / sizeof HBAD[0]))
 
-/* Case _i with every method (the method cases replace it: the same call six times). */
+/* Row _i with every method (a row that sets the method makes the same call six times). A failing
+   call must leave the whole call record (H, the result, every buffer an argument can point at)
+   byte-identical. */
 START_TEST(test_bad_input)
 {
-    int m, i, st;
+    static hcall c, before;
+    int m, st;
     for (m = 0; m < NMETHODS; m++) {
-        hcall c;
         hcall_setup(&c, METHODS[m]);
         HBAD[_i].mutate(&c);
+        memcpy(&before, &c, sizeof c);
         st = tvg_homography_estimate(c.p1, c.p2, c.n, c.method, c.opt, c.H, c.res);
         ck_assert_msg(st == HBAD[_i].want, "%s, method %d: status %d, want %d", HBAD[_i].name,
                       METHODS[m], st, HBAD[_i].want);
-        if (st == TVG_OK)
-            continue;
-        for (i = 0; i < 9; i++)
-            ck_assert_msg(c.Hbuf[i] == HSENT, "%s, method %d: H written", HBAD[_i].name,
-                          METHODS[m]);
-        ck_assert_msg(c.r.iterations == -7 && c.r.residual_rms == -7,
-                      "%s, method %d: result written", HBAD[_i].name, METHODS[m]);
+        if (st != TVG_OK)
+            ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s, method %d: something written",
+                          HBAD[_i].name, METHODS[m]);
     }
 }
 END_TEST
