@@ -1,0 +1,93 @@
+# ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
+.PHONY: python-test install-check sanitize asan ubsan tsan valgrind
+
+# The Check suites link the static library, so that they can test internal formulas directly.
+TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
+TEST_BIN := $(B)/tests/check_tvg
+TEST_CFLAGS = -std=c99 -Iinclude -Isrc -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS)
+TEST_OBJ := $(patsubst tests/%.c,$(B)/tests/obj/%.o,$(TEST_SRC))
+$(eval $(call objects,$(B)/tests/obj,tests,CC,TEST_CFLAGS))
+ALL_OBJ += $(TEST_OBJ)
+
+$(TEST_BIN): $(TEST_OBJ) $(STATIC)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(TEST_OBJ) -o $@ $(STATIC) $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
+
+CERES_BIN := $(B)/tests/ceres_check
+$(eval $(call program,$(CERES_BIN),tests/ceres_check.cpp,-I/usr/include/eigen3,-lceres -lglog -lgflags))
+
+# The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
+# packages from make deps), run against the freshly built library.
+VENV := $(B)/venv
+python-test: all ## the Python bindings' pytest suite, in a venv over Debian's numpy and pytest
+	test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/python -m pip install --quiet --no-build-isolation --no-deps --no-index \
+	  --force-reinstall ./bindings/python
+	cd $(B) && $(RUN) TVG_LIBRARY=$(abspath $(B))/libtvg.so.$(MAJOR) $(abspath $(VENV))/bin/python -m \
+	  pytest -q -p no:cacheprovider $(abspath bindings/python/tests)
+
+# Stage an install, then build and run the examples against it through pkg-config only.
+STAGE := $(abspath $(B)/stage)
+install-check: all ## stage an install, build and run examples/ against it through pkg-config
+	@awk '/^```c$$/{f=1;next} /^```$$/{if(f){exit}} f' README.md | diff - <(tail -n +3 examples/readme.c) \
+	  || { echo "install-check: examples/readme.c differs from the README's C example"; exit 1; }
+	rm -rf $(STAGE)
+	$(MAKE) install DESTDIR=$(STAGE) PREFIX=/usr/local
+	@mkdir -p $(B)/examples
+	for ex in readme homography; do \
+	  PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	    sh -c "$(CC) -std=c99 -Wall -Wextra -Werror examples/$$ex.c -o $(B)/examples/$$ex \
+	    \$$(pkg-config --cflags --libs tvg)" && \
+	  $(RUN):$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
+	done
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/opencv.cpp -o $(B)/examples/opencv \
+	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
+	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/opencv
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
+	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/panorama.cpp -o $(B)/examples/panorama \
+	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
+	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/panorama $(OPENCV_DATA) $(B)/examples --check --seeds 5
+	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
+	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
+
+# ---- sanitizers and valgrind --------------------------------------------------------------------
+# The whole Check suite under AddressSanitizer + UndefinedBehaviorSanitizer (a report fails the run),
+# the concurrency check under ThreadSanitizer, and the suite once under valgrind memcheck. The
+# library and the tests are compiled once per variant, in build/san/ and build/tsan/.
+SAN_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+TSAN_FLAGS := -O1 -g -fsanitize=thread
+SAN_LIB_CFLAGS = $(PROJ_CFLAGS) $(CPPFLAGS) $(SAN_FLAGS)
+TSAN_LIB_CFLAGS = $(PROJ_CFLAGS) $(CPPFLAGS) $(TSAN_FLAGS)
+SAN_TEST_CFLAGS = -std=c99 -Iinclude -Isrc -Itests $(CPPFLAGS) $(SAN_FLAGS)
+TSAN_TEST_CFLAGS = -std=c99 -Iinclude -Isrc -Itests $(CPPFLAGS) $(TSAN_FLAGS)
+SAN_OBJ := $(patsubst src/%.c,$(B)/san/obj/%.o,$(SRC))
+TSAN_OBJ := $(patsubst src/%.c,$(B)/tsan/obj/%.o,$(SRC))
+SAN_TEST_OBJ := $(patsubst tests/%.c,$(B)/san/tests/%.o,$(TEST_SRC))
+TSAN_TEST_OBJ := $(patsubst tests/%.c,$(B)/tsan/tests/%.o,tests/tsan_main.c tests/threads.c)
+$(eval $(call objects,$(B)/san/obj,src,CC,SAN_LIB_CFLAGS))
+$(eval $(call objects,$(B)/tsan/obj,src,CC,TSAN_LIB_CFLAGS))
+$(eval $(call objects,$(B)/san/tests,tests,CC,SAN_TEST_CFLAGS))
+$(eval $(call objects,$(B)/tsan/tests,tests,CC,TSAN_TEST_CFLAGS))
+ALL_OBJ += $(SAN_OBJ) $(TSAN_OBJ) $(SAN_TEST_OBJ) $(TSAN_TEST_OBJ)
+
+$(B)/san/check_tvg: $(SAN_TEST_OBJ) $(SAN_OBJ)
+	@mkdir -p $(@D)
+	$(CC) $(SAN_FLAGS) $(SAN_TEST_OBJ) $(SAN_OBJ) -o $@ $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
+
+$(B)/tsan/threads: $(TSAN_TEST_OBJ) $(TSAN_OBJ)
+	@mkdir -p $(@D)
+	$(CC) $(TSAN_FLAGS) $(TSAN_TEST_OBJ) $(TSAN_OBJ) -o $@ $(LAPACK_LIBS) -pthread $(LDFLAGS)
+
+sanitize asan ubsan: $(B)/san/check_tvg ## the Check suites under ASan + UBSan
+	$(RUN) CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  $(B)/san/check_tvg
+
+tsan: $(B)/tsan/threads ## the concurrency check under ThreadSanitizer
+	$(RUN) TSAN_OPTIONS=halt_on_error=1 $(B)/tsan/threads
+
+valgrind: $(TEST_BIN) ## the Check suites once under valgrind memcheck
+	$(RUN) CK_FORK=no valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
+	@tail -1 $(B)/valgrind.log
+	@echo "valgrind: memcheck clean"
