@@ -1,5 +1,5 @@
 # tvg: two-view geometry at the accuracy limit. `make help` lists every target with one line each;
-# everything (what .ci/run and the README call) is `make test`.
+# the quick loop is `make check`, everything (what .ci/run and the README call) is `make test`.
 #
 # This file holds the configuration, the library and the aggregate targets; mk/*.mk hold the rest,
 # one concern each: mk/test.mk (test programs and runs), mk/fuzz.mk, mk/abi.mk, mk/install.mk,
@@ -122,12 +122,13 @@ deps: ## install the Debian packages the project needs that are missing (apt-get
 include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
 
 # ---- aggregates ---------------------------------------------------------------------------------
-# deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test check: deps ## everything: deps, the Check suites, Ceres, exports, install-check, python-test, abi-check, sanitize, tsan, valgrind, fuzz-replay
-	$(MAKE) all $(TEST_BIN) $(CERES_BIN)
+check: $(TEST_BIN) $(SHARED) ## quick loop: the Check suites and the export check (installs nothing)
 	$(RUN) $(TEST_BIN)
-	$(RUN) $(CERES_BIN)
 	bash tests/check_exports.sh $(SHARED)
+
+# deps first, then a new make, so that the pkg-config calls above see the installed packages.
+test: deps ## everything: deps, check, ceres-check, install-check, python-test, abi-check, sanitize, tsan, valgrind, fuzz-replay (CI)
+	$(MAKE) check ceres-check
 	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
 
 help: ## this list

@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: python-test install-check sanitize asan ubsan tsan valgrind
+.PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
@@ -15,6 +15,9 @@ $(TEST_BIN): $(TEST_OBJ) $(STATIC)
 
 CERES_BIN := $(B)/tests/ceres_check
 $(eval $(call program,$(CERES_BIN),tests/ceres_check.cpp,-I/usr/include/eigen3,-lceres -lglog -lgflags))
+
+ceres-check: $(CERES_BIN) ## the triangulation checked against Ceres (needs libceres-dev)
+	$(RUN) $(CERES_BIN)
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), run against the freshly built library.
