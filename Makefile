@@ -3,7 +3,7 @@
 #
 # This file holds the configuration, the library and the aggregate targets; mk/*.mk hold the rest,
 # one concern each: mk/test.mk (test programs and runs), mk/fuzz.mk, mk/abi.mk, mk/install.mk,
-# mk/demo.mk (demo and bench) and mk/maint.mk (regen). Every object is compiled with -MMD
+# mk/demo.mk (demo and bench) and mk/maint.mk (regen, format). Every object is compiled with -MMD
 # -MP and its .d file included at the end, so header dependencies are never listed by hand.
 
 MAJOR := $(shell sed -n 's/^\#define TVG_VERSION_MAJOR \([0-9]*\).*/\1/p' include/tvg.h)
@@ -51,11 +51,12 @@ SHARED := $(B)/libtvg.so.$(VERSION)
 # Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
 # bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing),
-# opencv-doc (the real images of the panorama example).
+# opencv-doc (the real images of the panorama example), clang-format (make format, format-check).
 OPENCV_DATA := /usr/share/doc/opencv-doc/examples/data
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
-                python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc
+                python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc \
+                clang-format
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
