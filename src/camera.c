@@ -54,31 +54,19 @@ int tvg__cameras_check(const double P1[12], const double P2[12], double S1[12], 
 int tvg__cameras_fundamental(const double P1[12], const double P2[12], double F[9])
 {
     double C[4], e[3], M[9], inv[9], PPt[9], Pp[12], G[9], norm = 0, big = 0, sgn;
-    int i, j, k;
+    int i, j;
     camera_centre(P1, C);
     /* e2 = P2 C1, the epipole in image 2. */
     for (i = 0; i < 3; i++)
         e[i] = P2[4 * i] * C[0] + P2[4 * i + 1] * C[1] + P2[4 * i + 2] * C[2] + P2[4 * i + 3] * C[3];
     /* P1^+ = P1^T (P1 P1^T)^-1 */
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 4; k++)
-                s += P1[4 * i + k] * P1[4 * j + k];
-            PPt[3 * i + j] = s;
-        }
+    tvg__matmul_bt(P1, P1, 3, 4, 3, PPt);
     if (!tvg__inv3(PPt, inv))
         return TVG_EDEGENERATE;
     for (i = 0; i < 4; i++) /* Pp = P1^+, 4x3 */
         for (j = 0; j < 3; j++)
             Pp[3 * i + j] = P1[i] * inv[j] + P1[4 + i] * inv[3 + j] + P1[8 + i] * inv[6 + j];
-    for (i = 0; i < 3; i++) /* G = P2 P1^+ */
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 4; k++)
-                s += P2[4 * i + k] * Pp[3 * k + j];
-            G[3 * i + j] = s;
-        }
+    tvg__matmul(P2, Pp, 3, 4, 3, G); /* G = P2 P1^+ */
     /* F = [e]x G */
     for (j = 0; j < 3; j++) {
         M[j] = e[1] * G[6 + j] - e[2] * G[3 + j];

@@ -68,16 +68,9 @@ static int basis(const double *x, double A[9])
 static int solve(const double *x1, const double *x2, double *h)
 {
     double A[9], B[9], Ai[9];
-    int i, j, k;
     if (!basis(x1, A) || !basis(x2, B) || !tvg__inv3(A, Ai))
         return 0;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 3; k++)
-                s += B[3 * i + k] * Ai[3 * k + j];
-            h[3 * i + j] = s;
-        }
+    tvg__matmul(B, Ai, 3, 3, 3, h);
     return tvg__unit_norm(h, 9) > 0;
 }
 

@@ -10,6 +10,7 @@
 
 #include "epipolar.h"
 #include "linalg.h"
+#include "small.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -96,7 +97,7 @@ static pencil rotated_pencil(const double F[9], const double x1[2], const double
     const double R2[9] = {r2[0], r2[1], 0, -r2[1], r2[0], 0, 0, 0, 1};
     double Ft[9], tmp[9], Fr[9];
     pencil p;
-    int i, j, k;
+    int i, j;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             double v = F[3 * i + j];
@@ -106,20 +107,8 @@ static pencil rotated_pencil(const double F[9], const double x1[2], const double
         }
     for (j = 0; j < 3; j++)
         Ft[6 + j] += Ft[j] * x2[0] + Ft[3 + j] * x2[1];
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 3; k++)
-                s += Ft[3 * i + k] * R1[3 * j + k];
-            tmp[3 * i + j] = s;
-        }
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double s = 0;
-            for (k = 0; k < 3; k++)
-                s += R2[3 * i + k] * tmp[3 * k + j];
-            Fr[3 * i + j] = s;
-        }
+    tvg__matmul_bt(Ft, R1, 3, 3, 3, tmp);
+    tvg__matmul(R2, tmp, 3, 3, 3, Fr);
     p.f = r1[2];
     p.fp = r2[2];
     p.a = Fr[4];

@@ -171,6 +171,30 @@ void tvg__null_vector4(const double A[16], double X[4])
 }
 
 
+void tvg__matmul(const double *a, const double *b, int m, int k, int n, double *c)
+{
+    int i, j, l;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) {
+            double s = 0;
+            for (l = 0; l < k; l++)
+                s += a[k * i + l] * b[n * l + j];
+            c[n * i + j] = s;
+        }
+}
+
+void tvg__matmul_bt(const double *a, const double *b, int m, int k, int n, double *c)
+{
+    int i, j, l;
+    for (i = 0; i < m; i++)
+        for (j = 0; j < n; j++) {
+            double s = 0;
+            for (l = 0; l < k; l++)
+                s += a[k * i + l] * b[k * j + l];
+            c[n * i + j] = s;
+        }
+}
+
 void tvg__sym9_pinv(const double w[9], const double Z[81], int drop, double G[81])
 {
     int i, j, k;

@@ -9,6 +9,11 @@
 /* inv = a^-1: returns 1, or 0 when det(a) is zero (inv untouched) or not finite. */
 int tvg__inv3(const double a[9], double inv[9]);
 
+/* c = a b for the m x k a and the k x n b (c m x n); c = a b^T for the n x k b. c must not alias a
+   or b. */
+void tvg__matmul(const double *a, const double *b, int m, int k, int n, double *c);
+void tvg__matmul_bt(const double *a, const double *b, int m, int k, int n, double *c);
+
 /* W = the rank-2 pseudo-inverse of the symmetric positive semi-definite 3x3 V (V with its smallest
    eigenvalue dropped), both packed as (s00, s01, s02, s11, s12, s22). Returns 1, or 0 (W zeroed)
    when V has rank < 2. */
