@@ -92,28 +92,10 @@ int tvg__svd_small(const double *A, int m, int k, double *s, double *vt);
 int tvg__sym3_pinv2(const double V[6], double W[6]);
 
 /* ---- hyperls.c / hyperls_table.c -------------------------------------------------------------- */
-#define TVG__NMOMENTS 150 /* 144 distinct monomial moments; rows padded for vectorisation */
-struct tvg__moment_term {
-    unsigned char o, m; /* upper-triangle output entry, moment */
-    signed char c;
-};
-struct tvg__correction_group {
-    unsigned char o, g; /* upper-triangle output entry, entry of M^- */
-    unsigned short count; /* consecutive terms of tvg__hyperls_correction */
-};
-struct tvg__correction_term {
-    unsigned char m; /* moment */
-    signed char c;
-};
-extern const struct tvg__moment_term tvg__hyperls_m[];
-extern const struct tvg__moment_term tvg__hyperls_nt[];
-extern const struct tvg__correction_group tvg__hyperls_correction_groups[];
-extern const struct tvg__correction_term tvg__hyperls_correction[];
-extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_groups_len,
-    tvg__hyperls_correction_len;
+#include "hyperls_table.h" /* TVG__NMOMENTS, the moment layout */
 
-/* Moments of the f0-normalised points (x - c) / f0, c = (cx1, cy1, cx2, cy2), in the order of
-   tools/gen_hyperls.py. */
+/* Moments of the f0-normalised points (x - c) / f0, c = (cx1, cy1, cx2, cy2), laid out as
+   hyperls_table.h says. */
 void tvg__moments(const double *p1, const double *p2, size_t n, double f0, const double c[4],
                   double mom[TVG__NMOMENTS]);
 /* Sum over the points, from the moments: full symmetric 9x9 matrices (column- = row-major). */
