@@ -31,6 +31,17 @@ static void monomials4(double s, double t, double m[TVG__NMONO])
     m[14] = m[9] * t;
 }
 
+/* The monomials of point a: mx of image 1, mu of image 2 (zero-padded to a row of block A). */
+static void point_monomials(const double *p1, const double *p2, size_t a, double s,
+                            const double c[4], double mx[TVG__NMONO], double mu[TVG__MOM_A_COLS])
+{
+    int j;
+    monomials4((p1[2 * a] - c[0]) * s, (p1[2 * a + 1] - c[1]) * s, mx);
+    monomials4((p2[2 * a] - c[2]) * s, (p2[2 * a + 1] - c[3]) * s, mu);
+    for (j = TVG__NMONO; j < TVG__MOM_A_COLS; j++)
+        mu[j] = 0; /* the rows of block A vectorise */
+}
+
 void tvg__moments(const double *p1, const double *p2, size_t n, double f0, const double c[4],
                   double mom[TVG__NMOMENTS])
 {
@@ -38,19 +49,28 @@ void tvg__moments(const double *p1, const double *p2, size_t n, double f0, const
     size_t a;
     int i, j;
     memset(mom, 0, TVG__NMOMENTS * sizeof *mom);
-    for (a = 0; a < n; a++) {
-        double mx[TVG__NMONO], mu[TVG__MOM_A_COLS];
-        monomials4((p1[2 * a] - c[0]) * s, (p1[2 * a + 1] - c[1]) * s, mx);
-        monomials4((p2[2 * a] - c[2]) * s, (p2[2 * a + 1] - c[3]) * s, mu);
-        for (j = TVG__NMONO; j < TVG__MOM_A_COLS; j++)
-            mu[j] = 0; /* padding: the rows of block A vectorise */
-        for (i = 0; i < TVG__MOM_A_ROWS; i++)
+    /* Two points per pass over mom: half the loads and stores of the moments, each still summed
+       point by point in order (an odd last point is paired with a zero one). The accumulation is
+       then bound by arithmetic, not by how its short inner loops fall on 64-byte code lines. */
+    for (a = 0; a < n; a += 2) {
+        double x1[TVG__NMONO], u1[TVG__MOM_A_COLS], x2[TVG__NMONO], u2[TVG__MOM_A_COLS];
+        point_monomials(p1, p2, a, s, c, x1, u1);
+        if (a + 1 < n) {
+            point_monomials(p1, p2, a + 1, s, c, x2, u2);
+        } else {
+            memset(x2, 0, sizeof x2);
+            memset(u2, 0, sizeof u2);
+        }
+        for (i = 0; i < TVG__MOM_A_ROWS; i++) {
+            double *r = mom + TVG__MOM_A_COLS * i;
             for (j = 0; j < TVG__MOM_A_COLS; j++)
-                mom[TVG__MOM_A_COLS * i + j] += mx[i] * mu[j];
-        for (i = TVG__MOM_A_ROWS; i < TVG__NMONO; i++)
+                r[j] = r[j] + x1[i] * u1[j] + x2[i] * u2[j];
+        }
+        for (i = TVG__MOM_A_ROWS; i < TVG__NMONO; i++) {
+            double *r = mom + TVG__MOM_B_OFFSET + TVG__MOM_B_COLS * (i - TVG__MOM_A_ROWS);
             for (j = 0; j < TVG__MOM_B_COLS; j++)
-                mom[TVG__MOM_B_OFFSET + TVG__MOM_B_COLS * (i - TVG__MOM_A_ROWS) + j] +=
-                    mx[i] * mu[j];
+                r[j] = r[j] + x1[i] * u1[j] + x2[i] * u2[j];
+        }
     }
 }
 
