@@ -6,25 +6,7 @@
 
 #include <stddef.h>
 
-#define TVG__NMOMENTS 150 /* 144 distinct monomial moments; rows padded for vectorisation */
-struct tvg__moment_term {
-    unsigned char o, m; /* upper-triangle output entry, moment */
-    signed char c;
-};
-struct tvg__correction_group {
-    unsigned char o, g;   /* upper-triangle output entry, entry of M^- */
-    unsigned short count; /* consecutive terms of tvg__hyperls_correction */
-};
-struct tvg__correction_term {
-    unsigned char m; /* moment */
-    signed char c;
-};
-extern const struct tvg__moment_term tvg__hyperls_m[];
-extern const struct tvg__moment_term tvg__hyperls_nt[];
-extern const struct tvg__correction_group tvg__hyperls_correction_groups[];
-extern const struct tvg__correction_term tvg__hyperls_correction[];
-extern const size_t tvg__hyperls_m_len, tvg__hyperls_nt_len, tvg__hyperls_correction_groups_len,
-    tvg__hyperls_correction_len;
+#include "hyperls_table.h" /* TVG__NMOMENTS, the moment layout and the tables */
 
 /* Moments of the f0-normalised points (x - c) / f0, c = (cx1, cy1, cx2, cy2), in the order of
    tools/gen_hyperls.py. */
