@@ -73,10 +73,14 @@ struct Method {
 
 int main()
 {
-    const Method methods[] = {{"LS", TVG_HOMOGRAPHY_LS},         {"DLT", TVG_HOMOGRAPHY_DLT},
-                              {"Taubin", TVG_HOMOGRAPHY_TAUBIN}, {"HyperLS", TVG_HOMOGRAPHY_HYPERLS},
-                              {"FNS", TVG_HOMOGRAPHY_FNS},       {"ONESTEP", TVG_HOMOGRAPHY_ONESTEP}};
-    std::printf("tvg %s homography benchmark: us per call (median of 21 interleaved rounds), sigma = 1 px\n",
+    const Method methods[] = {{"LS", TVG_HOMOGRAPHY_LS},
+                              {"DLT", TVG_HOMOGRAPHY_DLT},
+                              {"Taubin", TVG_HOMOGRAPHY_TAUBIN},
+                              {"HyperLS", TVG_HOMOGRAPHY_HYPERLS},
+                              {"FNS", TVG_HOMOGRAPHY_FNS},
+                              {"ONESTEP", TVG_HOMOGRAPHY_ONESTEP}};
+    std::printf("tvg %s homography benchmark: us per call (median of 21 interleaved rounds), sigma "
+                "= 1 px\n",
                 tvg_version_string());
     std::printf("%-22s %12s %12s\n", "method", "N = 100", "N = 1000");
     double H[9], Ht[9];
@@ -103,14 +107,16 @@ int main()
         for (const Method &m : methods) {
             tvg_homography_result res;
             tvg_homography_result_init(&res);
-            if (tvg_homography_estimate(p1.data(), p2.data(), n, m.id, nullptr, H, &res) != TVG_OK) {
+            if (tvg_homography_estimate(p1.data(), p2.data(), n, m.id, nullptr, H, &res) !=
+                TVG_OK) {
                 std::fprintf(stderr, "%s failed\n", m.name);
                 return 1;
             }
             iters[s].push_back(res.iterations);
             const double *a = p1.data(), *b = p2.data();
             const int id = m.id;
-            timer.add([a, b, n, id, &H] { tvg_homography_estimate(a, b, n, id, nullptr, H, nullptr); });
+            timer.add(
+                [a, b, n, id, &H] { tvg_homography_estimate(a, b, n, id, nullptr, H, nullptr); });
         }
         // OpenCV takes the same interleaved doubles as Point2d vectors (the API layout).
         std::vector<cv::Point2d> c1(n), c2(n);

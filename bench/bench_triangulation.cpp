@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // make bench: nanoseconds per point of tvg's corrections and OpenCV's cv::correctMatches and
 // cv::triangulatePoints on the same 100 000 points in the same run, for both camera set-ups of
-// SPEC.md section 6 at sigma 0.5 and 2 px; and how many of OpenCV's corrected points are more
+// docs/SPEC.md section 6 at sigma 0.5 and 2 px; and how many of OpenCV's corrected points are more
 // than 1e-6 px from tvg's minimum.
 #include <algorithm>
 #include <chrono>
@@ -59,8 +59,8 @@ int main()
             sim_seed(&r, 9 + (uint64_t)cfg);
             std::vector<double> p1(2 * n), p2(2 * n), q1(2 * n), q2(2 * n), X(4 * n);
             for (size_t i = 0; i < n; i++) { // random points of the grid's plane
-                const double Xw[4] = {-1.2 + 2.4 * sim_uniform(&r), -1.2 + 2.4 * sim_uniform(&r),
-                                      0, 1};
+                const double Xw[4] = {-1.2 + 2.4 * sim_uniform(&r), -1.2 + 2.4 * sim_uniform(&r), 0,
+                                      1};
                 double W[4] = {Xw[0], Xw[1], 10 + 0.1 * Xw[0], 1}, a[2], b[2];
                 sim_project(s.P1, W, a);
                 sim_project(s.P2, W, b);
@@ -85,8 +85,10 @@ int main()
                 };
             };
             const std::vector<std::function<void()>> fns = {
-                corr(TVG_CORRECT_OPTIMAL), corr(TVG_CORRECT_FIRST_ORDER),
-                corr(TVG_CORRECT_HARTLEY_STURM), [&] { cv::correctMatches(Fm, m1, m2, c1, c2); },
+                corr(TVG_CORRECT_OPTIMAL),
+                corr(TVG_CORRECT_FIRST_ORDER),
+                corr(TVG_CORRECT_HARTLEY_STURM),
+                [&] { cv::correctMatches(Fm, m1, m2, c1, c2); },
                 [&] { cv::triangulatePoints(P1m, P2m, t1, t2, X4); },
                 [&] { tvg_triangulate_dlt(s.P1, s.P2, p1.data(), p2.data(), n, X.data()); }};
             const std::vector<double> t = time_interleaved(fns, 5, n);
@@ -97,17 +99,20 @@ int main()
             size_t off = 0;
             const double *o1 = c1.ptr<double>(), *o2 = c2.ptr<double>();
             for (size_t i = 0; i < n; i++) {
-                const double d = std::fmax(
-                    std::fmax(std::fabs(o1[2 * i] - q1[2 * i]), std::fabs(o1[2 * i + 1] - q1[2 * i + 1])),
-                    std::fmax(std::fabs(o2[2 * i] - q2[2 * i]), std::fabs(o2[2 * i + 1] - q2[2 * i + 1])));
+                const double d = std::fmax(std::fmax(std::fabs(o1[2 * i] - q1[2 * i]),
+                                                     std::fabs(o1[2 * i + 1] - q1[2 * i + 1])),
+                                           std::fmax(std::fabs(o2[2 * i] - q2[2 * i]),
+                                                     std::fabs(o2[2 * i + 1] - q2[2 * i + 1])));
                 off += !(d <= 1e-6);
             }
-            std::printf("%-9s %5.1f %9.1f %9.1f %9.1f %11.1f %11.1f %9.1f | %8.0f %8.2f | %zu (%.1f%%)\n",
-                        cfg == SIM_LATERAL ? "lateral" : "forward", sigma, t[0], t[1], t[2], t[3],
-                        t[4], t[5], t[3] / t[0], t[3] / t[2], off, 100.0 * (double)off / (double)n);
+            std::printf(
+                "%-9s %5.1f %9.1f %9.1f %9.1f %11.1f %11.1f %9.1f | %8.0f %8.2f | %zu (%.1f%%)\n",
+                cfg == SIM_LATERAL ? "lateral" : "forward", sigma, t[0], t[1], t[2], t[3], t[4],
+                t[5], t[3] / t[0], t[3] / t[2], off, 100.0 * (double)off / (double)n);
         }
     }
-    std::printf("(cv/OPT: how many times faster tvg OPTIMAL is than cv::correctMatches; goal >= 100, "
-                "and OPTIMAL <= 40 ns; cv/H-S >= 1: Hartley-Sturm no slower than OpenCV)\n");
+    std::printf(
+        "(cv/OPT: how many times faster tvg OPTIMAL is than cv::correctMatches; goal >= 100, "
+        "and OPTIMAL <= 40 ns; cv/H-S >= 1: Hartley-Sturm no slower than OpenCV)\n");
     return 0;
 }

@@ -110,8 +110,8 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
                fail_total[m] ? " (non-converged trials excluded)" : "");
     printf("\n");
     if (ratio_sum[3] / ns < 1.10)
-        printf("=> %s: HyperLS reaches the KCR bound (within %.0f%%), without iterations.\n",
-               name, 100 * (ratio_sum[3] / ns - 1));
+        printf("=> %s: HyperLS reaches the KCR bound (within %.0f%%), without iterations.\n", name,
+               100 * (ratio_sum[3] / ns - 1));
     else
         printf("=> %s: HyperLS stays at %.1fx the KCR bound (strong perspective, unequal noise "
                "weights); only FNS and ONESTEP reach it (%.2f, %.2f).\n",
@@ -122,10 +122,10 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
 int main(int argc, char **argv)
 {
     static const double sa[] = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.25, 2.5, 2.75, 3.0};
-    static const double sc[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2,
-                                1.3, 1.4, 1.5};
+    static const double sc[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8,
+                                0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5};
     const char *dir = argc > 1 ? argv[1] : ".";
-    printf("tvg %s: Fig. 3 of Niitsuma, Rangarajan, Kanatani (SPEC.md section 2)\n",
+    printf("tvg %s: Fig. 3 of Niitsuma, Rangarajan, Kanatani (docs/SPEC.md section 2)\n",
            tvg_version_string());
     printf("A: origin top-left, mild perspective. C: origin at the image centre, strong "
            "perspective.\n");

@@ -47,7 +47,10 @@ void cv_correct(const double F[9], const std::vector<double> &p1, const std::vec
     q2.assign(c2.ptr<double>(), c2.ptr<double>() + 2 * n);
 }
 
-double sq(double x) { return x * x; }
+double sq(double x)
+{
+    return x * x;
+}
 
 // Fig. 3: RMS reprojection error against sigma.
 void fig3(const char *dir)
@@ -55,7 +58,8 @@ void fig3(const char *dir)
     const double sigmas[] = {0.5, 1, 2, 4, 6, 8, 10};
     const int trials = 1000;
     std::printf("\nFig. 3: RMS reprojection error (px), sqrt(mean |p-q|^2 over both images), "
-                "%d trials x %d points\n", trials, SIM_N);
+                "%d trials x %d points\n",
+                trials, SIM_N);
     for (int cfg = 0; cfg < 2; cfg++) {
         sim_stereo s;
         sim_stereo_config(cfg, &s);
@@ -80,8 +84,8 @@ void fig3(const char *dir)
             double rms[4];
             std::vector<double> opt1, opt2, emin;
             for (int m = 0; m < 3; m++) {
-                tvg_correct_matches(F, d.p1.data(), d.p2.data(), n, m, nullptr, q1.data(), q2.data(),
-                                    e.data(), nullptr, nullptr);
+                tvg_correct_matches(F, d.p1.data(), d.p2.data(), n, m, nullptr, q1.data(),
+                                    q2.data(), e.data(), nullptr, nullptr);
                 double sum = 0;
                 for (double v : e)
                     sum += v;
@@ -96,8 +100,10 @@ void fig3(const char *dir)
             double sum = 0;
             size_t off = 0, nans = 0, below = 0;
             for (size_t i = 0; i < n; i++) {
-                const double ei = sq(cv1[2 * i] - d.p1[2 * i]) + sq(cv1[2 * i + 1] - d.p1[2 * i + 1]) +
-                                  sq(cv2[2 * i] - d.p2[2 * i]) + sq(cv2[2 * i + 1] - d.p2[2 * i + 1]);
+                const double ei = sq(cv1[2 * i] - d.p1[2 * i]) +
+                                  sq(cv1[2 * i + 1] - d.p1[2 * i + 1]) +
+                                  sq(cv2[2 * i] - d.p2[2 * i]) +
+                                  sq(cv2[2 * i + 1] - d.p2[2 * i + 1]);
                 if (std::isfinite(ei))
                     sum += ei;
                 else
@@ -106,7 +112,8 @@ void fig3(const char *dir)
                 const double dev = std::fmax(std::fmax(std::fabs(cv1[2 * i] - opt1[2 * i]),
                                                        std::fabs(cv1[2 * i + 1] - opt1[2 * i + 1])),
                                              std::fmax(std::fabs(cv2[2 * i] - opt2[2 * i]),
-                                                       std::fabs(cv2[2 * i + 1] - opt2[2 * i + 1])));
+                                                       std::fabs(cv2[2 * i + 1] -
+                                                                 opt2[2 * i + 1])));
                 off += !(dev <= 1e-6);
             }
             rms[3] = std::sqrt(sum / (double)(n - nans));
@@ -130,7 +137,8 @@ void fig4()
         sim_stereo_config(cfg, &s);
         const std::string path = std::string("tri_fig4_") + CFG_NAME[cfg] + ".dat";
         FILE *f = std::fopen(path.c_str(), "w");
-        std::fprintf(f, "# sigma OPTIMAL FIRST_ORDER HARTLEY_STURM DLT OpenCV_corrected OpenCV_raw\n");
+        std::fprintf(f,
+                     "# sigma OPTIMAL FIRST_ORDER HARTLEY_STURM DLT OpenCV_corrected OpenCV_raw\n");
         std::printf("%s: %6s %10s %12s %14s %10s %18s %14s\n", CFG_NAME[cfg], "sigma", "OPTIMAL",
                     "FIRST_ORDER", "HARTLEY_STURM", "DLT (raw)", "cv correct+triang",
                     "cv triang (raw)");
@@ -200,7 +208,8 @@ void fig5()
     const double sigmas[] = {0.5, 1, 2, 4, 6, 8, 10};
     const int trials = 100;
     std::printf("\nFig. 5: OPTIMAL iterations per point (mean, max; %d trials x %d points) and the "
-                "distance of FIRST_ORDER from the minimum (RMS, max px)\n", trials, SIM_N);
+                "distance of FIRST_ORDER from the minimum (RMS, max px)\n",
+                trials, SIM_N);
     for (int cfg = 0; cfg < 2; cfg++) {
         sim_stereo s;
         sim_stereo_config(cfg, &s);
@@ -296,7 +305,8 @@ void epipoles()
         if (sh[i] == TVG_OK)
             std::snprintf(b, sizeof b, "ok E %.3g r %.0e", eh[i], resid(&h1[2 * i], &h2[2 * i]));
         else
-            std::snprintf(b, sizeof b, "%s, q = p", sh[i] == TVG_EDEGENERATE ? "EDEGENERATE" : "failed");
+            std::snprintf(b, sizeof b, "%s, q = p",
+                          sh[i] == TVG_EDEGENERATE ? "EDEGENERATE" : "failed");
         if (std::isfinite(ec))
             std::snprintf(c, sizeof c, "E %.3g r %.0e (%+.2g vs min)", ec,
                           resid(&c1[2 * i], &c2[2 * i]), ec - e[i]);
@@ -310,10 +320,11 @@ void epipoles()
 
 int main()
 {
-    std::printf("tvg %s: Figs. 3-5 of Kanatani, Sugaya, Niitsuma (SPEC.md section 6)\n",
+    std::printf("tvg %s: Figs. 3-5 of Kanatani, Sugaya, Niitsuma (docs/SPEC.md section 6)\n",
                 tvg_version_string());
-    std::printf("400x400 images, f = 1200 px, f0 = 600, an 11x11 planar grid ~10 units away; lateral "
-                "(stable) and forward (unstable, both epipoles inside the grid) motion\n");
+    std::printf(
+        "400x400 images, f = 1200 px, f0 = 600, an 11x11 planar grid ~10 units away; lateral "
+        "(stable) and forward (unstable, both epipoles inside the grid) motion\n");
     fig3(".");
     fig4();
     fig5();

@@ -8,7 +8,8 @@ int main(void)
 {
     /* Eight points of a plane seen in two images (pixels), rounded to 0.1 px, with up to 0.6 px of
        noise. */
-    const double p1[] = {100, 100, 700, 120, 680, 650, 90, 600, 400, 380, 250, 500, 560, 240, 420, 610};
+    const double p1[] = {100, 100, 700, 120, 680, 650, 90,  600,
+                         400, 380, 250, 500, 560, 240, 420, 610};
     const double p2[] = {139.8, 114.7, 694.0, 103.9, 681.9, 600.3, 160.2, 622.3,
                          437.9, 377.2, 305.1, 507.9, 575.2, 228.4, 462.2, 593.1};
     double H[9];

@@ -19,7 +19,8 @@ int main()
         const cv::Point2d a(rng.uniform(0.0, 800.0), rng.uniform(0.0, 600.0));
         const cv::Vec3d b = Ht * cv::Vec3d(a.x, a.y, 1);
         p1.push_back(a + cv::Point2d(rng.gaussian(0.5), rng.gaussian(0.5)));
-        p2.push_back(cv::Point2d(b[0] / b[2], b[1] / b[2]) + cv::Point2d(rng.gaussian(0.5), rng.gaussian(0.5)));
+        p2.push_back(cv::Point2d(b[0] / b[2], b[1] / b[2]) +
+                     cv::Point2d(rng.gaussian(0.5), rng.gaussian(0.5)));
     }
     cv::Mat_<double> H(3, 3);
     int st = tvg_homography_estimate(&p1[0].x, &p2[0].x, p1.size(), TVG_HOMOGRAPHY_ONESTEP, nullptr,

@@ -110,7 +110,7 @@ enum tvg_status {
 TVG_API const char *tvg_strerror(int status);
 
 /* ---- sizes ------------------------------------------------------------------------------------ */
-#define TVG_HOMOGRAPHY_LEN 9 /* doubles in H */
+#define TVG_HOMOGRAPHY_LEN 9  /* doubles in H */
 #define TVG_FUNDAMENTAL_LEN 9 /* doubles in F */
 #define TVG_CAMERA_LEN 12     /* doubles in a 3x4 camera matrix P */
 #define TVG_POINT3_LEN 4      /* doubles per homogeneous 3-D point */
@@ -206,8 +206,7 @@ TVG_API int tvg_homography_kcr(const double *p1, const double *p2, size_t n, con
  * @param[out] err        the error, >= 0.
  * @return TVG_OK or TVG_EINVAL (NULL, NaN/Inf, zero matrix, f0 <= 0). Thread-safe. Since 0.1.
  */
-TVG_API int tvg_homography_error(const double H[9], const double H_true[9], double f0,
-                                 double *err);
+TVG_API int tvg_homography_error(const double H[9], const double H_true[9], double f0, double *err);
 
 /* ---- robust homography (real correspondences contain outliers) ------------------------------- */
 /** Options of tvg_homography_robust. Fill with tvg_robust_options_init(). */
@@ -231,7 +230,7 @@ typedef struct tvg_robust_result {
     uint32_t struct_size; /* sizeof(tvg_robust_result), set by the init function */
     int32_t trials;       /* samples drawn */
     uint64_t n_inliers;
-    double inlier_rms;    /* RMS Sampson distance of the inliers, pixels */
+    double inlier_rms; /* RMS Sampson distance of the inliers, pixels */
 } tvg_robust_result;
 
 /** Fill res with zeros and set res->struct_size. Since 0.1. */
@@ -255,9 +254,8 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
  *         TVG_ENOMEM. Deterministic for a given seed; no global state. Thread-safe. Since 0.1.
  */
 TVG_API int tvg_homography_robust(const double *p1, const double *p2, size_t n,
-                                  const tvg_robust_options *opt,
-                                  const tvg_homography_options *hopt, double H[9],
-                                  unsigned char *inlier_mask, tvg_robust_result *res);
+                                  const tvg_robust_options *opt, const tvg_homography_options *hopt,
+                                  double H[9], unsigned char *inlier_mask, tvg_robust_result *res);
 
 /* ---- correction to the epipolar constraint and triangulation --------------------------------- */
 enum tvg_correct_method {
@@ -321,9 +319,8 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
-                                int method, const tvg_correct_options *opt, double *q1,
-                                double *q2, double *sq_err, int *point_status,
-                                tvg_correct_result *res);
+                                int method, const tvg_correct_options *opt, double *q1, double *q2,
+                                double *sq_err, int *point_status, tvg_correct_result *res);
 
 /**
  * Linear (DLT) triangulation: for each pair, the homogeneous X minimising the algebraic error of
@@ -364,8 +361,7 @@ TVG_API int tvg_triangulate_optimal(const double P1[12], const double P2[12], co
  * @return TVG_OK; TVG_EINVAL (NULL, NaN/Inf); TVG_EDEGENERATE (a camera of rank < 3, or both
  *         centres equal so that F vanishes). Thread-safe. Since 0.1.
  */
-TVG_API int tvg_fundamental_from_cameras(const double P1[12], const double P2[12],
-                                         double F[9]);
+TVG_API int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9]);
 
 #ifdef __cplusplus
 }

@@ -58,7 +58,8 @@ int tvg__cameras_fundamental(const double P1[12], const double P2[12], double F[
     camera_centre(P1, C);
     /* e2 = P2 C1, the epipole in image 2. */
     for (i = 0; i < 3; i++)
-        e[i] = P2[4 * i] * C[0] + P2[4 * i + 1] * C[1] + P2[4 * i + 2] * C[2] + P2[4 * i + 3] * C[3];
+        e[i] = P2[4 * i] * C[0] + P2[4 * i + 1] * C[1] + P2[4 * i + 2] * C[2] +
+               P2[4 * i + 3] * C[3];
     /* P1^+ = P1^T (P1 P1^T)^-1 */
     tvg__matmul_bt(P1, P1, 3, 4, 3, PPt);
     if (!tvg__inv3(PPt, inv))

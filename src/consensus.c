@@ -315,7 +315,7 @@ int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const dou
     if (st == TVG_OK) {
         trials = search(&c);
         st = c.best_count < (size_t)model->min_support ? TVG_EDEGENERATE
-                                                         : refit_until_stable(&c, fitted);
+                                                       : refit_until_stable(&c, fitted);
     }
     if (st == TVG_OK) {
         n_in = final_inliers(&c, &rms);

@@ -38,24 +38,24 @@ typedef struct tvg__model {
 /* The state of one call. Models read it; only the engine writes it. */
 struct tvg__consensus {
     const tvg__model *model;
-    const void *model_ctx;  /* the model's own parameters (refit options) */
-    const double *p1, *p2;  /* the caller's points, pixels */
+    const void *model_ctx; /* the model's own parameters (refit options) */
+    const double *p1, *p2; /* the caller's points, pixels */
     size_t n;
-    double f0;              /* x = p / f0 */
-    double *x1, *x2;        /* the normalised points */
-    double *g1, *g2;        /* scratch for tvg__consensus_gather */
-    double *d2;             /* scratch: n squared distances */
-    unsigned char *mask;    /* scratch: n flags */
-    double scale2;          /* mean squared distance of x1 from its centroid */
-    double t2, ts2;         /* squared thresholds (normalised): inlier, scoring */
+    double f0;           /* x = p / f0 */
+    double *x1, *x2;     /* the normalised points */
+    double *g1, *g2;     /* scratch for tvg__consensus_gather */
+    double *d2;          /* scratch: n squared distances */
+    unsigned char *mask; /* scratch: n flags */
+    double scale2;       /* mean squared distance of x1 from its centroid */
+    double t2, ts2;      /* squared thresholds (normalised): inlier, scoring */
     double confidence;
     int max_trials;
-    uint64_t rng[4];        /* xoshiro256** state */
+    uint64_t rng[4]; /* xoshiro256** state */
     /* the best locally optimised model so far */
     double best[TVG__MODEL_MAX];
     double best_cost, best_raw; /* its MSAC cost; the least cost of a raw sample */
     size_t best_count;
-    double need;            /* trials needed for the confidence at the best inlier ratio */
+    double need; /* trials needed for the confidence at the best inlier ratio */
 };
 
 /* Copies the pixel points of mask into c->g1, c->g2; returns how many. */

@@ -4,9 +4,9 @@
 #include "options.h"
 #include "tvg.h"
 
-int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
-                        int method, const tvg_correct_options *opt, double *q1, double *q2,
-                        double *sq_err, int *point_status, tvg_correct_result *res)
+int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n, int method,
+                        const tvg_correct_options *opt, double *q1, double *q2, double *sq_err,
+                        int *point_status, tvg_correct_result *res)
 {
     tvg__copt o;
     tvg__correction c;

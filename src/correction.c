@@ -48,8 +48,8 @@ TVG__INLINE void correction_pass(const tvg__epipolar *ep, const tvg__vec x[4], t
     const tvg__vec fty0 = F[0] * d2x + F[3] * d2y + F[6] * d2z;
     const tvg__vec fty1 = F[1] * d2x + F[4] * d2y + F[7] * d2z;
     /* (h2 - e2)^T F (h1 - e1) = h2^T F h1, since e2^T F = 0 = F e1 */
-    const tvg__vec num = d2x * fx0 + d2y * fx1 + d2z * fx2 + t[2] * fx0 + t[3] * fx1 +
-                         t[0] * fty0 + t[1] * fty1;
+    const tvg__vec num = d2x * fx0 + d2y * fx1 + d2z * fx2 + t[2] * fx0 + t[3] * fx1 + t[0] * fty0 +
+                         t[1] * fty1;
     const tvg__vec den = fty0 * fty0 + fty1 * fty1 + fx0 * fx0 + fx1 * fx1;
     /* The move is |num| / sqrt(den); below ~1e-17 (normalised) it is rounding, not geometry: at
        both epipoles num and den vanish together and their ratio is noise. */
@@ -118,8 +118,8 @@ static void optimal_group(const tvg__epipolar *ep, group *g, int max_iter, doubl
                step r / (1 - r) from the limit, which in a flat minimum (r near 1) is far more
                than the step. A lane stops when the step is below tol and, with r < 1/2 (so that
                r / (1 - r) < 2 r), 2 r step < tol too; squared, so that no root is needed. */
-            done[j] |= (step2 < tol2) &
-                       ((step2 == 0) | ((4 * step2 < prev[j]) & (4 * step2 * step2 < tol2 * prev[j])));
+            done[j] |= (step2 < tol2) & ((step2 == 0) | ((4 * step2 < prev[j]) &
+                                                         (4 * step2 * step2 < tol2 * prev[j])));
             prev[j] = step2;
             all &= done[j];
         }
@@ -175,8 +175,7 @@ static int bad_overlap(const void *out, size_t out_bytes, const void *in, size_t
 }
 
 int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, const double *q1,
-                                  const double *q2, const double *sq_err,
-                                  const int *point_status)
+                                  const double *q2, const double *sq_err, const int *point_status)
 {
     const size_t pb = 2 * n * sizeof(double);
     const void *outs[4] = {q1, q2, sq_err, point_status};
@@ -197,8 +196,8 @@ int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, 
     return TVG_OK;
 }
 
-int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1,
-                         const double *p2, size_t n, int method, const tvg__copt *o)
+int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1, const double *p2,
+                         size_t n, int method, const tvg__copt *o)
 {
     const int st = tvg__check_points(p1, p2, n, 0, o->f0);
     if (st != TVG_OK)

@@ -22,10 +22,10 @@ typedef struct tvg__correction {
 } tvg__correction;
 
 typedef struct tvg__point_stats {
-    int first;           /* TVG_OK, or the status of the first point that failed */
-    uint64_t n_failed;   /* points whose status is not TVG_OK */
-    uint64_t n_exact;    /* OPTIMAL points finished by the sextic */
-    int max_passes;      /* the most correction passes over the points */
+    int first;         /* TVG_OK, or the status of the first point that failed */
+    uint64_t n_failed; /* points whose status is not TVG_OK */
+    uint64_t n_exact;  /* OPTIMAL points finished by the sextic */
+    int max_passes;    /* the most correction passes over the points */
 } tvg__point_stats;
 
 /* 1 for a tvg_correct_method. */
@@ -33,12 +33,11 @@ int tvg__correct_method_ok(int method);
 /* TVG_EINVAL unless the outputs (any may be NULL) avoid the inputs p1, p2 of n points and each
    other; q1, q2 may be p1, p2 exactly (in place). */
 int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, const double *q1,
-                                  const double *q2, const double *sq_err,
-                                  const int *point_status);
+                                  const double *q2, const double *sq_err, const int *point_status);
 /* Validates the points and F and prepares the call: TVG_OK, or TVG_EINVAL (points, F) or
    TVG_ELAPACK; nothing is written but c. */
-int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1,
-                         const double *p2, size_t n, int method, const tvg__copt *o);
+int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1, const double *p2,
+                         size_t n, int method, const tvg__copt *o);
 /* Corrects every point: q1, q2 (2n doubles each, pixels; q = p for a point that failed), sq_err
    and point_status (n each, may be NULL). */
 void tvg__correction_run(const tvg__correction *c, double *q1, double *q2, double *sq_err,

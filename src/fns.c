@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* Multi-constraint FNS (Niitsuma, Rangarajan and Kanatani, ref. 14;
-   SPEC.md section 1) in 3x3 form.
+/* Multi-constraint FNS (Niitsuma, Rangarajan and Kanatani, ref. 14; SPEC.md section 1) in 3x3
+   form.
    With z = (x, y, 1), w = (x', y', 1) (normalised) and A = [w]x, the constraint vectors are
    xi_k = a_k (x) z (a_k the rows of A) and V0^(kl) = a_k a_l^T (x) P + [e_k]x P [e_l]x^T (x) z z^T,
    P = diag(1, 1, 0). So per point
@@ -154,8 +154,8 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         const tvg__vec di = accumulate_pair(hn, tvg__vset(p1[2 * a], p1[2 * b]) * s,
                                             tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s,
                                             tvg__vset(p2[2 * a], p2[2 * b]) * s,
-                                            tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s, wt,
-                                            want_l, acc, accr);
+                                            tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s, wt, want_l,
+                                            acc, accr);
         d2 += wt * di;
         if (d2_each) {
             d2_each[a] = TVG__LANE(di, 0);

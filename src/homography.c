@@ -38,8 +38,8 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
     return st;
 }
 
-int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const double H[9],
-                       double f0, double *TVG_RESTRICT rms, double *TVG_RESTRICT cov)
+int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const double H[9], double f0,
+                       double *TVG_RESTRICT rms, double *TVG_RESTRICT cov)
 {
     double hn[9];
     if (!p1 || !p2 || !H || !rms || n < 4 || !isfinite(f0) || !(f0 > 0))

@@ -93,9 +93,7 @@ int tvg__homography_fit(const double *p1, const double *p2, size_t n, int method
         if (st == TVG_OK)
             st = tvg__fns(p1, p2, n, o->f0, 1, -1.0, hn, iterations);
         break;
-    default:
-        st = non_iterative(p1, p2, n, o->f0, method, hn);
-        break;
+    default: st = non_iterative(p1, p2, n, o->f0, method, hn); break;
     }
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;

@@ -128,9 +128,8 @@ void tvg__moments_correction(const double mom[TVG__NMOMENTS], const double G[81]
 /* The moments, M = (1/N) sum xi xi^T (eq. 11) and its eigen-decomposition; TVG_EDEGENERATE when a
    second eigenvalue is near zero: h is then not determined (coincident or collinear points, fewer
    than 4 distinct ones, or a patch too small for f0 to resolve its perspective). */
-static int moment_system(const double *p1, const double *p2, size_t n, double f0,
-                         const double c[4], double mom[TVG__NMOMENTS], double M[81], double w[9],
-                         double Z[81])
+static int moment_system(const double *p1, const double *p2, size_t n, double f0, const double c[4],
+                         double mom[TVG__NMOMENTS], double M[81], double w[9], double Z[81])
 {
     const double inv_n = 1.0 / (double)n;
     int i, st;
@@ -174,7 +173,8 @@ int tvg__algebraic(const double *p1, const double *p2, size_t n, double f0, int 
     if (st != TVG_OK)
         return st;
     /* M singular to rounding (noise-free data): its null vector is the exact h, which is also the
-       generalised eigenvector of infinite mu of eq. 43, where the Cholesky factor of dsygv fails. */
+       generalised eigenvector of infinite mu of eq. 43, where the Cholesky factor of dsygv
+       fails. */
     if (method == TVG_HOMOGRAPHY_LS || w[0] <= EXACT * w[8]) {
         memcpy(hn, Z, 9 * sizeof *hn);
         return TVG_OK;

@@ -11,8 +11,8 @@
 #include "small.h"
 #include "tvg.h"
 
-int tvg__homography_kcr(const double *p1, const double *p2, size_t n, const double hn[9],
-                        double f0, double *rms, double *cov)
+int tvg__homography_kcr(const double *p1, const double *p2, size_t n, const double hn[9], double f0,
+                        double *rms, double *cov)
 {
     double M[81], w[9], Z[81], tr = 0;
     int i, k, st;

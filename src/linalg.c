@@ -29,10 +29,10 @@ static void normalise9(double h[9])
 /* LAPACK routines may loop without end on NaN or infinite input (seen in fuzzing): every wrapper
    refuses such a matrix. It arises only from data so large that the arithmetic overflowed. */
 #define REQUIRE_FINITE(a, count)                                                                   \
-    do {                                                                                           \
-        if (!tvg__all_finite((a), (count)))                                                        \
-            return TVG_EINVAL;                                                                     \
-    } while (0)
+  do {                                                                                             \
+    if (!tvg__all_finite((a), (count)))                                                            \
+      return TVG_EINVAL;                                                                           \
+  } while (0)
 
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
 {

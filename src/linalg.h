@@ -12,9 +12,9 @@
    of summation, and the last bits) by the alignment of their operands, and results must not
    depend on which thread or stack depth made the call. */
 #if defined(__GNUC__) || defined(__clang__)
-#define TVG__ALIGN64 __attribute__((aligned(64)))
+#  define TVG__ALIGN64 __attribute__((aligned(64)))
 #else
-#define TVG__ALIGN64
+#  define TVG__ALIGN64
 #endif
 
 /* The first 64-byte boundary in a block malloc'd with 64 bytes to spare. */

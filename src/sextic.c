@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
-/* Hartley-Sturm triangulation (Kanatani, Sugaya and Niitsuma, appendix;
-   SPEC.md section 4) in the convention
-   x2^T F x1 = 0 of Hartley and Zisserman (their algorithm 12.1), in f0-normalised coordinates.
-   Each image is translated so that its point is at the origin and rotated so that its epipole is
-   (1, 0, f); the epipolar lines through (0, t, 1) then form a pencil in t and the reprojection
-   error is s(t) of eq. 55, whose stationary points are the roots of the sextic g(t). */
+/* Hartley-Sturm triangulation (Kanatani, Sugaya and Niitsuma, appendix; SPEC.md section 4) in the
+   convention x2^T F x1 = 0 of Hartley and Zisserman (their algorithm 12.1), in f0-normalised
+   coordinates. Each image is translated so that its point is at the origin and rotated so that its
+   epipole is (1, 0, f); the epipolar lines through (0, t, 1) then form a pencil in t and the
+   reprojection error is s(t) of eq. 55, whose stationary points are the roots of the sextic
+   g(t). */
 #include <math.h>
 #include <string.h>
 
@@ -48,8 +48,8 @@ void tvg__hs_sextic(double a, double b, double c, double d, double f, double fp,
 /* g(t) and g'(t) from the factored form g = t p^2 - k q^2 m l, p = m^2 + f'^2 l^2,
    q = 1 + f^2 t^2, m = at + b, l = ct + d: near a root it cancels far less than the expanded
    coefficients, which is what the Newton polish needs. */
-static double sextic_factored(double t, double a, double b, double c, double d, double f,
-                              double fp, double *dg)
+static double sextic_factored(double t, double a, double b, double c, double d, double f, double fp,
+                              double *dg)
 {
     const double m = a * t + b, l = c * t + d, k = a * d - b * c;
     const double p = m * m + fp * fp * l * l, dp = 2 * (a * m + fp * fp * c * l);

@@ -97,7 +97,6 @@ static int pinv2_jacobi(const double v[6], double W[6])
     return 1;
 }
 
-
 int tvg__sym3_pinv2(const double v[6], double W[6])
 {
     tvg__vec vv[6], ww[6];
@@ -169,7 +168,6 @@ void tvg__null_vector4(const double A[16], double X[4])
     for (k = 0; k < 4; k++)
         X[k] = V[4 * k + jmin] / n;
 }
-
 
 void tvg__matmul(const double *a, const double *b, int m, int k, int n, double *c)
 {

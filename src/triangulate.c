@@ -39,9 +39,9 @@ int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *
 }
 
 int tvg_triangulate_optimal(const double P1[12], const double P2[12], const double *p1,
-                            const double *p2, size_t n, int method,
-                            const tvg_correct_options *opt, double *TVG_RESTRICT X,
-                            double *TVG_RESTRICT sq_err, int *TVG_RESTRICT point_status)
+                            const double *p2, size_t n, int method, const tvg_correct_options *opt,
+                            double *TVG_RESTRICT X, double *TVG_RESTRICT sq_err,
+                            int *TVG_RESTRICT point_status)
 {
     double F[9], *q, S1[12], S2[12];
     tvg__copt o;

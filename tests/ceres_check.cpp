@@ -57,10 +57,9 @@ int main()
                 double Xi[3] = {X[4 * i] / X[4 * i + 3], X[4 * i + 1] / X[4 * i + 3],
                                 X[4 * i + 2] / X[4 * i + 3]};
                 ceres::Problem problem;
-                problem.AddResidualBlock(
-                    new ceres::AutoDiffCostFunction<Reprojection, 4, 3>(
-                        new Reprojection{s.P1, s.P2, &p1[2 * i], &p2[2 * i]}),
-                    nullptr, Xi);
+                problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 4, 3>(
+                                             new Reprojection{s.P1, s.P2, &p1[2 * i], &p2[2 * i]}),
+                                         nullptr, Xi);
                 ceres::Solver::Options opt;
                 opt.linear_solver_type = ceres::DENSE_QR;
                 opt.max_num_iterations = 200;

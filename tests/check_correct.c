@@ -100,8 +100,10 @@ START_TEST(test_noise_free_points_stay)
         setup(cfg, &s, F);
         for (m = 0; m < 3; m++) {
             ck_assert_int_eq(tvg_correct_matches(F, s.p1, s.p2, NP, CMETHODS[m], NULL, q1, q2, e,
-                                                 NULL, NULL), TVG_OK);
-            ck_assert(max_abs_diff(q1, s.p1, 2 * NP) < 1e-9 && max_abs_diff(q2, s.p2, 2 * NP) < 1e-9);
+                                                 NULL, NULL),
+                             TVG_OK);
+            ck_assert(max_abs_diff(q1, s.p1, 2 * NP) < 1e-9 &&
+                      max_abs_diff(q2, s.p2, 2 * NP) < 1e-9);
             for (i = 0; i < NP; i++)
                 ck_assert(e[i] < 1e-18);
         }
@@ -125,8 +127,9 @@ static void check_agreement(const double F[9], const double *p1, const double *p
     st = tvg_correct_matches(F, p1, p2, n, TVG_CORRECT_HARTLEY_STURM, NULL, h1, h2, eh, NULL, NULL);
     ck_assert_msg(st == TVG_OK, "%s: HS status %d", what, st);
     for (i = 0; i < n; i++) {
-        const double d = fmax(fmax(fabs(q1[2 * i] - h1[2 * i]), fabs(q1[2 * i + 1] - h1[2 * i + 1])),
-                              fmax(fabs(q2[2 * i] - h2[2 * i]), fabs(q2[2 * i + 1] - h2[2 * i + 1])));
+        const double d =
+            fmax(fmax(fabs(q1[2 * i] - h1[2 * i]), fabs(q1[2 * i + 1] - h1[2 * i + 1])),
+                 fmax(fabs(q2[2 * i] - h2[2 * i]), fabs(q2[2 * i + 1] - h2[2 * i + 1])));
         ck_assert_msg(d <= 1e-8, "%s: point %zu differs by %g px (E %.17g vs %.17g)", what, i, d,
                       eo[i], eh[i]);
         ck_assert_msg(epipolar_residual(F, q1 + 2 * i, q2 + 2 * i) < 1e-12, "%s: constraint", what);
@@ -190,9 +193,11 @@ START_TEST(test_first_order_and_limit_match_literal)
         sim_noise(&r, s.p1, p1, NP, 2.0);
         sim_noise(&r, s.p2, p2, NP, 2.0);
         ck_assert_int_eq(tvg_correct_matches(F, p1, p2, NP, TVG_CORRECT_FIRST_ORDER, NULL, q1, q2,
-                                             NULL, NULL, NULL), TVG_OK);
+                                             NULL, NULL, NULL),
+                         TVG_OK);
         ck_assert_int_eq(tvg_correct_matches(F, p1, p2, NP, TVG_CORRECT_OPTIMAL, NULL, o1, o2, NULL,
-                                             NULL, NULL), TVG_OK);
+                                             NULL, NULL),
+                         TVG_OK);
         for (i = 0; i < NP; i++) {
             double r1[2], r2[2];
             ref_correct(F, SIM_STEREO_F0, p1 + 2 * i, p2 + 2 * i, 1, r1, r2);
@@ -235,7 +240,8 @@ START_TEST(test_epipoles)
     p1[9] = s.e1[1];
     tvg_correct_result_init(&res);
     ck_assert_int_eq(tvg_correct_matches(F, p1, p2, 6, TVG_CORRECT_OPTIMAL, NULL, q1, q2, e, ps,
-                                         &res), TVG_OK);
+                                         &res),
+                     TVG_OK);
     for (i = 0; i < 6; i++)
         ck_assert_int_eq(ps[i], TVG_OK);
     ck_assert(res.max_iterations < 20);
@@ -251,7 +257,8 @@ START_TEST(test_epipoles)
     /* Hartley-Sturm cannot rotate a point at its epipole: EDEGENERATE there, q = p, and every
        other point is still corrected, to the same minimum. */
     ck_assert_int_eq(tvg_correct_matches(F, p1, p2, 6, TVG_CORRECT_HARTLEY_STURM, NULL, h1, h2, eh,
-                                         ps, &res), TVG_EDEGENERATE);
+                                         ps, &res),
+                     TVG_EDEGENERATE);
     for (i = 0; i < 3; i++) {
         ck_assert_int_eq(ps[i], TVG_EDEGENERATE);
         ck_assert(memcmp(h1 + 2 * i, p1 + 2 * i, 2 * sizeof *h1) == 0);
@@ -282,8 +289,8 @@ START_TEST(test_in_place)
         const int method = CMETHODS[m];
         memcpy(a, p1, sizeof a);
         memcpy(b, p2, sizeof b);
-        ck_assert_int_eq(
-            tvg_correct_matches(F, p1, p2, NP, method, NULL, q1, q2, NULL, NULL, NULL), TVG_OK);
+        ck_assert_int_eq(tvg_correct_matches(F, p1, p2, NP, method, NULL, q1, q2, NULL, NULL, NULL),
+                         TVG_OK);
         ck_assert_int_eq(tvg_correct_matches(F, a, b, NP, method, NULL, a, b, NULL, NULL, NULL),
                          TVG_OK);
         ck_assert(memcmp(a, q1, sizeof a) == 0 && memcmp(b, q2, sizeof b) == 0);
@@ -305,10 +312,11 @@ START_TEST(test_triangulation)
         for (m = -1; m < 3; m++) { /* -1: the DLT result above, then each method */
             if (m >= 0)
                 ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, s.p1, s.p2, NP, CMETHODS[m],
-                                                         NULL, X, NULL, NULL), TVG_OK);
+                                                         NULL, X, NULL, NULL),
+                                 TVG_OK);
             for (i = 0; i < NP; i++) {
-                const double *Xt = s.X + 4 * i, nt = sqrt(Xt[0] * Xt[0] + Xt[1] * Xt[1] +
-                                                          Xt[2] * Xt[2] + 1);
+                const double *Xt = s.X + 4 * i,
+                             nt = sqrt(Xt[0] * Xt[0] + Xt[1] * Xt[1] + Xt[2] * Xt[2] + 1);
                 ck_assert(X[4 * i + 3] >= 0);
                 for (k = 0; k < 4; k++)
                     ck_assert_msg(fabs(X[4 * i + k] - Xt[k] / nt) < 1e-9, "cfg %d m %d", cfg, m);
@@ -318,9 +326,11 @@ START_TEST(test_triangulation)
         sim_noise(&r, s.p1, p1, NP, 1.0);
         sim_noise(&r, s.p2, p2, NP, 1.0);
         ck_assert_int_eq(tvg_correct_matches(F, p1, p2, NP, TVG_CORRECT_OPTIMAL, NULL, q1, q2, e,
-                                             NULL, NULL), TVG_OK);
+                                             NULL, NULL),
+                         TVG_OK);
         ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, p1, p2, NP, TVG_CORRECT_OPTIMAL, NULL,
-                                                 X, eo, ps), TVG_OK);
+                                                 X, eo, ps),
+                         TVG_OK);
         for (i = 0; i < NP; i++) {
             double x[2];
             ck_assert_int_eq(ps[i], TVG_OK);
@@ -396,12 +406,30 @@ static void ccall_setup(ccall *c, int method)
     tvg_correct_options_init(&c->o);
 }
 
-static void c_valid(ccall *c) { (void)c; }
-static void c_null_f(ccall *c) { c->F = NULL; }
-static void c_null_p1(ccall *c) { c->p1 = NULL; }
-static void c_null_p2(ccall *c) { c->p2 = NULL; }
-static void c_null_q1(ccall *c) { c->q1 = NULL; }
-static void c_null_q2(ccall *c) { c->q2 = NULL; }
+static void c_valid(ccall *c)
+{
+    (void)c;
+}
+static void c_null_f(ccall *c)
+{
+    c->F = NULL;
+}
+static void c_null_p1(ccall *c)
+{
+    c->p1 = NULL;
+}
+static void c_null_p2(ccall *c)
+{
+    c->p2 = NULL;
+}
+static void c_null_q1(ccall *c)
+{
+    c->q1 = NULL;
+}
+static void c_null_q2(ccall *c)
+{
+    c->q2 = NULL;
+}
 static void c_zero_f(ccall *c)
 {
     memset(c->G, 0, sizeof c->G);
@@ -437,8 +465,14 @@ static void c_nan_point(ccall *c)
     c->pt[0] = NAN;
     c->p2 = c->pt;
 }
-static void c_unknown_method(ccall *c) { c->method = TVG_CORRECT_HARTLEY_STURM + 1; }
-static void c_negative_method(ccall *c) { c->method = TVG_CORRECT_OPTIMAL - 1; }
+static void c_unknown_method(ccall *c)
+{
+    c->method = TVG_CORRECT_HARTLEY_STURM + 1;
+}
+static void c_negative_method(ccall *c)
+{
+    c->method = TVG_CORRECT_OPTIMAL - 1;
+}
 static void c_opt_size(ccall *c)
 {
     c->o.struct_size = 4;
@@ -459,7 +493,10 @@ static void c_tol_negative(ccall *c)
     c->o.tol = -1e-9;
     c->opt = &c->o;
 }
-static void c_res_size(ccall *c) { c->r.struct_size = 8; }
+static void c_res_size(ccall *c)
+{
+    c->r.struct_size = 8;
+}
 /* inputs p1 = buf[0..16), p2 = buf[16..32) */
 static void c_inputs_in_buf(ccall *c)
 {
@@ -480,7 +517,10 @@ static void c_q1_overlaps_q2(ccall *c)
     c->q1 = c->buf + 32;
     c->q2 = c->buf + 40;
 }
-static void c_sq_err_overlaps_q2(ccall *c) { c->sq_err = c->q2 + 3; }
+static void c_sq_err_overlaps_q2(ccall *c)
+{
+    c->sq_err = c->q2 + 3;
+}
 
 static const struct {
     const char *name;
@@ -535,8 +575,13 @@ END_TEST
 /* The cameras: tvg_triangulate_dlt, tvg_triangulate_optimal and tvg_fundamental_from_cameras
    from the lateral pair's cameras and first 8 points; each case applies to the functions that
    take what it changes. */
-enum { T_DLT = 1, T_OPTIMAL = 2, T_FUNDAMENTAL = 4, T_POINTS = T_DLT | T_OPTIMAL,
-       T_ALL = T_DLT | T_OPTIMAL | T_FUNDAMENTAL };
+enum {
+    T_DLT = 1,
+    T_OPTIMAL = 2,
+    T_FUNDAMENTAL = 4,
+    T_POINTS = T_DLT | T_OPTIMAL,
+    T_ALL = T_DLT | T_OPTIMAL | T_FUNDAMENTAL
+};
 
 typedef struct tcall {
     const double *P1, *P2, *p1, *p2;
@@ -581,7 +626,10 @@ static void tcall_setup(tcall *c)
     tvg_correct_options_init(&c->o);
 }
 
-static void t_valid(tcall *c) { (void)c; }
+static void t_valid(tcall *c)
+{
+    (void)c;
+}
 static void t_rank2(const double *P, double *out)
 {
     int i;
@@ -599,7 +647,10 @@ static void t_rank2_p2(tcall *c)
     t_rank2(c->C2, c->P);
     c->P2 = c->P;
 }
-static void t_same_centre(tcall *c) { c->P2 = c->C1; }
+static void t_same_centre(tcall *c)
+{
+    c->P2 = c->C1;
+}
 static void t_nan_p1(tcall *c)
 {
     memcpy(c->P, c->C1, sizeof c->P);
@@ -612,10 +663,22 @@ static void t_inf_p2(tcall *c)
     c->P[3] = INFINITY;
     c->P2 = c->P;
 }
-static void t_null_p1cam(tcall *c) { c->P1 = NULL; }
-static void t_null_p2cam(tcall *c) { c->P2 = NULL; }
-static void t_null_x(tcall *c) { c->X = NULL; }
-static void t_null_f(tcall *c) { c->F = NULL; }
+static void t_null_p1cam(tcall *c)
+{
+    c->P1 = NULL;
+}
+static void t_null_p2cam(tcall *c)
+{
+    c->P2 = NULL;
+}
+static void t_null_x(tcall *c)
+{
+    c->X = NULL;
+}
+static void t_null_f(tcall *c)
+{
+    c->F = NULL;
+}
 static void t_nan_point(tcall *c)
 {
     memcpy(c->pt, c->b1, sizeof c->pt);
@@ -628,7 +691,10 @@ static void t_inf_point(tcall *c)
     c->pt[10] = -INFINITY;
     c->p2 = c->pt;
 }
-static void t_unknown_method(tcall *c) { c->method = TVG_CORRECT_HARTLEY_STURM + 5; }
+static void t_unknown_method(tcall *c)
+{
+    c->method = TVG_CORRECT_HARTLEY_STURM + 5;
+}
 static void t_f0_zero(tcall *c)
 {
     c->o.f0 = 0;
@@ -676,8 +742,8 @@ START_TEST(test_camera_bad_input)
                                          c.sq_err, c.ps);
         else
             st = tvg_fundamental_from_cameras(c.P1, c.P2, c.F);
-        ck_assert_msg(st == TBAD[_i].want, "%s, %s: status %d, want %d", fn[e], TBAD[_i].name,
-                      st, TBAD[_i].want);
+        ck_assert_msg(st == TBAD[_i].want, "%s, %s: status %d, want %d", fn[e], TBAD[_i].name, st,
+                      TBAD[_i].want);
         if (st != TVG_OK)
             ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s, %s: something written", fn[e],
                           TBAD[_i].name);
@@ -696,13 +762,15 @@ START_TEST(test_zero_points)
     tvg_correct_result_init(&res);
     res.max_iterations = 5;
     ck_assert_int_eq(tvg_correct_matches(F, s.p1, s.p2, 0, TVG_CORRECT_OPTIMAL, NULL, X, X + 8,
-                                         NULL, NULL, &res), TVG_OK);
+                                         NULL, NULL, &res),
+                     TVG_OK);
     ck_assert_int_eq(res.max_iterations, 0);
     ck_assert_int_eq(tvg_triangulate_dlt(s.P1, s.P2, s.p1, s.p2, 0, X), TVG_OK);
     /* "as tvg_correct_matches": before the correction was shared internally this was TVG_EINVAL
        (the two halves of its empty scratch buffer compared equal as q1 and q2) */
     ck_assert_int_eq(tvg_triangulate_optimal(s.P1, s.P2, s.p1, s.p2, 0, TVG_CORRECT_OPTIMAL, NULL,
-                                             X, NULL, NULL), TVG_OK);
+                                             X, NULL, NULL),
+                     TVG_OK);
 }
 END_TEST
 

@@ -9,7 +9,7 @@
 
 #include "testutil.h"
 
-static const int HMETHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
+static const int HMETHODS[] = {TVG_HOMOGRAPHY_LS,      TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
                                TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
 static const int CMETHODS[] = {TVG_CORRECT_OPTIMAL, TVG_CORRECT_FIRST_ORDER,
                                TVG_CORRECT_HARTLEY_STURM};
@@ -106,8 +106,8 @@ START_TEST(test_homography_nearly_collinear)
             sim_apply(Ht, q1[2 * i], q1[2 * i + 1], &q2[2 * i], &q2[2 * i + 1]);
         }
         for (m = 0; m < 6; m++)
-            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL), H, Ht,
-                           600, 1e-3, "nearly collinear", HMETHODS[m]);
+            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL), H,
+                           Ht, 600, 1e-3, "nearly collinear", HMETHODS[m]);
     }
 }
 END_TEST
@@ -161,10 +161,12 @@ START_TEST(test_correct_megapixel_coordinates)
     o.tol = 1e-9 * k;
     for (m = 0; m < 3; m++) {
         const int method = CMETHODS[m];
-        ck_assert_int_eq(
-            tvg_correct_matches(F, p1, p2, SIM_N, method, NULL, q1, q2, NULL, NULL, NULL), TVG_OK);
-        ck_assert_int_eq(
-            tvg_correct_matches(Fs, a1, a2, SIM_N, method, &o, b1, b2, NULL, NULL, NULL), TVG_OK);
+        ck_assert_int_eq(tvg_correct_matches(F, p1, p2, SIM_N, method, NULL, q1, q2, NULL, NULL,
+                                             NULL),
+                         TVG_OK);
+        ck_assert_int_eq(tvg_correct_matches(Fs, a1, a2, SIM_N, method, &o, b1, b2, NULL, NULL,
+                                             NULL),
+                         TVG_OK);
         for (i = 0; i < 2 * SIM_N; i++) {
             ck_assert_msg(fabs(b1[i] / k - q1[i]) < 1e-8, "method %d", method);
             ck_assert_msg(fabs(b2[i] / k - q2[i]) < 1e-8, "method %d", method);
@@ -232,25 +234,22 @@ static int absurd_call(int entry, const double *p1, const double *p2, const doub
     switch (entry) {
     case ABS_ESTIMATE:
         return tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, out, NULL);
-    case ABS_KCR:
-        return tvg_homography_kcr(p1, p2, SIM_N, Ht, SIM_F0, out, out + 1);
-    case ABS_ROBUST:
-        return tvg_homography_robust(p1, p2, SIM_N, NULL, NULL, out, NULL, NULL);
+    case ABS_KCR: return tvg_homography_kcr(p1, p2, SIM_N, Ht, SIM_F0, out, out + 1);
+    case ABS_ROBUST: return tvg_homography_robust(p1, p2, SIM_N, NULL, NULL, out, NULL, NULL);
     case ABS_CORRECT:
         return tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, out,
                                    out + 2 * SIM_N, NULL, NULL, NULL);
-    case ABS_DLT:
-        return tvg_triangulate_dlt(s->P1, s->P2, p1, p2, SIM_N, out);
+    case ABS_DLT: return tvg_triangulate_dlt(s->P1, s->P2, p1, p2, SIM_N, out);
     default:
-        return tvg_triangulate_optimal(s->P1, s->P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL,
-                                       out, NULL, NULL);
+        return tvg_triangulate_optimal(s->P1, s->P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, out,
+                                       NULL, NULL);
     }
 }
 
 START_TEST(test_absurd_coordinates)
 {
     static const double bad[2] = {1e33, -1e33}; /* image 1, image 2 */
-    static const int index[2] = {7, 12};          /* y of point 3, x of point 6 */
+    static const int index[2] = {7, 12};        /* y of point 3, x of point 6 */
     const int entry = _i;
     double a1[2 * SIM_N], a2[2 * SIM_N], Ht[9], F[9], q1[2 * SIM_N], q2[2 * SIM_N], out[ABS_OUT];
     const double *p1 = a1, *p2 = a2;

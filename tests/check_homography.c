@@ -11,7 +11,7 @@
 #include "linalg.h"
 #include "small.h"
 
-static const int METHODS[] = {TVG_HOMOGRAPHY_LS, TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
+static const int METHODS[] = {TVG_HOMOGRAPHY_LS,      TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
                               TVG_HOMOGRAPHY_HYPERLS, TVG_HOMOGRAPHY_FNS, TVG_HOMOGRAPHY_ONESTEP};
 #define NMETHODS 6
 #define MAXN 400
@@ -46,8 +46,8 @@ static void check_recovery(const double *p1, const double *p2, size_t n, const d
         const int st = tvg_homography_estimate(p1, p2, n, METHODS[m], NULL, H, NULL);
         ck_assert_msg(st == TVG_OK, "%s: method %d status %d", what, METHODS[m], st);
         canon_h(H, ch);
-        ck_assert_msg(max_abs_diff(ch, ct, 9) <= 1e-9, "%s: method %d off by %g", what,
-                      METHODS[m], max_abs_diff(ch, ct, 9));
+        ck_assert_msg(max_abs_diff(ch, ct, 9) <= 1e-9, "%s: method %d off by %g", what, METHODS[m],
+                      max_abs_diff(ch, ct, 9));
         ck_assert_int_eq(tvg_homography_error(H, Ht, SIM_F0, &err), TVG_OK);
         ck_assert_msg(err <= 1e-9, "%s: method %d error %g", what, METHODS[m], err);
     }
@@ -312,8 +312,8 @@ START_TEST(test_residual_is_sampson_distance)
     sim_seed(&r, 3);
     noisy_a(&r, q1, q2, 1.5);
     tvg_homography_result_init(&res);
-    ck_assert_int_eq(
-        tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, &res), TVG_OK);
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, &res),
+                     TVG_OK);
     tvg__h_to_normalised(H, SIM_F0, hn);
     ck_assert(fabs(res.residual_rms - sqrt(ref_fns_j(q1, q2, SIM_N, SIM_F0, hn) / SIM_N)) <
               1e-9 * res.residual_rms);
@@ -467,12 +467,30 @@ static void hcall_setup(hcall *c, int method)
     tvg_homography_options_init(&c->o);
 }
 
-static void h_valid(hcall *c) { (void)c; }
-static void h_null_p1(hcall *c) { c->p1 = NULL; }
-static void h_null_p2(hcall *c) { c->p2 = NULL; }
-static void h_null_h(hcall *c) { c->H = NULL; }
-static void h_n3(hcall *c) { c->n = 3; }
-static void h_n0(hcall *c) { c->n = 0; }
+static void h_valid(hcall *c)
+{
+    (void)c;
+}
+static void h_null_p1(hcall *c)
+{
+    c->p1 = NULL;
+}
+static void h_null_p2(hcall *c)
+{
+    c->p2 = NULL;
+}
+static void h_null_h(hcall *c)
+{
+    c->H = NULL;
+}
+static void h_n3(hcall *c)
+{
+    c->n = 3;
+}
+static void h_n0(hcall *c)
+{
+    c->n = 0;
+}
 static void h_nan(hcall *c)
 {
     memcpy(c->q, c->b1, sizeof c->q);
@@ -524,8 +542,14 @@ static void h_three_distinct(hcall *c)
     c->p2 = c->a2;
     c->n = 12;
 }
-static void h_unknown_method(hcall *c) { c->method = TVG_HOMOGRAPHY_ONESTEP + 1; }
-static void h_negative_method(hcall *c) { c->method = TVG_HOMOGRAPHY_LS - 1; }
+static void h_unknown_method(hcall *c)
+{
+    c->method = TVG_HOMOGRAPHY_ONESTEP + 1;
+}
+static void h_negative_method(hcall *c)
+{
+    c->method = TVG_HOMOGRAPHY_LS - 1;
+}
 static void h_opt_size(hcall *c)
 {
     c->o.struct_size = 8;
@@ -576,7 +600,10 @@ static void h_reserved(hcall *c)
     c->o.reserved = 1;
     c->opt = &c->o;
 }
-static void h_res_size(hcall *c) { c->r.struct_size = 4; }
+static void h_res_size(hcall *c)
+{
+    c->r.struct_size = 4;
+}
 /* Every field exists since the first release (0.1.0): a struct one field short is too small. */
 static void h_one_field_short(hcall *c)
 {
@@ -647,14 +674,38 @@ typedef struct kcall {
     double b1[2 * SIM_N], b2[2 * SIM_N], Ht[9], q[2 * SIM_N], G[9], out[82];
 } kcall;
 
-static void k_valid(kcall *c) { (void)c; }
-static void k_null_p1(kcall *c) { c->p1 = NULL; }
-static void k_null_p2(kcall *c) { c->p2 = NULL; }
-static void k_null_h(kcall *c) { c->H = NULL; }
-static void k_null_rms(kcall *c) { c->rms = NULL; }
-static void k_n3(kcall *c) { c->n = 3; }
-static void k_f0_zero(kcall *c) { c->f0 = 0; }
-static void k_f0_nan(kcall *c) { c->f0 = NAN; }
+static void k_valid(kcall *c)
+{
+    (void)c;
+}
+static void k_null_p1(kcall *c)
+{
+    c->p1 = NULL;
+}
+static void k_null_p2(kcall *c)
+{
+    c->p2 = NULL;
+}
+static void k_null_h(kcall *c)
+{
+    c->H = NULL;
+}
+static void k_null_rms(kcall *c)
+{
+    c->rms = NULL;
+}
+static void k_n3(kcall *c)
+{
+    c->n = 3;
+}
+static void k_f0_zero(kcall *c)
+{
+    c->f0 = 0;
+}
+static void k_f0_nan(kcall *c)
+{
+    c->f0 = NAN;
+}
 static void k_zero_h(kcall *c)
 {
     memset(c->G, 0, sizeof c->G);
@@ -729,11 +780,26 @@ typedef struct ecall {
     double b[9], G[9], errbuf;
 } ecall;
 
-static void e_valid(ecall *c) { (void)c; }
-static void e_null_h(ecall *c) { c->H = NULL; }
-static void e_null_ht(ecall *c) { c->Ht = NULL; }
-static void e_null_err(ecall *c) { c->err = NULL; }
-static void e_f0_negative(ecall *c) { c->f0 = -1; }
+static void e_valid(ecall *c)
+{
+    (void)c;
+}
+static void e_null_h(ecall *c)
+{
+    c->H = NULL;
+}
+static void e_null_ht(ecall *c)
+{
+    c->Ht = NULL;
+}
+static void e_null_err(ecall *c)
+{
+    c->err = NULL;
+}
+static void e_f0_negative(ecall *c)
+{
+    c->f0 = -1;
+}
 static void e_zero_h(ecall *c)
 {
     memset(c->G, 0, sizeof c->G);

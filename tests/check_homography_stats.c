@@ -82,7 +82,8 @@ START_TEST(test_config_c_fns_from_hyperls_converges)
         const double s = sigmas[k];
         run(sim_config_C, s, methods, 3, E, nc, &kcr, 77 + (uint64_t)k);
         printf("config C, sigma %.1f: FNS from HyperLS failed %d of %d; E/KCR LS %.3f HyperLS "
-               "%.3f FNS %.3f\n", s, nc[2], TRIALS, E[0] / kcr, E[1] / kcr, E[2] / kcr);
+               "%.3f FNS %.3f\n",
+               s, nc[2], TRIALS, E[0] / kcr, E[1] / kcr, E[2] / kcr);
         ck_assert_msg(nc[2] == 0, "C %.1f: FNS failed in %d trials", s, nc[2]);
         ck_assert_msg(nc[0] + nc[1] == 0, "C %.1f: LS failed %d, HyperLS %d", s, nc[0], nc[1]);
         ck_assert_msg(E[2] <= 1.10 * kcr && E[2] >= 0.85 * kcr, "C %.1f: FNS %g KCR", s,

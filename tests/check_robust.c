@@ -76,15 +76,17 @@ START_TEST(test_outliers_found_and_h_as_good_as_fns_on_the_true_inliers)
             rec += (double)tp / (tp + fn);
             tvg_homography_error(H, Ht, 600, &err);
             e_rob += err * err;
-            ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS, NULL, Hf,
-                                                     NULL), TVG_OK);
+            ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS, NULL,
+                                                     Hf, NULL),
+                             TVG_OK);
             tvg_homography_error(Hf, Ht, 600, &err);
             e_fns += err * err;
         }
         prec /= reps;
         rec /= reps;
         printf("robust, %.0f%% outliers: precision %.4f recall %.4f, E / E(FNS on true inliers) "
-               "%.3f\n", 100 * fractions[k], prec, rec, sqrt(e_rob / e_fns));
+               "%.3f\n",
+               100 * fractions[k], prec, rec, sqrt(e_rob / e_fns));
         ck_assert_msg(prec >= 0.98 && rec >= 0.95, "precision %g recall %g", prec, rec);
         ck_assert_msg(sqrt(e_rob / e_fns) <= 1.2, "E ratio %g", sqrt(e_rob / e_fns));
     }
@@ -155,11 +157,26 @@ static void rcall_setup(rcall *c)
     tvg_homography_options_init(&c->ho);
 }
 
-static void r_valid(rcall *c) { (void)c; }
-static void r_null_p1(rcall *c) { c->p1 = NULL; }
-static void r_null_p2(rcall *c) { c->p2 = NULL; }
-static void r_null_h(rcall *c) { c->H = NULL; }
-static void r_n3(rcall *c) { c->n = 3; }
+static void r_valid(rcall *c)
+{
+    (void)c;
+}
+static void r_null_p1(rcall *c)
+{
+    c->p1 = NULL;
+}
+static void r_null_p2(rcall *c)
+{
+    c->p2 = NULL;
+}
+static void r_null_h(rcall *c)
+{
+    c->H = NULL;
+}
+static void r_n3(rcall *c)
+{
+    c->n = 3;
+}
 static void r_max_trials_zero(rcall *c)
 {
     c->o.max_trials = 0;
@@ -210,7 +227,10 @@ static void r_hopt_f0_zero(rcall *c)
     c->ho.f0 = 0;
     c->hopt = &c->ho;
 }
-static void r_res_size(rcall *c) { c->r.struct_size = 4; }
+static void r_res_size(rcall *c)
+{
+    c->r.struct_size = 4;
+}
 static void r_nan_point(rcall *c)
 {
     memcpy(c->q, c->b1, sizeof c->q);
@@ -280,11 +300,9 @@ START_TEST(test_robust_bad_input)
     RBAD[_i].mutate(&c);
     memcpy(&before, &c, sizeof c);
     st = tvg_homography_robust(c.p1, c.p2, c.n, c.opt, c.hopt, c.H, c.mask, c.res);
-    ck_assert_msg(st == RBAD[_i].want, "%s: status %d, want %d", RBAD[_i].name, st,
-                  RBAD[_i].want);
+    ck_assert_msg(st == RBAD[_i].want, "%s: status %d, want %d", RBAD[_i].name, st, RBAD[_i].want);
     if (st != TVG_OK)
-        ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s: something written",
-                      RBAD[_i].name);
+        ck_assert_msg(memcmp(&before, &c, sizeof c) == 0, "%s: something written", RBAD[_i].name);
 }
 END_TEST
 

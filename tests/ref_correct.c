@@ -29,7 +29,7 @@ static void v0_xi(const double h[4], double f0, double V[81])
     const double x = h[0], y = h[1], xp = h[2], yp = h[3];
     int i, j;
     memset(V, 0, 81 * sizeof *V);
-#define SET(i, j, v) V[9 * ((i) - 1) + (j) - 1] = (v)
+#define SET(i, j, v) V[9 * ((i)-1) + (j)-1] = (v)
     SET(1, 1, x * x + xp * xp);
     SET(1, 2, xp * yp);
     SET(1, 3, f0 * xp);

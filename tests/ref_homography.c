@@ -12,10 +12,9 @@
 void ref_xi(const double p[4], double f0, double xi[3][9])
 {
     const double x = p[0], y = p[1], u = p[2], v = p[3];
-    const double a[3][9] = {
-        {0, 0, 0, -f0 * x, -f0 * y, -f0 * f0, x * v, y * v, f0 * v},
-        {f0 * x, f0 * y, f0 * f0, 0, 0, 0, -x * u, -y * u, -f0 * u},
-        {-x * v, -y * v, -f0 * v, x * u, y * u, f0 * u, 0, 0, 0}};
+    const double a[3][9] = {{0, 0, 0, -f0 * x, -f0 * y, -f0 * f0, x * v, y * v, f0 * v},
+                            {f0 * x, f0 * y, f0 * f0, 0, 0, 0, -x * u, -y * u, -f0 * u},
+                            {-x * v, -y * v, -f0 * v, x * u, y * u, f0 * u, 0, 0, 0}};
     memcpy(xi, a, sizeof a);
 }
 

@@ -150,10 +150,10 @@ enum { SIM_LATERAL = 0, SIM_FORWARD = 1 };
 
 typedef struct sim_stereo {
     double P1[12], P2[12];
-    double K[9], R[9], C[3]; /* camera 2 */
-    double X[4 * SIM_N];     /* true homogeneous points, X[4i+3] = 1 */
+    double K[9], R[9], C[3];             /* camera 2 */
+    double X[4 * SIM_N];                 /* true homogeneous points, X[4i+3] = 1 */
     double p1[2 * SIM_N], p2[2 * SIM_N]; /* their projections, pixels */
-    double e1[2], e2[2];     /* epipoles in pixels (images of the other centre) */
+    double e1[2], e2[2];                 /* epipoles in pixels (images of the other centre) */
 } sim_stereo;
 
 static inline void sim_project(const double P[12], const double X[4], double x[2])

@@ -33,9 +33,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int ps[MAXN];
     const size_t n = fuzz_byte(&in) % (MAXN + 1);
     /* every method and one number outside the enum on either side: OPTIMAL - 1 .. HS + 1 */
-    const int method =
-        TVG_CORRECT_OPTIMAL - 1 +
-        (int)(fuzz_byte(&in) % (TVG_CORRECT_HARTLEY_STURM - TVG_CORRECT_OPTIMAL + 3));
+    const int method = TVG_CORRECT_OPTIMAL - 1 +
+                       (int)(fuzz_byte(&in) %
+                             (TVG_CORRECT_HARTLEY_STURM - TVG_CORRECT_OPTIMAL + 3));
     const unsigned flags = fuzz_byte(&in);
     tvg_correct_options opt;
     tvg_correct_result res;

@@ -27,8 +27,8 @@ static inline unsigned fuzz_byte(fuzz_input *in)
 
 static inline double fuzz_double(fuzz_input *in)
 {
-    static const double edge[16] = {0.0, -0.0, 1.0, -1.0, 600.0, 400.0, 1e6, -1e6, 1e300, -1e300,
-                                    5e-324, 1e-300, 0.5, 123.456, 1e-8, 2.0};
+    static const double edge[16] = {0.0,   -0.0,   1.0,    -1.0,   600.0, 400.0,   1e6,  -1e6,
+                                    1e300, -1e300, 5e-324, 1e-300, 0.5,   123.456, 1e-8, 2.0};
     const unsigned tag = fuzz_byte(in);
     double v;
     if (tag < 16)
