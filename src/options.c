@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "correction.h"
+#include "homography_fit.h"
 #include "options.h"
 
 void tvg_homography_options_init(tvg_homography_options *opt)
@@ -143,11 +144,6 @@ void tvg_robust_result_init(tvg_robust_result *res)
     res->struct_size = (uint32_t)sizeof *res;
 }
 
-static int homography_method_ok(int m)
-{
-    return m >= TVG_HOMOGRAPHY_LS && m <= TVG_HOMOGRAPHY_ONESTEP;
-}
-
 int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
 {
     tvg_robust_options d;
@@ -158,7 +154,7 @@ int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
         return TVG_ESIZE;
     if (opt->max_trials < 1 || !isfinite(opt->threshold) || !(opt->threshold > 0) ||
         !(opt->confidence > 0 && opt->confidence < 1) ||
-        !homography_method_ok(opt->refine_method) || opt->reserved != 0)
+        !tvg__homography_method_ok(opt->refine_method) || opt->reserved != 0)
         return TVG_EINVAL;
     out->max_trials = opt->max_trials;
     out->threshold = opt->threshold;
