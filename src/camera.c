@@ -27,12 +27,10 @@ static void camera_centre(const double P[12], double C[4])
     C[3] = -det3_cols(P, 0, 1, 2);
 }
 
-/* Rank 3 to working accuracy (and finite). */
+/* Rank 3 to working accuracy, for a finite P. */
 static int camera_ok(const double P[12])
 {
     double s[3], vt[16];
-    if (!tvg__all_finite(P, 12))
-        return TVG_EINVAL;
     if (tvg__svd_small(P, 3, 4, s, vt) != TVG_OK)
         return TVG_ELAPACK;
     return (s[2] > 1e-12 * s[0]) ? TVG_OK : TVG_EDEGENERATE;

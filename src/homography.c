@@ -17,7 +17,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
     tvg__hopt o;
     double hn[9], Hp[9];
     int st, iters = 0;
-    if (!p1 || !p2 || !H || n < 4 || !tvg__homography_method_ok(method))
+    if (!p1 || !p2 || !H || !tvg__homography_method_ok(method))
         return TVG_EINVAL;
     st = tvg__homography_options_read(opt, &o);
     if (st == TVG_OK)
@@ -42,7 +42,7 @@ int tvg_homography_kcr(const double *p1, const double *p2, size_t n, const doubl
                        double *TVG_RESTRICT rms, double *TVG_RESTRICT cov)
 {
     double hn[9];
-    if (!p1 || !p2 || !H || !rms || n < 4 || !isfinite(f0) || !(f0 > 0))
+    if (!p1 || !p2 || !H || !rms || !isfinite(f0) || !(f0 > 0))
         return TVG_EINVAL;
     if (!tvg__all_finite(H, 9) || tvg__check_points(p1, p2, n, 4, f0) != TVG_OK ||
         !tvg__h_to_normalised(H, f0, hn))

@@ -15,7 +15,7 @@ int tvg_homography_robust(const double *p1, const double *p2, size_t n,
     tvg__model_h_ctx ctx;
     tvg__consensus_result r;
     int st;
-    if (!p1 || !p2 || !H || n < 4 || n > TVG__MAX_POINTS)
+    if (!p1 || !p2 || !H)
         return TVG_EINVAL;
     st = tvg__robust_options_read(opt, &o);
     if (st == TVG_OK)

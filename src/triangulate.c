@@ -26,7 +26,7 @@ int tvg_triangulate_dlt(const double P1[12], const double P2[12], const double *
     double S1[12], S2[12];
     size_t i;
     int st;
-    if (!P1 || !P2 || !p1 || !p2 || !X || n > TVG__MAX_POINTS)
+    if (!P1 || !P2 || !p1 || !p2 || !X)
         return TVG_EINVAL;
     st = tvg__cameras_check(P1, P2, S1, S2);
     if (st == TVG_OK)
@@ -49,7 +49,7 @@ int tvg_triangulate_optimal(const double P1[12], const double P2[12], const doub
     tvg__point_stats stats;
     size_t i;
     int st;
-    if (!P1 || !P2 || !p1 || !p2 || !X || n > TVG__MAX_POINTS)
+    if (!P1 || !P2 || !p1 || !p2 || !X)
         return TVG_EINVAL;
     st = tvg__cameras_check(P1, P2, S1, S2);
     if (st == TVG_OK)
