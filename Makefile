@@ -25,7 +25,8 @@ CXXFLAGS ?= -O2 -g
 WARN := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual \
         -Wvla -Wundef -Wdouble-promotion -Wconversion
 PROJ_CFLAGS := -std=c99 -fPIC -fvisibility=hidden -DTVG_BUILDING -Iinclude -Isrc $(WARN)
-LAPACK_LIBS := $(shell pkg-config --libs lapacke 2>/dev/null || echo -llapacke) -llapack -lblas -lm
+# -lpthread -ldl: the backend guard of src/linalg.c (pthread_once, dlsym; in libc since glibc 2.34)
+LAPACK_LIBS := $(shell pkg-config --libs lapacke 2>/dev/null || echo -llapacke) -llapack -lblas -lm -lpthread -ldl
 CHECK_LIBS = $(shell pkg-config --libs check 2>/dev/null || echo -lcheck -lsubunit -lrt -lm -pthread)
 OPENCV_CFLAGS = $(shell pkg-config --cflags opencv4 2>/dev/null)
 OPENCV_LIBS = $(shell pkg-config --libs opencv4 2>/dev/null)
@@ -33,13 +34,31 @@ OPENCV_LIBS = $(shell pkg-config --libs opencv4 2>/dev/null)
 # deleted or renamed header does not stop the build.
 DEPFLAGS := -MMD -MP
 
-# The programs make runs (tests, demo, bench) use Debian's reference LAPACK/BLAS, whatever the
-# system default: it is thread-safe (Debian's serial OpenBLAS races under concurrent calls, which
-# the thread test caught), fast for 9x9 problems (ATLAS's dnrm2 made Hartley-Sturm 6x slower, the
-# threaded OpenBLAS adds ~10 us of locking per call) and the same on every machine. OpenCV, in
-# the same processes, uses it too. The library itself links -llapacke and runs on any LAPACK.
+# LAPACK/BLAS backends. The programs make runs (tests, demo, bench) run on the system's default
+# liblapack.so.3/libblas.so.3, the one a user's program gets (update-alternatives --display
+# liblapack.so.3-$(MULTIARCH)); LAPACK_BACKEND=NAME runs them on one of Debian's four instead, by
+# putting its folders first in LD_LIBRARY_PATH. make test also runs the Check suite and the
+# concurrency test under each of them (backends-check) and make bench prints its tables for each.
 MULTIARCH := $(shell $(CC) -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
-RUN := LD_LIBRARY_PATH=/usr/lib/$(MULTIARCH)/lapack:/usr/lib/$(MULTIARCH)/blas$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH}
+LIBARCH := /usr/lib/$(MULTIARCH)
+BACKENDS := reference atlas openblas-pthread openblas-serial
+BACKEND_DIRS.reference := $(LIBARCH)/lapack $(LIBARCH)/blas
+BACKEND_DIRS.atlas := $(LIBARCH)/atlas
+BACKEND_DIRS.openblas-pthread := $(LIBARCH)/openblas-pthread
+BACKEND_DIRS.openblas-serial := $(LIBARCH)/openblas-serial
+LAPACK_BACKEND ?=
+ifneq ($(LAPACK_BACKEND),)
+ifeq ($(filter $(LAPACK_BACKEND),$(BACKENDS)),)
+$(error LAPACK_BACKEND=$(LAPACK_BACKEND): not one of $(BACKENDS) (empty: the system default))
+endif
+endif
+# $(call run_with,BACKEND[,DIRS]): the command prefix that runs a program on BACKEND (empty: the
+# system default), with the library folders DIRS searched first.
+empty :=
+space := $(empty) $(empty)
+run_dirs = $(strip $(2) $(BACKEND_DIRS.$(1)))
+run_with = env$(if $(run_dirs), LD_LIBRARY_PATH=$(subst $(space),:,$(run_dirs))$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH})
+RUN = $(call run_with,$(LAPACK_BACKEND))
 
 SHELL := /bin/bash
 B := build
@@ -56,7 +75,7 @@ OPENCV_DATA := /usr/share/doc/opencv-doc/examples/data
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc \
-                clang-format
+                clang-format libatlas3-base libopenblas0-pthread libopenblas0-serial
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
@@ -110,6 +129,9 @@ $(SHARED): $(OBJ) $(B)/obj/objects.list
 	ln -sf libtvg.so.$(VERSION) $(B)/libtvg.so.$(MAJOR)
 	ln -sf libtvg.so.$(MAJOR) $(B)/libtvg.so
 
+# Installing a LAPACK/BLAS package can move an alternative in "auto" mode (liblapack.so.3, the
+# system default that every program gets) to the new package: deps records every alternative
+# before installing and sets back, to the value it had, each one the install changed.
 deps: ## install the Debian packages the project needs that are missing (apt-get; root or sudo)
 	@missing=""; for p in $(DEB_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
@@ -117,7 +139,16 @@ deps: ## install the Debian packages the project needs that are missing (apt-get
 	if [ -n "$$missing" ]; then \
 	  echo "make deps: installing$$missing"; \
 	  SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	  $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y $$missing; \
+	  before=$$(update-alternatives --get-selections 2>/dev/null); \
+	  $$SUDO apt-get update && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y $$missing \
+	    || exit 1; \
+	  printf '%s\n' "$$before" | while read -r name mode value; do \
+	    now=$$(update-alternatives --query "$$name" 2>/dev/null | sed -n 's/^Value: //p'); \
+	    if [ -n "$$value" ] && [ -n "$$now" ] && [ "$$now" != "$$value" ]; then \
+	      echo "make deps: $$name back to $$value (the install had made it $$now)"; \
+	      $$SUDO update-alternatives --set "$$name" "$$value" >/dev/null || exit 1; \
+	    fi; \
+	  done; \
 	fi
 
 include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
@@ -129,9 +160,9 @@ check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(SHARED) ## quick loop: the Check suites,
 	bash tests/check_exports.sh $(SHARED)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test: deps ## everything: deps, check, regen-check, format-check, ceres-check, install-check, python-test, abi-check, sanitizers, valgrind, fuzz replay (CI)
+test: deps ## everything: deps, check, regen-check, format-check, ceres-check, install-check, python-test, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
 	$(MAKE) check regen-check format-check ceres-check
-	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
+	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay backends-check
 
 help: ## this list
 	@echo "make TARGET (the default is all):"

@@ -44,9 +44,15 @@
  *    points make it > 0. point_status is likewise written only when the points were processed.
  *
  * Threads: all functions are reentrant; concurrent calls are safe if they do not share output
- * buffers. There is no global or static mutable state. The LAPACK/BLAS backend may run its own
- * threads, and must itself be safe for concurrent calls: reference LAPACK, ATLAS and the threaded
- * OpenBLAS are; Debian's serial OpenBLAS (built without locking) is not.
+ * buffers, and give bit-identical results to serial calls, on any LAPACK/BLAS backend. There is
+ * no global mutable state but one guard for the backend: the first LAPACK call of the process
+ * looks up (once, through pthread_once and dlsym) whether the LAPACK/BLAS it runs on is an
+ * OpenBLAS other than its pthreads build (openblas_get_parallel() != 1: the serial build, which
+ * claims its work buffers without a lock, and the OpenMP build); with such a backend the
+ * library's LAPACK calls take turns on one process-wide mutex, with any other (reference LAPACK,
+ * ATLAS, the pthreads OpenBLAS) there is no lock. The mutex orders only this library's calls:
+ * a program that itself calls such an OpenBLAS from several threads must serialise those calls.
+ * The LAPACK/BLAS backend may run its own threads.
  */
 #ifndef TVG_H
 #define TVG_H

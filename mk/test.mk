@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind
+.PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind backends-check
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
@@ -46,16 +46,16 @@ install-check: all ## stage an install, build and run examples/ against it throu
 	  PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
 	    sh -c "$(CC) -std=c99 -Wall -Wextra -Werror examples/$$ex.c -o $(B)/examples/$$ex \
 	    \$$(pkg-config --cflags --libs tvg)" && \
-	  $(RUN):$(STAGE)/usr/local/lib $(B)/examples/$$ex || exit 1; \
+	  $(call run_with,$(LAPACK_BACKEND),$(STAGE)/usr/local/lib) $(B)/examples/$$ex || exit 1; \
 	done
 	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
 	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/opencv.cpp -o $(B)/examples/opencv \
 	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
-	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/opencv
+	$(call run_with,$(LAPACK_BACKEND),$(STAGE)/usr/local/lib) $(B)/examples/opencv
 	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/local/lib/pkgconfig \
 	  sh -c "$(CXX) -std=c++17 -Wall -Wextra -Werror examples/panorama.cpp -o $(B)/examples/panorama \
 	  \$$(pkg-config --cflags --libs tvg) $(OPENCV_CFLAGS) $(OPENCV_LIBS)"
-	$(RUN):$(STAGE)/usr/local/lib $(B)/examples/panorama $(OPENCV_DATA) $(B)/examples --check --seeds 5
+	$(call run_with,$(LAPACK_BACKEND),$(STAGE)/usr/local/lib) $(B)/examples/panorama $(OPENCV_DATA) $(B)/examples --check --seeds 5
 	@readelf -d $(STAGE)/usr/local/lib/libtvg.so | grep -q 'SONAME.*libtvg.so.$(MAJOR)' && \
 	  echo "install-check: staged install, pkg-config build and SONAME libtvg.so.$(MAJOR) ok"
 
@@ -99,3 +99,31 @@ valgrind: $(TEST_BIN) ## the Check suites once under valgrind memcheck
 	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
 	@tail -1 $(B)/valgrind.log
 	@echo "valgrind: memcheck clean"
+
+# ---- every LAPACK/BLAS backend ------------------------------------------------------------------
+# The Check suite and the concurrency check (4 threads x 60 rounds of every public function, then
+# 4 x 20000 homography estimates at once) in one process per backend, LD_LIBRARY_PATH set to its
+# folders (make deps installs all four). The check program says which liblapack.so.3 it loaded,
+# which must be the backend's, and whether the library serialises its LAPACK calls, which it must
+# do exactly with the serial OpenBLAS (src/linalg.c).
+THREADS_BIN := $(B)/tests/threads
+$(eval $(call program,$(THREADS_BIN),tests/tsan_main.c,-Isrc $$(B)/tests/obj/threads.o,-pthread))
+$(THREADS_BIN): $(B)/tests/obj/threads.o
+SERIALISED.openblas-serial := 1
+# One word per backend, NAME=DIR1:DIR2=SERIALISED, for the shell loops here and in mk/demo.mk.
+BACKEND_SPECS = $(foreach b,$(BACKENDS),$(b)=$(subst $(space),:,$(BACKEND_DIRS.$(b)))=$(or $(SERIALISED.$(b)),0))
+
+backends-check: $(TEST_BIN) $(THREADS_BIN) ## the Check suite and the concurrency check under each of the four LAPACK/BLAS backends
+	@for spec in $(BACKEND_SPECS); do \
+	  be=$${spec%%=*}; dirs=$${spec#*=}; dirs=$${dirs%=*}; ser=$${spec##*=}; \
+	  for d in $${dirs//:/ }; do test -d $$d || { echo "backends-check: no $$d (make deps)"; exit 1; }; done; \
+	  echo "backends-check: $$be (LD_LIBRARY_PATH=$$dirs)"; \
+	  LD_LIBRARY_PATH=$$dirs$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH} $(TEST_BIN) > $(B)/check-$$be.log 2>&1 \
+	    || { cat $(B)/check-$$be.log; echo "backends-check: the Check suite failed on $$be"; exit 1; }; \
+	  tail -1 $(B)/check-$$be.log; \
+	  out=$$(LD_LIBRARY_PATH=$$dirs$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH} $(THREADS_BIN) 4 60 20000 $$ser); \
+	  rc=$$?; printf '%s\n' "$$out"; \
+	  test $$rc = 0 || { echo "backends-check: the concurrency check failed on $$be"; exit 1; }; \
+	  case "$$out" in *"lapack $${dirs%%:*}/liblapack.so.3,"*) ;; \
+	    *) echo "backends-check: $$be's liblapack.so.3 is not the one that was loaded"; exit 1;; esac; \
+	done

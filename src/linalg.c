@@ -1,9 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /* The LAPACKE calls. Column-major layout everywhere (row-major would make LAPACKE transpose into
    malloc'd copies), the _work variants with stack workspaces for the fixed 9x9 problems, and
-   arguments validated before the call so that LAPACKE_xerbla never prints. */
+   arguments validated before the call so that LAPACKE_xerbla never prints. Every call goes
+   between lapack_enter and lapack_leave, the backend guard. */
+#define _GNU_SOURCE /* RTLD_DEFAULT in <dlfcn.h> */
+#include <dlfcn.h>
 #include <lapacke.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,6 +18,49 @@
 #define N9 9
 #define LWORK 1024
 #define LIWORK 128
+
+/* The backend guard. An OpenBLAS other than its pthreads build (openblas_get_parallel() 0 for
+   the serial build, 2 for OpenMP) is not safe for concurrent calls: Debian 12's serial OpenBLAS
+   0.3.21 takes its allocation lock in blas_memory_alloc only around the first-call set-up, then
+   claims a slot of its buffer pool (test "used", set it) unlocked, so that two threads entering
+   at once can get the same buffer; dtrsm and dsygst (both in dsygv) then pack their panels into
+   it over each other and return wrong results (seen in about 1 call in 40 when two threads call
+   dsygv on different 9x9 problems in a loop). With such a backend every LAPACK call of this
+   library holds one mutex; with any other (reference LAPACK, ATLAS, the pthreads OpenBLAS, which
+   lock themselves) there is no lock. The backend is looked up once per process, where the
+   dynamic linker resolved LAPACK: RTLD_DEFAULT searches the scope of this library, so that it
+   also finds an OpenBLAS that came in with libtvg through dlopen(RTLD_LOCAL) (Python's
+   ctypes). */
+static pthread_once_t guard_once = PTHREAD_ONCE_INIT;
+static pthread_mutex_t guard_mutex = PTHREAD_MUTEX_INITIALIZER;
+static int guard_needed; /* written once, by detect_unlocked_backend under guard_once */
+
+static void detect_unlocked_backend(void)
+{
+    int (*get_parallel)(void) = NULL;
+    void *sym = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
+    memcpy(&get_parallel, &sym, sizeof get_parallel); /* ISO C has no void* to function cast */
+    guard_needed = get_parallel != NULL && get_parallel() != 1;
+}
+
+static void lapack_enter(void)
+{
+    pthread_once(&guard_once, detect_unlocked_backend);
+    if (guard_needed)
+        pthread_mutex_lock(&guard_mutex);
+}
+
+static void lapack_leave(void)
+{
+    if (guard_needed)
+        pthread_mutex_unlock(&guard_mutex);
+}
+
+int tvg__lapack_serialised(void)
+{
+    pthread_once(&guard_once, detect_unlocked_backend);
+    return guard_needed;
+}
 
 static void normalise9(double h[9])
 {
@@ -45,8 +92,10 @@ int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
     double zl[81] TVG__ALIGN64;
     REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
+    lapack_enter();
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', N9, a, N9, 0.0, 0.0, 0, 0, 0.0, &m,
                                wl, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
+    lapack_leave();
     if (info != 0 || m != N9)
         return TVG_ELAPACK;
     memcpy(w, wl, sizeof wl);
@@ -65,8 +114,10 @@ int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
     double zl[N9] TVG__ALIGN64;
     REQUIRE_FINITE(A, 81);
     memcpy(a, A, sizeof a);
+    lapack_enter();
     info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'I', 'U', N9, a, N9, 0.0, 0.0, 1, 1, 0.0, &m,
                                w, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
+    lapack_leave();
     if (info != 0 || m != 1)
         return TVG_ELAPACK;
     memcpy(z, zl, sizeof zl);
@@ -88,7 +139,9 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
     REQUIRE_FINITE(M, 81);
     memcpy(a, N, sizeof a);
     memcpy(b, M, sizeof b);
+    lapack_enter();
     info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'U', N9, a, N9, b, N9, w, work, LWORK);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK; /* info > 9: M is not positive definite to rounding */
     j = fabs(w[0]) > fabs(w[N9 - 1]) ? 0 : N9 - 1;
@@ -114,8 +167,10 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9])
     REQUIRE_FINITE(N, 81);
     memcpy(a, M, sizeof a);
     memcpy(b, N, sizeof b);
+    lapack_enter();
     info = LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', 'V', N9, a, N9, b, N9, ar, ai, be, vl, 1, vr,
                               N9, work, LWORK);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK;
     /* |lambda| = |alpha| / |beta|, compared without dividing: beta may be 0 (infinite lambda). */
@@ -147,7 +202,9 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio)
     if (m > (size_t)0x7fffffff || !tvg__all_finite(A, 9 * m))
         return TVG_EINVAL;
     lm = (lapack_int)m;
+    lapack_enter();
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, &wq, -1);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK;
     lwork = (lapack_int)wq;
@@ -155,8 +212,10 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio)
     if (!raw)
         return TVG_ENOMEM;
     work = tvg__align64(raw);
+    lapack_enter();
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', lm, N9, A, lm, s, u, 1, vt, N9, work,
                                lwork);
+    lapack_leave();
     free(raw);
     if (info != 0)
         return TVG_ELAPACK;
@@ -187,11 +246,15 @@ int tvg__poly_roots(const double *a, int deg, double *re, double *im)
         c[j + deg * (j - 1)] = 1;
     /* Scaling only ('S'): a permutation could break the Hessenberg form dhseqr needs. Without
        balancing, roots were off by up to 0.1 px in the forward-motion configuration (SPEC 4). */
+    lapack_enter();
     info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', deg, c, deg, &ilo, &ihi, scale);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK;
+    lapack_enter();
     info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', deg, ilo, ihi, c, deg, wr, wi, z, 1,
                                work, LWORK);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK;
     memcpy(re, wr, (size_t)deg * sizeof *re);
@@ -213,7 +276,9 @@ int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
     for (i = 0; i < m; i++)
         for (j = 0; j < k; j++)
             a[i + m * j] = A[k * i + j];
+    lapack_enter();
     info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', m, k, a, m, sl, u, 1, v, k, work, LWORK);
+    lapack_leave();
     if (info != 0)
         return TVG_ELAPACK;
     memcpy(s, sl, (size_t)(m < k ? m : k) * sizeof *s);

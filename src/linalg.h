@@ -23,6 +23,9 @@ static inline double *tvg__align64(void *p)
     return (double *)(((uintptr_t)p + 63) & ~(uintptr_t)63);
 }
 
+/* 1 when the LAPACK/BLAS this process runs on is not safe for concurrent calls (an OpenBLAS
+   other than its pthreads build) and the calls below therefore hold one process-wide mutex. */
+int tvg__lapack_serialised(void);
 /* All eigenpairs of a symmetric 9x9 matrix: w ascending, eigenvector j in Z[9*j .. 9*j+8]. */
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81]);
 /* The unit eigenvector of the smallest eigenvalue of a symmetric 9x9 matrix (lambda may be

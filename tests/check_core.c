@@ -134,6 +134,9 @@ END_TEST
 START_TEST(test_concurrent_calls_bit_identical)
 {
     ck_assert_int_eq(tvg_test_threads(4), 0);
+    /* LAPACK calls of two threads overlapping as often as they can (the serial OpenBLAS got about
+       one in forty of these wrong before src/linalg.c serialised its calls) */
+    ck_assert_int_eq(tvg_test_threads_hammer(2, 2000), 0);
 }
 END_TEST
 

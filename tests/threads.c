@@ -81,40 +81,136 @@ static void work(job *jb)
     *o++ = (double)strlen(tvg_version_string());
 }
 
+/* One thread's share: rounds calls of work() on its own seeds, each compared with the serial
+   result computed before any thread started. */
+typedef struct share {
+    job *par, *ser;
+    int rounds, bad;
+} share;
+
 static void *run(void *arg)
 {
-    work(arg);
+    share *sh = arg;
+    int r;
+    for (r = 0; r < sh->rounds; r++) {
+        job *p = &sh->par[r], *q = &sh->ser[r];
+        work(p);
+        if (memcmp(p->out, q->out, sizeof p->out) || memcmp(p->status, q->status, sizeof p->status))
+            sh->bad++;
+    }
     return NULL;
 }
 
-int tvg_test_threads(int nthreads)
+int tvg_test_threads_rounds(int nthreads, int rounds)
 {
     job *par, *ser;
+    share sh[16];
     pthread_t tid[16];
+    const size_t njobs = (size_t)nthreads * (size_t)rounds;
+    size_t k;
     int t, bad = 0;
-    if (nthreads > 16)
+    if (nthreads < 1 || nthreads > 16 || rounds < 1)
         return -1;
-    par = calloc((size_t)nthreads, sizeof *par);
-    ser = calloc((size_t)nthreads, sizeof *ser);
+    par = calloc(njobs, sizeof *par);
+    ser = calloc(njobs, sizeof *ser);
     if (!par || !ser) {
         free(par);
         free(ser);
         return -1;
     }
-    for (t = 0; t < nthreads; t++)
-        par[t].seed = ser[t].seed = 1000 + (uint64_t)t;
-    for (t = 0; t < nthreads; t++)
-        if (pthread_create(&tid[t], NULL, run, &par[t]) != 0)
-            bad++;
-    for (t = 0; t < nthreads; t++)
-        pthread_join(tid[t], NULL);
+    for (k = 0; k < njobs; k++) {
+        par[k].seed = ser[k].seed = 1000 + (uint64_t)k;
+        work(&ser[k]);
+    }
     for (t = 0; t < nthreads; t++) {
-        work(&ser[t]);
-        if (memcmp(par[t].out, ser[t].out, sizeof par[t].out) ||
-            memcmp(par[t].status, ser[t].status, sizeof par[t].status))
-            bad++;
+        sh[t].par = par + (size_t)t * (size_t)rounds;
+        sh[t].ser = ser + (size_t)t * (size_t)rounds;
+        sh[t].rounds = rounds;
+        sh[t].bad = 0;
+    }
+    for (t = 0; t < nthreads; t++)
+        if (pthread_create(&tid[t], NULL, run, &sh[t]) != 0) {
+            sh[t].bad = rounds; /* not run: counts as failed */
+            tid[t] = pthread_self();
+        }
+    for (t = 0; t < nthreads; t++) {
+        if (!pthread_equal(tid[t], pthread_self()))
+            pthread_join(tid[t], NULL);
+        bad += sh[t].bad;
     }
     free(par);
     free(ser);
     return bad;
+}
+
+/* The hammer: each thread estimates H again and again by Taubin's method and HyperLS on its own
+   10 noisy points, so that the LAPACK calls of different threads (dsyevr, then dsygv, the one
+   that Debian's serial OpenBLAS got wrong: dtrsm and dsygst) overlap as often as they can. */
+#define HAMMER_N 10
+#define HAMMER_METHODS 2
+static const int hammer_method[HAMMER_METHODS] = {TVG_HOMOGRAPHY_TAUBIN, TVG_HOMOGRAPHY_HYPERLS};
+
+typedef struct hammer {
+    double p1[2 * HAMMER_N], p2[2 * HAMMER_N];
+    double ref[HAMMER_METHODS][9];
+    int ref_status[HAMMER_METHODS];
+    int calls, bad;
+} hammer;
+
+static int hammer_estimate(const hammer *hm, int method, double H[9])
+{
+    tvg_homography_options ho;
+    tvg_homography_options_init(&ho);
+    memset(H, 0, 9 * sizeof *H);
+    return tvg_homography_estimate(hm->p1, hm->p2, HAMMER_N, hammer_method[method], &ho, H, NULL);
+}
+
+static void *hammer_run(void *arg)
+{
+    hammer *hm = arg;
+    double H[9];
+    int k;
+    for (k = 0; k < hm->calls; k++) {
+        const int m = k % HAMMER_METHODS, st = hammer_estimate(hm, m, H);
+        if (st != hm->ref_status[m] || memcmp(H, hm->ref[m], sizeof H))
+            hm->bad++;
+    }
+    return NULL;
+}
+
+int tvg_test_threads_hammer(int nthreads, int calls)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], Ht[9];
+    hammer hm[16];
+    pthread_t tid[16];
+    int t, m, bad = 0;
+    if (nthreads < 1 || nthreads > 16 || calls < 1)
+        return -1;
+    sim_config_A(q1, q2, Ht);
+    for (t = 0; t < nthreads; t++) {
+        sim_rng r;
+        sim_seed(&r, 2000 + (uint64_t)t);
+        sim_noise(&r, q1, hm[t].p1, HAMMER_N, 2.0);
+        sim_noise(&r, q2, hm[t].p2, HAMMER_N, 2.0);
+        for (m = 0; m < HAMMER_METHODS; m++)
+            hm[t].ref_status[m] = hammer_estimate(&hm[t], m, hm[t].ref[m]);
+        hm[t].calls = calls;
+        hm[t].bad = 0;
+    }
+    for (t = 0; t < nthreads; t++)
+        if (pthread_create(&tid[t], NULL, hammer_run, &hm[t]) != 0) {
+            hm[t].bad = calls; /* not run: counts as failed */
+            tid[t] = pthread_self();
+        }
+    for (t = 0; t < nthreads; t++) {
+        if (!pthread_equal(tid[t], pthread_self()))
+            pthread_join(tid[t], NULL);
+        bad += hm[t].bad;
+    }
+    return bad;
+}
+
+int tvg_test_threads(int nthreads)
+{
+    return tvg_test_threads_rounds(nthreads, 1);
 }
