@@ -56,6 +56,7 @@ endif
 # system default), with the library folders DIRS searched first.
 empty :=
 space := $(empty) $(empty)
+rparen := )
 run_dirs = $(strip $(2) $(BACKEND_DIRS.$(1)))
 run_with = env$(if $(run_dirs), LD_LIBRARY_PATH=$(subst $(space),:,$(run_dirs))$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH})
 RUN = $(call run_with,$(LAPACK_BACKEND))

@@ -19,10 +19,25 @@ demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in buil
 	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png $(B)/demo/panorama_graf.png" \
 	  "$(B)/demo/box_in_scene.png"
 
-bench: deps ## time tvg against OpenCV on the same data
+# make bench runs every program once per LAPACK/BLAS backend (BACKEND_SPECS of mk/test.mk), under
+# a header that names the backend and says whether it is the system default; LAPACK_BACKEND=NAME
+# runs only that one. BENCH_ARGS.NAME: the program's arguments.
+BENCH_ARGS.bench_robust = $(OPENCV_DATA)
+BENCH_SPECS = $(if $(LAPACK_BACKEND),$(filter $(LAPACK_BACKEND)=%,$(BACKEND_SPECS)),$(BACKEND_SPECS))
+LAPACK_ALTERNATIVE := liblapack.so.3-$(MULTIARCH)
+
+bench: deps ## time tvg against OpenCV on the same data, once under each LAPACK/BLAS backend
 	$(MAKE) $(addprefix $(B)/bench/,$(BENCH))
-	$(RUN) $(B)/bench/bench_homography
-	@echo
-	$(RUN) $(B)/bench/bench_triangulation
-	@echo
-	$(RUN) $(B)/bench/bench_robust $(OPENCV_DATA)
+	@default=$$(update-alternatives --query $(LAPACK_ALTERNATIVE) 2>/dev/null | sed -n 's/^Value: //p'); \
+	echo "system default LAPACK ($(LAPACK_ALTERNATIVE)): $${default:-unknown}"; \
+	echo "system default BLAS (libblas.so.3-$(MULTIARCH)): $$(update-alternatives --query libblas.so.3-$(MULTIARCH) 2>/dev/null | sed -n 's/^Value: //p')"; \
+	for spec in $(BENCH_SPECS); do \
+	  be=$${spec%%=*}; dirs=$${spec#*=}; dirs=$${dirs%=*}; \
+	  mark=; [ "$${default%/liblapack.so.3}" = "$${dirs%%:*}" ] && mark=", the system default"; \
+	  echo; echo "==== LAPACK/BLAS backend: $$be (LD_LIBRARY_PATH=$$dirs)$$mark ===="; \
+	  for b in $(BENCH); do \
+	    echo; args=; \
+	    case $$b in $(foreach b,$(BENCH),$(b)$(rparen) args="$(BENCH_ARGS.$(b))";;) esac; \
+	    LD_LIBRARY_PATH=$$dirs$${LD_LIBRARY_PATH:+:$$LD_LIBRARY_PATH} $(B)/bench/$$b $$args || exit 1; \
+	  done; \
+	done

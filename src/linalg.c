@@ -23,9 +23,9 @@
    the serial build, 2 for OpenMP) is not safe for concurrent calls: Debian 12's serial OpenBLAS
    0.3.21 takes its allocation lock in blas_memory_alloc only around the first-call set-up, then
    claims a slot of its buffer pool (test "used", set it) unlocked, so that two threads entering
-   at once can get the same buffer; dtrsm and dsygst (both in dsygv) then pack their panels into
-   it over each other and return wrong results (seen in about 1 call in 40 when two threads call
-   dsygv on different 9x9 problems in a loop). With such a backend every LAPACK call of this
+   at once can get the same buffer and overwrite each other's work in it: dtrsm and dsygst
+   returned wrong results (dsygv, which calls both, in about 1 call in 100 when two threads
+   called it on different 9x9 problems in a loop). With such a backend every LAPACK call of this
    library holds one mutex; with any other (reference LAPACK, ATLAS, the pthreads OpenBLAS, which
    lock themselves) there is no lock. The backend is looked up once per process, where the
    dynamic linker resolved LAPACK: RTLD_DEFAULT searches the scope of this library, so that it
@@ -81,23 +81,75 @@ static void normalise9(double h[9])
       return TVG_EINVAL;                                                                           \
   } while (0)
 
+/* The symmetric 9x9 eigenproblems are solved as dsyevr solves them, Householder reduction to
+   tridiagonal form and the MRRR algorithm (dstemr) for the wanted eigenpairs, but on packed
+   storage: dsptrd instead of dsytrd, then dopmtr for Q z. dsytrd's unblocked kernel calls dsymv
+   once per column, and the pthreads OpenBLAS hands every dsymv, even 9x9, to its thread pool
+   (1.5-4 us each, against 50-100 ns for the other backends and for its own dspmv), so that one
+   dsyevr took 9-28 us there against 3-4 us for dsptrd + dstemr. The arithmetic is dsyevr's: on
+   reference LAPACK the null vectors of noise-free moment matrices came out the same to the last
+   bit. */
+#define NPACKED (N9 * (N9 + 1) / 2)
+#define LWORK_STEMR (18 * N9)
+#define LIWORK_STEMR (10 * N9)
+
+/* The upper triangle of the column-major A, packed by columns. */
+static void to_packed(const double A[81], double ap[NPACKED])
+{
+    int i, j, k = 0;
+    for (j = 0; j < N9; j++)
+        for (i = 0; i <= j; i++)
+            ap[k++] = A[i + N9 * j];
+}
+
+/* A = Q T Q^T: the diagonal d and off-diagonal e of T, Q as reflectors in ap and tau. */
+static int tridiagonalise(const double A[81], double ap[NPACKED], double d[9], double e[9],
+                          double tau[9])
+{
+    lapack_int info;
+    to_packed(A, ap);
+    lapack_enter();
+    info = LAPACKE_dsptrd_work(LAPACK_COL_MAJOR, 'U', N9, ap, d, e, tau);
+    lapack_leave();
+    e[N9 - 1] = 0; /* dstemr's workspace element */
+    return info == 0 ? TVG_OK : TVG_ELAPACK;
+}
+
+/* Eigenpairs il..iu (1-based, ascending) of Q T Q^T: w[0 .. iu-il], vectors in the columns of Z
+   (9 x (iu-il+1), column-major). d and e are overwritten. */
+static int tridiagonal_eig(double d[9], double e[9], const double ap[NPACKED], const double tau[9],
+                           int il, int iu, double *w, double *Z)
+{
+    double work[LWORK_STEMR] TVG__ALIGN64;
+    lapack_int iwork[LIWORK_STEMR] TVG__ALIGN64;
+    lapack_int isuppz[2 * N9] TVG__ALIGN64;
+    const lapack_int nv = iu - il + 1;
+    lapack_int m = 0, tryrac = 1, info;
+    lapack_enter();
+    info = LAPACKE_dstemr_work(LAPACK_COL_MAJOR, 'V', nv == N9 ? 'A' : 'I', N9, d, e, 0.0, 0.0, il,
+                               iu, &m, w, Z, N9, nv, isuppz, &tryrac, work, LWORK_STEMR, iwork,
+                               LIWORK_STEMR);
+    if (info == 0 && m == nv)
+        info = LAPACKE_dopmtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', N9, nv, ap, tau, Z, N9, work);
+    lapack_leave();
+    return info == 0 && m == nv ? TVG_OK : TVG_ELAPACK;
+}
+
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
 {
-    double a[81] TVG__ALIGN64;
-    double work[LWORK] TVG__ALIGN64;
-    lapack_int iwork[LIWORK] TVG__ALIGN64;
-    lapack_int isuppz[2 * N9] TVG__ALIGN64;
-    lapack_int m = 0, info;
+    double ap[NPACKED] TVG__ALIGN64;
+    double d[N9] TVG__ALIGN64;
+    double e[N9] TVG__ALIGN64;
+    double tau[N9] TVG__ALIGN64;
     double wl[N9] TVG__ALIGN64;
     double zl[81] TVG__ALIGN64;
+    int st;
     REQUIRE_FINITE(A, 81);
-    memcpy(a, A, sizeof a);
-    lapack_enter();
-    info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', N9, a, N9, 0.0, 0.0, 0, 0, 0.0, &m,
-                               wl, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
-    lapack_leave();
-    if (info != 0 || m != N9)
-        return TVG_ELAPACK;
+    st = tridiagonalise(A, ap, d, e, tau);
+    if (st == TVG_OK)
+        st = tridiagonal_eig(d, e, ap, tau, 1, N9, wl, zl);
+    if (st != TVG_OK)
+        return st;
     memcpy(w, wl, sizeof wl);
     memcpy(Z, zl, sizeof zl);
     return TVG_OK;
@@ -105,21 +157,19 @@ int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
 
 int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
 {
-    double a[81] TVG__ALIGN64;
+    double ap[NPACKED] TVG__ALIGN64;
+    double d[N9] TVG__ALIGN64;
+    double e[N9] TVG__ALIGN64;
+    double tau[N9] TVG__ALIGN64;
     double w[N9] TVG__ALIGN64;
-    double work[LWORK] TVG__ALIGN64;
-    lapack_int iwork[LIWORK] TVG__ALIGN64;
-    lapack_int isuppz[2] TVG__ALIGN64;
-    lapack_int m = 0, info;
     double zl[N9] TVG__ALIGN64;
+    int st;
     REQUIRE_FINITE(A, 81);
-    memcpy(a, A, sizeof a);
-    lapack_enter();
-    info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'I', 'U', N9, a, N9, 0.0, 0.0, 1, 1, 0.0, &m,
-                               w, zl, N9, isuppz, work, LWORK, iwork, LIWORK);
-    lapack_leave();
-    if (info != 0 || m != 1)
-        return TVG_ELAPACK;
+    st = tridiagonalise(A, ap, d, e, tau);
+    if (st == TVG_OK)
+        st = tridiagonal_eig(d, e, ap, tau, 1, 1, w, zl);
+    if (st != TVG_OK)
+        return st;
     memcpy(z, zl, sizeof zl);
     if (lambda)
         *lambda = w[0];
@@ -127,25 +177,68 @@ int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
     return TVG_OK;
 }
 
+/* Index (1-based) of the eigenvalue of largest magnitude of T (dsterf on copies of d and e). */
+static int largest_magnitude_index(const double d[9], const double e[9], int *index)
+{
+    double dd[N9] TVG__ALIGN64;
+    double ee[N9] TVG__ALIGN64;
+    lapack_int info;
+    memcpy(dd, d, sizeof dd);
+    memcpy(ee, e, sizeof ee);
+    lapack_enter();
+    info = LAPACKE_dsterf_work(N9, dd, ee);
+    lapack_leave();
+    if (info != 0)
+        return TVG_ELAPACK;
+    *index = fabs(dd[0]) > fabs(dd[N9 - 1]) ? 1 : N9; /* dsterf sorts ascending */
+    return TVG_OK;
+}
+
+/* x = U^{-1} y for the upper triangle of the column-major Cholesky factor U. */
+static void upper_solve9(const double U[81], const double y[9], double x[9])
+{
+    int i, k;
+    for (i = N9 - 1; i >= 0; i--) {
+        double s = y[i];
+        for (k = i + 1; k < N9; k++)
+            s -= U[i + N9 * k] * x[k];
+        x[i] = s / U[i + N9 * i];
+    }
+}
+
 int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
 {
     double a[81] TVG__ALIGN64;
     double b[81] TVG__ALIGN64;
+    double ap[NPACKED] TVG__ALIGN64;
+    double d[N9] TVG__ALIGN64;
+    double e[N9] TVG__ALIGN64;
+    double tau[N9] TVG__ALIGN64;
     double w[N9] TVG__ALIGN64;
-    double work[LWORK] TVG__ALIGN64;
+    double y[N9] TVG__ALIGN64;
     lapack_int info;
-    int j;
+    int j = 0, st;
     REQUIRE_FINITE(N, 81);
     REQUIRE_FINITE(M, 81);
     memcpy(a, N, sizeof a);
     memcpy(b, M, sizeof b);
+    /* dsygv's reduction, M = U^T U and C = U^-T N U^-1 (dpotrf, dsygst); then only C's eigenpair
+       of largest |mu| (dsygv's dsyev computed all nine), and h = U^-1 y */
     lapack_enter();
-    info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'U', N9, a, N9, b, N9, w, work, LWORK);
+    info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', N9, b, N9);
+    if (info == 0)
+        info = LAPACKE_dsygst_work(LAPACK_COL_MAJOR, 1, 'U', N9, a, N9, b, N9);
     lapack_leave();
     if (info != 0)
-        return TVG_ELAPACK; /* info > 9: M is not positive definite to rounding */
-    j = fabs(w[0]) > fabs(w[N9 - 1]) ? 0 : N9 - 1;
-    memcpy(h, a + N9 * j, N9 * sizeof *h);
+        return TVG_ELAPACK; /* info > 0 from dpotrf: M is not positive definite to rounding */
+    st = tridiagonalise(a, ap, d, e, tau);
+    if (st == TVG_OK)
+        st = largest_magnitude_index(d, e, &j);
+    if (st == TVG_OK)
+        st = tridiagonal_eig(d, e, ap, tau, j, j, w, y);
+    if (st != TVG_OK)
+        return st;
+    upper_solve9(b, y, h);
     normalise9(h);
     return TVG_OK;
 }

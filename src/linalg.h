@@ -31,8 +31,9 @@ int tvg__sym9_eig(const double A[81], double w[9], double Z[81]);
 /* The unit eigenvector of the smallest eigenvalue of a symmetric 9x9 matrix (lambda may be
    NULL). */
 int tvg__sym9_smallest(const double A[81], double *lambda, double z[9]);
-/* N h = mu M h with M positive definite (dsygv): unit h of the largest |mu|. TVG_ELAPACK when M
-   is not positive definite to rounding, so that the caller can fall back to dggev. */
+/* N h = mu M h with M positive definite (dsygv's reduction: dpotrf, dsygst, then one eigenpair):
+   unit h of the largest |mu|. TVG_ELAPACK when M is not positive definite to rounding, so that the
+   caller can fall back to dggev. */
 int tvg__sygv9_largest(const double N[81], const double M[81], double h[9]);
 /* M h = lambda N h by the QZ algorithm (dggev): unit h of the smallest |lambda|. */
 int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);

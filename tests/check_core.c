@@ -134,8 +134,8 @@ END_TEST
 START_TEST(test_concurrent_calls_bit_identical)
 {
     ck_assert_int_eq(tvg_test_threads(4), 0);
-    /* LAPACK calls of two threads overlapping as often as they can (the serial OpenBLAS got about
-       one in forty of these wrong before src/linalg.c serialised its calls) */
+    /* LAPACK calls of two threads overlapping as often as they can (the serial OpenBLAS got some
+       of these wrong before src/linalg.c serialised its calls; make backends-check runs more) */
     ck_assert_int_eq(tvg_test_threads_hammer(2, 2000), 0);
 }
 END_TEST

@@ -144,8 +144,9 @@ int tvg_test_threads_rounds(int nthreads, int rounds)
 }
 
 /* The hammer: each thread estimates H again and again by Taubin's method and HyperLS on its own
-   10 noisy points, so that the LAPACK calls of different threads (dsyevr, then dsygv, the one
-   that Debian's serial OpenBLAS got wrong: dtrsm and dsygst) overlap as often as they can. */
+   10 noisy points, so that the LAPACK calls of different threads (dsptrd, dstemr, dpotrf, dsygst)
+   overlap as often as they can. With Debian's serial OpenBLAS and no serialisation, dsygst (and
+   dtrsm, which the library used to call) returned wrong results this way. */
 #define HAMMER_N 10
 #define HAMMER_METHODS 2
 static const int hammer_method[HAMMER_METHODS] = {TVG_HOMOGRAPHY_TAUBIN, TVG_HOMOGRAPHY_HYPERLS};
