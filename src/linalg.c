@@ -155,42 +155,62 @@ int tvg__sym9_eig(const double A[81], double w[9], double Z[81])
     return TVG_OK;
 }
 
+/* The selected eigenpair of Q T Q^T: the smallest eigenvalue, or the one of largest magnitude.
+   Bisection (dstebz) to the absolute accuracy eps * |T| (abstol 0) and inverse iteration
+   (dstein), as dspevx does, rather than dstemr: the smallest eigenvalue of FNS's X tends to 0 as
+   the iteration converges, and dstemr's bisection to relative accuracy then ran to hundreds of
+   steps (dlaebz took 46 % of FNS's time on OpenBLAS's LAPACK). Inverse iteration needs only the
+   absolute accuracy to give the vector to full accuracy. */
+enum { SMALLEST, LARGEST_MAGNITUDE };
+
+static int tridiagonal_select(const double d[9], const double e[9], const double ap[NPACKED],
+                              const double tau[9], int which, double *lambda, double z[9])
+{
+    double w[2] TVG__ALIGN64;
+    double work[5 * N9] TVG__ALIGN64;
+    lapack_int iblock[2 * N9] TVG__ALIGN64;
+    lapack_int isplit[N9] TVG__ALIGN64;
+    lapack_int iwork[5 * N9] TVG__ALIGN64;
+    lapack_int ifail[N9] TVG__ALIGN64;
+    lapack_int m = 0, mlast = 1, nsplit = 0, info;
+    int k = 0;
+    lapack_enter();
+    info = LAPACKE_dstebz_work('I', 'E', N9, 0.0, 0.0, 1, 1, 0.0, d, e, &m, &nsplit, w, iblock,
+                               isplit, work, iwork);
+    if (info == 0 && m == 1 && which == LARGEST_MAGNITUDE) {
+        info = LAPACKE_dstebz_work('I', 'E', N9, 0.0, 0.0, N9, N9, 0.0, d, e, &mlast, &nsplit,
+                                   w + 1, iblock + 1, isplit, work, iwork);
+        k = fabs(w[0]) > fabs(w[1]) ? 0 : 1;
+    }
+    if (info == 0 && m == 1 && mlast == 1)
+        info = LAPACKE_dstein_work(LAPACK_COL_MAJOR, N9, d, e, 1, w + k, iblock + k, isplit, z, N9,
+                                   work, iwork, ifail);
+    if (info == 0 && m == 1 && mlast == 1)
+        info = LAPACKE_dopmtr_work(LAPACK_COL_MAJOR, 'L', 'U', 'N', N9, 1, ap, tau, z, N9, work);
+    lapack_leave();
+    if (info != 0 || m != 1 || mlast != 1)
+        return TVG_ELAPACK;
+    if (lambda)
+        *lambda = w[k];
+    return TVG_OK;
+}
+
 int tvg__sym9_smallest(const double A[81], double *lambda, double z[9])
 {
     double ap[NPACKED] TVG__ALIGN64;
     double d[N9] TVG__ALIGN64;
     double e[N9] TVG__ALIGN64;
     double tau[N9] TVG__ALIGN64;
-    double w[N9] TVG__ALIGN64;
     double zl[N9] TVG__ALIGN64;
     int st;
     REQUIRE_FINITE(A, 81);
     st = tridiagonalise(A, ap, d, e, tau);
     if (st == TVG_OK)
-        st = tridiagonal_eig(d, e, ap, tau, 1, 1, w, zl);
+        st = tridiagonal_select(d, e, ap, tau, SMALLEST, lambda, zl);
     if (st != TVG_OK)
         return st;
     memcpy(z, zl, sizeof zl);
-    if (lambda)
-        *lambda = w[0];
     normalise9(z);
-    return TVG_OK;
-}
-
-/* Index (1-based) of the eigenvalue of largest magnitude of T (dsterf on copies of d and e). */
-static int largest_magnitude_index(const double d[9], const double e[9], int *index)
-{
-    double dd[N9] TVG__ALIGN64;
-    double ee[N9] TVG__ALIGN64;
-    lapack_int info;
-    memcpy(dd, d, sizeof dd);
-    memcpy(ee, e, sizeof ee);
-    lapack_enter();
-    info = LAPACKE_dsterf_work(N9, dd, ee);
-    lapack_leave();
-    if (info != 0)
-        return TVG_ELAPACK;
-    *index = fabs(dd[0]) > fabs(dd[N9 - 1]) ? 1 : N9; /* dsterf sorts ascending */
     return TVG_OK;
 }
 
@@ -214,10 +234,9 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
     double d[N9] TVG__ALIGN64;
     double e[N9] TVG__ALIGN64;
     double tau[N9] TVG__ALIGN64;
-    double w[N9] TVG__ALIGN64;
     double y[N9] TVG__ALIGN64;
     lapack_int info;
-    int j = 0, st;
+    int st;
     REQUIRE_FINITE(N, 81);
     REQUIRE_FINITE(M, 81);
     memcpy(a, N, sizeof a);
@@ -233,9 +252,7 @@ int tvg__sygv9_largest(const double N[81], const double M[81], double h[9])
         return TVG_ELAPACK; /* info > 0 from dpotrf: M is not positive definite to rounding */
     st = tridiagonalise(a, ap, d, e, tau);
     if (st == TVG_OK)
-        st = largest_magnitude_index(d, e, &j);
-    if (st == TVG_OK)
-        st = tridiagonal_eig(d, e, ap, tau, j, j, w, y);
+        st = tridiagonal_select(d, e, ap, tau, LARGEST_MAGNITUDE, NULL, y);
     if (st != TVG_OK)
         return st;
     upper_solve9(b, y, h);
