@@ -70,30 +70,64 @@ static void pinv2_fix_lanes(const tvg__vec V[6], tvg__vec W[6], tvg__mask bad)
     }
 }
 
-/* One lane pair of points: the weight congruence S (with L's term when want_l) added to the
-   Kronecker accumulators, and each point's squared Sampson distance di. */
-TVG__INLINE tvg__vec accumulate_pair(const double hn[9], tvg__vec x, tvg__vec y, tvg__vec u,
-                                     tvg__vec v, tvg__vec wt, int want_l, tvg__vec acc[6][6],
+/* Lane pairs per step of the accumulation loop (one pair per step took 30 % longer, 2-4 about
+   the same; measured with the thread's CPU time). */
+#define PAIRS_PER_STEP 4
+
+/* One lane pair of points in normalised coordinates, weight wt (0 for a lane past the last point),
+   with Hz, the residual e = w x Hz and V_a (packed symmetric), then its pseudo-inverse W. */
+typedef struct lane_pair {
+    tvg__vec x, y, u, v, wt, hz[3], e[3], V[6], W[6];
+} lane_pair;
+
+/* Points a and b (b == a: the second lane repeats a with weight 0) and their V_a. */
+TVG__INLINE void pair_covariance(const double *p1, const double *p2, size_t a, size_t b, double s,
+                                 const double hn[9], lane_pair *q)
+{
+    tvg__vec x, y, u, v, g0[3], g1[3];
+    int i;
+    q->x = x = tvg__vset(p1[2 * a], p1[2 * b]) * s;
+    q->y = y = tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s;
+    q->u = u = tvg__vset(p2[2 * a], p2[2 * b]) * s;
+    q->v = v = tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s;
+    q->wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
+    q->hz[0] = hn[0] * x + hn[1] * y + hn[2];
+    q->hz[1] = hn[3] * x + hn[4] * y + hn[5];
+    q->hz[2] = hn[6] * x + hn[7] * y + hn[8];
+    /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
+    q->e[0] = v * q->hz[2] - q->hz[1];
+    q->e[1] = q->hz[0] - u * q->hz[2];
+    q->e[2] = u * q->hz[1] - v * q->hz[0];
+    g0[0] = v * hn[6] - hn[3];
+    g0[1] = hn[0] - u * hn[6];
+    g0[2] = u * hn[3] - v * hn[0];
+    g1[0] = v * hn[7] - hn[4];
+    g1[1] = hn[1] - u * hn[7];
+    g1[2] = u * hn[4] - v * hn[1];
+    for (i = 0; i < 6; i++)
+        q->V[i] = TVG__VDUP(0.0);
+    add_outer_sym(g0, q->V);
+    add_outer_sym(g1, q->V);
+    add_cross_gram(q->hz, 1, q->V);
+}
+
+TVG__INLINE void pair_pinv(lane_pair *q)
+{
+    const tvg__mask bad = tvg__sym3_pinv2_fast(q->V, q->W);
+    if (TVG__ANY(bad))
+        pinv2_fix_lanes(q->V, q->W, bad);
+}
+
+/* The weight congruence S of the pair (with L's term when want_l) added to the Kronecker
+   accumulators; returns each point's squared Sampson distance. */
+TVG__INLINE tvg__vec pair_accumulate(const lane_pair *q, int want_l, tvg__vec acc[6][6],
                                      tvg__vec accr[6])
 {
+    const tvg__vec x = q->x, y = q->y, u = q->u, v = q->v, wt = q->wt;
     const tvg__vec zz[5] = {x * x, x * y, x, y * y, y};
-    const tvg__vec hz[3] = {hn[0] * x + hn[1] * y + hn[2], hn[3] * x + hn[4] * y + hn[5],
-                            hn[6] * x + hn[7] * y + hn[8]};
-    /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
-    const tvg__vec e[3] = {v * hz[2] - hz[1], hz[0] - u * hz[2], u * hz[1] - v * hz[0]};
-    const tvg__vec g0[3] = {v * hn[6] - hn[3], hn[0] - u * hn[6], u * hn[3] - v * hn[0]};
-    const tvg__vec g1[3] = {v * hn[7] - hn[4], hn[1] - u * hn[7], u * hn[4] - v * hn[1]};
-    tvg__vec V[6], W[6], vw[3], S[6], di;
-    tvg__mask bad;
-    int i, p, q;
-    for (i = 0; i < 6; i++)
-        V[i] = TVG__VDUP(0.0);
-    add_outer_sym(g0, V);
-    add_outer_sym(g1, V);
-    add_cross_gram(hz, 1, V);
-    bad = tvg__sym3_pinv2_fast(V, W);
-    if (TVG__ANY(bad))
-        pinv2_fix_lanes(V, W, bad);
+    const tvg__vec *W = q->W, *e = q->e;
+    tvg__vec vw[3], S[6], di;
+    int p, k;
     vw[0] = W[0] * e[0] + W[1] * e[1] + W[2] * e[2];
     vw[1] = W[1] * e[0] + W[3] * e[1] + W[4] * e[2];
     vw[2] = W[2] * e[0] + W[4] * e[1] + W[5] * e[2];
@@ -107,8 +141,8 @@ TVG__INLINE tvg__vec accumulate_pair(const double hn[9], tvg__vec x, tvg__vec y,
     }
     for (p = 0; p < 6; p++) {
         const tvg__vec sp = wt * S[p];
-        for (q = 0; q < 5; q++)
-            acc[p][q] += sp * zz[q];
+        for (k = 0; k < 5; k++)
+            acc[p][k] += sp * zz[k];
         acc[p][5] += sp;
     }
     return di;
@@ -147,20 +181,30 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
         for (q = 0; q < 6; q++)
             acc[p][q] = TVG__VDUP(0.0);
     }
-    for (a = 0; a < n; a += TVG__LANES) {
-        /* An odd last point fills both lanes and counts once. */
-        const size_t b = (a + 1 < n) ? a + 1 : a;
-        const tvg__vec wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
-        const tvg__vec di = accumulate_pair(hn, tvg__vset(p1[2 * a], p1[2 * b]) * s,
-                                            tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s,
-                                            tvg__vset(p2[2 * a], p2[2 * b]) * s,
-                                            tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s, wt, want_l,
-                                            acc, accr);
-        d2 += wt * di;
-        if (d2_each) {
-            d2_each[a] = TVG__LANE(di, 0);
-            if (TVG__LANES > 1 && b != a)
-                d2_each[b] = TVG__LANE(di, TVG__LANES - 1);
+    /* PAIRS_PER_STEP lane pairs per step, their pseudo-inverses next to each other in the
+       instruction stream: each is a chain of dependent divisions (Newton's method, sym3.h), and
+       the processor overlaps such chains only when they are that close. The pairs are still
+       accumulated in order, so that X is the same to the last bit. */
+    for (a = 0; a < n; a += PAIRS_PER_STEP * TVG__LANES) {
+        lane_pair pr[PAIRS_PER_STEP];
+        size_t first[PAIRS_PER_STEP], second[PAIRS_PER_STEP];
+        int k, npairs = 0;
+        for (k = 0; k < PAIRS_PER_STEP && a + (size_t)k * TVG__LANES < n; k++) {
+            first[k] = a + (size_t)k * TVG__LANES;
+            second[k] = TVG__LANES > 1 && first[k] + 1 < n ? first[k] + 1 : first[k];
+            pair_covariance(p1, p2, first[k], second[k], s, hn, &pr[k]);
+            npairs++;
+        }
+        for (k = 0; k < npairs; k++)
+            pair_pinv(&pr[k]);
+        for (k = 0; k < npairs; k++) {
+            const tvg__vec di = pair_accumulate(&pr[k], want_l, acc, accr);
+            d2 += pr[k].wt * di;
+            if (d2_each) {
+                d2_each[first[k]] = TVG__LANE(di, 0);
+                if (second[k] != first[k])
+                    d2_each[second[k]] = TVG__LANE(di, TVG__LANES - 1);
+            }
         }
     }
     expand_kronecker(acc, accr, want_l, X);
