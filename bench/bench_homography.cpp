@@ -3,9 +3,12 @@
 // cv::findHomography(src, dst, 0) on the same data in the same run, N = 100 and N = 1000.
 // Data: the plane of SPEC configuration A (image 1 grid region [400, 780]^2 sampled at random),
 // sigma = 1 px. Each figure is the median of 21 rounds; every round times a batch of each
-// candidate in turn.
+// candidate in turn. Time is the process's CPU time (CLOCK_PROCESS_CPUTIME_ID), which also counts
+// any threads of the LAPACK/BLAS backend and of OpenCV, and does not count the time the process
+// waits for a core: on a machine shared with other jobs, wall-clock medians of the same run
+// varied by 2x and more.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -18,7 +21,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+double cpu_seconds()
+{
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 // Interleaved timing: every round times one batch of each candidate in turn, so that a slow
 // phase of the machine hits all of them alike; the figure is the median over the rounds.
@@ -31,10 +39,10 @@ struct Timer {
     {
         int r = 1;
         for (;;) { // a batch of ~5 ms
-            const auto t0 = Clock::now();
+            const double t0 = cpu_seconds();
             for (int i = 0; i < r; i++)
                 f();
-            if (std::chrono::duration<double>(Clock::now() - t0).count() > 0.005)
+            if ((cpu_seconds() - t0) > 0.005)
                 break;
             r *= 2;
         }
@@ -48,11 +56,10 @@ struct Timer {
     {
         for (int k = 0; k < rounds; k++)
             for (size_t j = 0; j < fns.size(); j++) {
-                const auto t0 = Clock::now();
+                const double t0 = cpu_seconds();
                 for (int i = 0; i < reps[j]; i++)
                     fns[j]();
-                samples[j].push_back(std::chrono::duration<double>(Clock::now() - t0).count() *
-                                     1e6 / reps[j]);
+                samples[j].push_back((cpu_seconds() - t0) * 1e6 / reps[j]);
             }
     }
 
@@ -79,8 +86,8 @@ int main()
                               {"HyperLS", TVG_HOMOGRAPHY_HYPERLS},
                               {"FNS", TVG_HOMOGRAPHY_FNS},
                               {"ONESTEP", TVG_HOMOGRAPHY_ONESTEP}};
-    std::printf("tvg %s homography benchmark: us per call (median of 21 interleaved rounds), sigma "
-                "= 1 px\n",
+    std::printf("tvg %s homography benchmark: us of CPU time per call (median of 21 interleaved "
+                "rounds), sigma = 1 px\n",
                 tvg_version_string());
     std::printf("%-22s %12s %12s\n", "method", "N = 100", "N = 1000");
     double H[9], Ht[9];
@@ -139,7 +146,7 @@ int main()
         std::printf("%-22s %12.1f %12.1f\n", label, times[0][k], times[1][k]);
     }
     std::printf("%-22s %12.1f %12.1f\n", "OpenCV findHomography", cv_time[0], cv_time[1]);
-    std::printf("\nratio tvg / OpenCV findHomography(0)   (goal: HyperLS <= 0.5, FNS <= 1.0)\n");
+    std::printf("\nratio tvg / OpenCV findHomography(0)   (goal: HyperLS <= 0.4, FNS <= 0.8)\n");
     for (size_t k = 0; k < sizeof methods / sizeof *methods; k++)
         std::printf("%-22s %12.2f %12.2f\n", methods[k].name, times[0][k] / cv_time[0],
                     times[1][k] / cv_time[1]);
