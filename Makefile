@@ -169,7 +169,8 @@ help: ## this list
 	@echo "make TARGET (the default is all):"
 	@awk -F ':[^#]*## ' '/^[a-z][-a-z ]*:.*## / { printf "  %-26s %s\n", $$1, $$2 }' $(MAKEFILE_LIST)
 	@echo "Variables: PREFIX=$(PREFIX) DESTDIR= LIBDIR INCLUDEDIR PKGCONFIGDIR (install);"
-	@echo "  CC CXX CFLAGS CXXFLAGS CPPFLAGS LDFLAGS; FUZZ_CC=$(FUZZ_CC) FUZZ_SECONDS=$(FUZZ_SECONDS) (fuzz)"
+	@echo "  CC CXX CFLAGS CXXFLAGS CPPFLAGS LDFLAGS; FUZZ_CC=$(FUZZ_CC) FUZZ_SECONDS=$(FUZZ_SECONDS) (fuzz);"
+	@echo "  LAPACK_BACKEND=$(or $(LAPACK_BACKEND),) (empty: the system default; or one of $(BACKENDS))"
 
 clean: ## remove build/
 	rm -rf $(B)
