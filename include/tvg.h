@@ -48,10 +48,11 @@
  * no global mutable state but one guard for the backend: the first LAPACK call of the process
  * looks up (once, through pthread_once and dlsym) whether the LAPACK/BLAS it runs on is an
  * OpenBLAS other than its pthreads build (openblas_get_parallel() != 1: the serial build, which
- * claims its work buffers without a lock, and the OpenMP build); with such a backend the
+ * claims its work buffers without a lock, and, as a precaution, the OpenMP build); with such a backend the
  * library's LAPACK calls take turns on one process-wide mutex, with any other (reference LAPACK,
  * ATLAS, the pthreads OpenBLAS) there is no lock. The mutex orders only this library's calls:
- * a program that itself calls such an OpenBLAS from several threads must serialise those calls.
+ * a program whose threads also call such an OpenBLAS, directly or through another library, while
+ * tvg runs must serialise those calls itself.
  * The LAPACK/BLAS backend may run its own threads.
  */
 #ifndef TVG_H

@@ -20,7 +20,8 @@
 #define LIWORK 128
 
 /* The backend guard. An OpenBLAS other than its pthreads build (openblas_get_parallel() 0 for
-   the serial build, 2 for OpenMP) is not safe for concurrent calls: Debian 12's serial OpenBLAS
+   the serial build, 2 for OpenMP: not tested here, guarded as a precaution) is taken as unsafe
+   for concurrent calls. Debian 12's serial OpenBLAS
    0.3.21 takes its allocation lock in blas_memory_alloc only around the first-call set-up, then
    claims a slot of its buffer pool (test "used", set it) unlocked, so that two threads entering
    at once can get the same buffer and overwrite each other's work in it: dtrsm and dsygst
