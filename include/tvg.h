@@ -271,9 +271,11 @@ typedef struct tvg_correct_options {
     uint32_t struct_size; /* sizeof(tvg_correct_options), set by the init function */
     int32_t max_iter;     /* OPTIMAL iteration limit per point, >= 1; default 100 */
     double f0;            /* scale constant in pixels, finite and > 0; default 600 */
-    double tol;           /* OPTIMAL stops when the corrected points move less than tol pixels in
-                             an iteration, >= 0; default 1e-9 (a test on E alone stalls at
-                             rounding) */
+    double tol;           /* OPTIMAL stops a point when its step, and the step extrapolated at
+                             the observed linear rate of convergence, are below tol pixels (then
+                             it is within about tol of the minimum), or when the step is rounding
+                             of its coordinates (tol = 0: iterate to rounding); >= 0; default
+                             1e-10 (a test on E alone stalls at rounding) */
 } tvg_correct_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Since 0.1. */

@@ -32,6 +32,28 @@ static inline tvg__vec tvg__vabs(tvg__vec x)
     const tvg__mask sign = {(long long)0x7fffffffffffffffULL, (long long)0x7fffffffffffffffULL};
     return (tvg__vec)((tvg__mask)x & sign);
 }
+/* Lane masks of comparisons, for code that combines them with & and |. GCC (12) treats the result
+   of a vector comparison as a vector of booleans and, without SSE4.1's blend, converts it to
+   the integer mask and applies it lane by lane in general-purpose registers; the SSE2 compare
+   instructions give the mask directly. */
+#  if defined(__SSE2__)
+#    include <emmintrin.h>
+#    define TVG__LT(a, b) ((tvg__mask)_mm_cmplt_pd((a), (b)))
+#    define TVG__LE(a, b) ((tvg__mask)_mm_cmple_pd((a), (b)))
+#    define TVG__EQ(a, b) ((tvg__mask)_mm_cmpeq_pd((a), (b)))
+#    define TVG__MASK_ALL(m) (_mm_movemask_pd((__m128d)(m)) == 3)
+#    define TVG__MASK_ANY(m) (_mm_movemask_pd((__m128d)(m)) != 0)
+/* a where the mask m is set, else b. */
+#    define TVG__BLEND(m, a, b)                                                                    \
+      ((tvg__vec)_mm_or_pd(_mm_and_pd((__m128d)(m), (a)), _mm_andnot_pd((__m128d)(m), (b))))
+#  else
+#    define TVG__LT(a, b) ((tvg__mask)((a) < (b)))
+#    define TVG__LE(a, b) ((tvg__mask)((a) <= (b)))
+#    define TVG__EQ(a, b) ((tvg__mask)((a) == (b)))
+#    define TVG__MASK_ALL(m) TVG__ALL(m)
+#    define TVG__MASK_ANY(m) TVG__ANY(m)
+#    define TVG__BLEND(m, a, b) ((tvg__vec)(((tvg__mask)(a) & (m)) | ((tvg__mask)(b) & ~(m))))
+#  endif
 #else
 #  define TVG__INLINE static inline
 #  define TVG__LANES 1
@@ -47,6 +69,12 @@ typedef int tvg__mask;
 #  define TVG__NOT_GT(a, b) (!((a) > (b)))
 #  define tvg__vabs(x) fabs(x)
 #  define TVG__SELECT(m, a) ((m) ? (a) : 0.0)
+#  define TVG__LT(a, b) ((a) < (b))
+#  define TVG__LE(a, b) ((a) <= (b))
+#  define TVG__EQ(a, b) ((a) == (b))
+#  define TVG__MASK_ALL(m) ((m) != 0)
+#  define TVG__MASK_ANY(m) ((m) != 0)
+#  define TVG__BLEND(m, a, b) ((m) ? (a) : (b))
 #endif
 
 #endif /* TVG_SIMD_H */
