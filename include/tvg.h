@@ -318,6 +318,12 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  *         singular value above 1e-10 of its largest, taken on the f0-normalised F
  *         diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown method, bad
  *         options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is written.
+ * @note Precision (OPTIMAL, FIRST_ORDER), wherever the epipoles are (near, 1e8 px away or at
+ *       infinity): OPTIMAL's pairs are on the constraint to rounding, a normalised residual
+ *       |x2^T Fn x1| / (|Fn| |x1| |x2|) of a few 1e-16, with x = (qx / f0, qy / f0, 1),
+ *       Fn = diag(f0, f0, 1) F diag(f0, f0, 1), Euclidean and Frobenius norms; FIRST_ORDER is its
+ *       exact one-pass formula to about 1e-13 px (tests/check_precision.c measures both against
+ *       a long-double evaluation).
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,

@@ -310,12 +310,45 @@ START_TEST(test_reference_precision)
 }
 END_TEST
 
+/* Rectified: the constraint is y1 = y2, so the minimum moves only y, both to the mean (and the
+   constraint being linear in the points, the first pass is already exact). Checks the library
+   and the reference against a closed form. */
+START_TEST(test_rectified_closed_form)
+{
+    static scene s;
+    static double q1[2 * NPT], q2[2 * NPT], f1[2 * NPT], f2[2 * NPT];
+    hp Fn[9];
+    int i;
+    rectified_scene(&s);
+    hp_fn(s.F, Fn);
+    ck_assert_int_eq(tvg_correct_matches(s.F, s.p1, s.p2, NPT, TVG_CORRECT_OPTIMAL, NULL, q1, q2,
+                                         NULL, NULL, NULL),
+                     TVG_OK);
+    ck_assert_int_eq(tvg_correct_matches(s.F, s.p1, s.p2, NPT, TVG_CORRECT_FIRST_ORDER, NULL, f1,
+                                         f2, NULL, NULL, NULL),
+                     TVG_OK);
+    for (i = 0; i < NPT; i++) {
+        const hp m = ((hp)s.p1[2 * i + 1] + (hp)s.p2[2 * i + 1]) / 2;
+        const hp c1[2] = {s.p1[2 * i], m}, c2[2] = {s.p2[2 * i], m};
+        hp r1[2], r2[2];
+        hp_correct(Fn, s.p1 + 2 * i, s.p2 + 2 * i, 0, r1, r2);
+        ck_assert_msg(hp_dist(c1, c2, q1 + 2 * i, q2 + 2 * i) <= 1e-12, "OPTIMAL, pair %d", i);
+        ck_assert_msg(hp_dist(c1, c2, f1 + 2 * i, f2 + 2 * i) <= 1e-12, "FIRST_ORDER, pair %d", i);
+        ck_assert_msg(fabsl(r1[0] - c1[0]) + fabsl(r1[1] - m) + fabsl(r2[0] - c2[0]) +
+                              fabsl(r2[1] - m) <=
+                          1e-15L,
+                      "reference, pair %d", i);
+    }
+}
+END_TEST
+
 Suite *precision_suite(void)
 {
     Suite *s = suite_create("precision with far epipoles");
     TCase *tc = tcase_create("precision");
     tcase_set_timeout(tc, 120);
     tcase_add_loop_test(tc, test_reference_precision, 0, N_SCENES);
+    tcase_add_test(tc, test_rectified_closed_form);
     suite_add_tcase(s, tc);
     return s;
 }
