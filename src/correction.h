@@ -19,6 +19,7 @@ typedef struct tvg__correction {
     const double *p1, *p2; /* pixels */
     size_t n;
     int method;
+    int avx2; /* 1: the 4-lane AVX2 kernel (set by init where available; tests may clear it) */
 } tvg__correction;
 
 typedef struct tvg__point_stats {
@@ -38,6 +39,8 @@ int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, 
    TVG_ELAPACK; nothing is written but c. */
 int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1, const double *p2,
                          size_t n, int method, const tvg__copt *o);
+/* 1 when this build has the AVX2 kernel and the processor runs it. */
+int tvg__correction_simd_avx2(void);
 /* Corrects every point: q1, q2 (2n doubles each, pixels; q = p for a point that failed), sq_err
    and point_status (n each, may be NULL). */
 void tvg__correction_run(const tvg__correction *c, double *q1, double *q2, double *sq_err,

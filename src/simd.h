@@ -18,6 +18,8 @@ static inline tvg__vec tvg__vset(double a, double b)
     return r;
 }
 #  define TVG__VDUP(a) tvg__vset((a), (a))
+/* The vector of p[2 a[i] + k] over the lanes i (points' x for k = 0, y for 1). */
+#  define TVG__GATHER(p, a, k) tvg__vset((p)[2 * (a)[0] + (k)], (p)[2 * (a)[1] + (k)])
 #  define TVG__LANE(v, i) ((v)[i])
 #  define TVG__ANY(m) (((m)[0] | (m)[1]) != 0)
 #  define TVG__ALL(m) (((m)[0] & (m)[1]) != 0)
@@ -61,7 +63,8 @@ typedef double tvg__vec;
 typedef int tvg__mask;
 #  define tvg__vset(a, b) (a)
 #  define TVG__VDUP(a) (a)
-#  define TVG__LANE(v, i) (v)
+#  define TVG__GATHER(p, a, k) ((p)[2 * (a)[0] + (k)])
+#  define TVG__LANE(v, i) (*((void)(i), &(v))) /* an lvalue that uses i */
 #  define TVG__ANY(m) ((m) != 0)
 #  define TVG__ALL(m) ((m) != 0)
 #  define TVG__NOT(m) (!(m))

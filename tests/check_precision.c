@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "correction.h"
 #include "testutil.h"
 
 typedef long double hp;
@@ -342,6 +343,60 @@ START_TEST(test_rectified_closed_form)
 }
 END_TEST
 
+/* The AVX2 kernel (4 lanes, where the processor has it) and the SSE2 one (2 lanes) round the same
+   operations in the same order: bit-identical outputs, statuses and summaries, whatever the
+   group boundaries (n = NPT is no multiple of 4 or 8), on every scene above and on points at
+   and near the epipoles of a forward pair (some finished by the sextic). */
+static void run_kernel(const double F[9], const double *p1, const double *p2, size_t n, int method,
+                       int avx2, double *out, int *ps, tvg__point_stats *stats)
+{
+    tvg__copt o;
+    tvg__correction c;
+    ck_assert_int_eq(tvg__correct_options_read(NULL, &o), TVG_OK);
+    ck_assert_int_eq(tvg__correction_init(&c, F, p1, p2, n, method, &o), TVG_OK);
+    c.avx2 = avx2;
+    tvg__correction_run(&c, out, out + 2 * n, out + 4 * n, ps, stats);
+}
+
+START_TEST(test_kernels_bit_identical)
+{
+    static scene s;
+    static double a[5 * NPT], b[5 * NPT];
+    int pa[NPT], pb[NPT], k, m, i;
+    tvg__point_stats sa, sb;
+    if (!tvg__correction_simd_avx2())
+        return; /* only the SSE2 kernel runs here */
+    for (k = 0; k <= N_SCENES; k++) {
+        if (k < N_SCENES)
+            make_scene(k, &s);
+        else { /* forward motion, points around both epipoles */
+            sim_stereo st;
+            sim_rng r;
+            sim_stereo_config(SIM_FORWARD, &st);
+            ck_assert_int_eq(tvg_fundamental_from_cameras(st.P1, st.P2, s.F), TVG_OK);
+            sim_seed(&r, 55);
+            for (i = 0; i < NPT; i++) {
+                const double rad = pow(10, -8 + 10 * sim_uniform(&r));
+                s.p1[2 * i] = st.e1[0] + rad * sim_gauss(&r);
+                s.p1[2 * i + 1] = st.e1[1] + rad * sim_gauss(&r);
+                s.p2[2 * i] = st.e2[0] + rad * sim_gauss(&r);
+                s.p2[2 * i + 1] = st.e2[1] + rad * sim_gauss(&r);
+            }
+        }
+        for (m = 0; m < 2; m++) {
+            const int method = m == 0 ? TVG_CORRECT_OPTIMAL : TVG_CORRECT_FIRST_ORDER;
+            run_kernel(s.F, s.p1, s.p2, NPT, method, 1, a, pa, &sa);
+            run_kernel(s.F, s.p1, s.p2, NPT, method, 0, b, pb, &sb);
+            ck_assert_msg(memcmp(a, b, sizeof a) == 0, "scene %d, method %d: outputs differ", k,
+                          method);
+            ck_assert(memcmp(pa, pb, sizeof pa) == 0);
+            ck_assert(sa.first == sb.first && sa.n_failed == sb.n_failed &&
+                      sa.n_exact == sb.n_exact && sa.max_passes == sb.max_passes);
+        }
+    }
+}
+END_TEST
+
 Suite *precision_suite(void)
 {
     Suite *s = suite_create("precision with far epipoles");
@@ -349,6 +404,7 @@ Suite *precision_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_loop_test(tc, test_reference_precision, 0, N_SCENES);
     tcase_add_test(tc, test_rectified_closed_form);
+    tcase_add_test(tc, test_kernels_bit_identical);
     suite_add_tcase(s, tc);
     return s;
 }
