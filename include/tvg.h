@@ -323,7 +323,9 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  *       |x2^T Fn x1| / (|Fn| |x1| |x2|) of a few 1e-16, with x = (qx / f0, qy / f0, 1),
  *       Fn = diag(f0, f0, 1) F diag(f0, f0, 1), Euclidean and Frobenius norms; FIRST_ORDER is its
  *       exact one-pass formula to about 1e-13 px (tests/check_precision.c measures both against
- *       a long-double evaluation).
+ *       a long-double evaluation). Each point's result depends on its own data only (not on
+ *       the other points of the call) and is bit-identical whether the SSE2 or the AVX2 code
+ *       runs (chosen at run time on x86; no FMA).
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,

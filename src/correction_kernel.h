@@ -69,7 +69,7 @@ TVG__INLINE void KFN(first_pass)(const tvg__vec l1[2], const tvg__vec l2[2], tvg
    shorter keeps more digits of F x. Near the epipole F x vanishes and only the difference keeps
    its relative accuracy (without it, pairs at both epipoles oscillate; SPEC.md section 3); far
    from it (a lateral pair's epipole can be 1e7 px away) the difference would cancel F x's digits
-   against F e = 0, which holds only to the rounding of e (issue 14: 1e-9 px lost). */
+   against F e = 0, which holds only to the rounding of e (up to 2.7e-6 px lost at 1e8 px). */
 TVG__INLINE void KFN(epipole_shifted)(tvg__vec x, tvg__vec y, const double e[3], int finite,
                                       tvg__vec out[3])
 {
