@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* Precision of the correction against a high-precision reference, on pairs
    whose epipoles are anywhere from 1e2 px off the image centre to 1e8 px and at infinity. The
-   reference repeats eq. 45 of Kanatani, Sugaya and Niitsuma (BMVC 2008) in long double (64-bit
-   significand on x86-64, 113 bits on AArch64: 3 or more digits beyond double), evaluating F h
+   reference repeats eq. 45 of Kanatani, Sugaya and Niitsuma (BMVC 2008) in binary128 (a 113-bit
+   significand: 17 digits beyond double), evaluating F h
    directly, so that it has no epipole to cancel against; iterated until it no longer moves, it is
    the exact minimum of the reprojection error, and one pass of it is the exact first-order
    correction. (Checked once against the same iteration at 50 digits with mpmath on every fourth
-   pair of every scene: within 5.3e-17 px.)
+   pair of every scene: within 1.6e-30 px.)
 
    The normalised residual of a corrected pair (q1, q2) in pixels is
      |x2^T Fn x1| / (|Fn| |x1| |x2|),   x = (qx / f0, qy / f0, 1),   Fn = D F D,  D = diag(f0, f0, 1),
@@ -21,7 +21,35 @@
 #include "correction.h"
 #include "testutil.h"
 
+/* binary128: GCC's and Clang's __float128 (emulated in software, so exact under valgrind too,
+   which runs the x87's 80-bit long double at double precision), or long double where that is
+   binary128 already (AArch64). */
+#if defined(__SIZEOF_FLOAT128__) && LDBL_MANT_DIG < 113
+__extension__ typedef __float128 hp;
+#else
 typedef long double hp;
+#endif
+
+static hp hp_abs(hp x)
+{
+    return x < 0 ? -x : x;
+}
+
+static hp hp_max(hp a, hp b)
+{
+    return a > b ? a : b;
+}
+
+/* Two Newton steps from the double root: binary128 accuracy for x > 0. */
+static hp hp_sqrt(hp x)
+{
+    hp r;
+    if (!(x > 0))
+        return 0;
+    r = (hp)sqrt((double)x);
+    r = (r + x / r) / 2;
+    return (r + x / r) / 2;
+}
 
 #define F0 600.0
 #define NPT (SIM_N * 4 + 1) /* the grid at two noise levels, then mismatched pairs */
@@ -138,7 +166,7 @@ static void rectified_scene(scene *s)
     snprintf(s->name, sizeof s->name, "rectified");
 }
 
-/* ---- the reference, in long double -------------------------------------------------------- */
+/* ---- the reference, in binary128 -------------------------------------------------------------- */
 static void hp_fn(const double F[9], hp Fn[9])
 {
     const hp d[3] = {F0, F0, 1};
@@ -149,7 +177,7 @@ static void hp_fn(const double F[9], hp Fn[9])
             Fn[3 * i + j] = (hp)F[3 * i + j] * d[i] * d[j];
             n += Fn[3 * i + j] * Fn[3 * i + j];
         }
-    n = sqrtl(n);
+    n = hp_sqrt(n);
     for (i = 0; i < 9; i++)
         Fn[i] /= n;
 }
@@ -175,23 +203,23 @@ static void hp_pass(const hp Fn[9], const hp x[4], hp t[4])
 }
 
 /* The corrected pair (pixels) after `passes` passes, or at the limit (passes = 0: until the
-   displacements stop changing in long double). */
+   displacements stop changing in binary128). */
 static void hp_correct(const hp Fn[9], const double p1[2], const double p2[2], int passes, hp q1[2],
                        hp q2[2])
 {
     const hp x[4] = {p1[0] / (hp)F0, p1[1] / (hp)F0, p2[0] / (hp)F0, p2[1] / (hp)F0};
     hp t[4] = {0, 0, 0, 0};
-    hp least = HUGE_VALL;
+    hp least = (hp)HUGE_VAL;
     int it, i, since = 0;
-    /* at the limit: until the step has not set a new low for 20 passes (it is rounding then) */
-    for (it = 0; passes ? it < passes : since < 20 && it < 100000; it++) {
+    /* at the limit: until the step has not set a new low for 5 passes (it is rounding then) */
+    for (it = 0; passes ? it < passes : since < 5 && it < 100000; it++) {
         hp o[4], step = 0;
         memcpy(o, t, sizeof o);
         hp_pass(Fn, x, t);
         for (i = 0; i < 4; i++)
             step += (t[i] - o[i]) * (t[i] - o[i]);
         since = step < least ? 0 : since + 1;
-        least = fminl(least, step);
+        least = step < least ? step : least;
     }
     ck_assert_msg(passes || it < 100000, "reference did not settle");
     q1[0] = (x[0] - t[0]) * F0;
@@ -222,17 +250,17 @@ static void check_stationary(const hp Fn[9], const double p1[2], const double p2
     na = a[0] * a[0] + a[1] * a[1];
     nb = b[0] * b[0] + b[1] * b[1];
     la = (t[0] * a[0] + t[1] * a[1] + t[2] * b[0] + t[3] * b[1]) / (na + nb);
-    /* absolute, normalised: 1e-17 is 6e-15 px, far below what the tests ask of the library */
-    ck_assert_msg(fabsl(r) <= 1e-17L, "reference off the constraint: %Lg", r);
-    ck_assert_msg(fabsl(t[0] - la * a[0]) + fabsl(t[1] - la * a[1]) + fabsl(t[2] - la * b[0]) +
-                          fabsl(t[3] - la * b[1]) <=
-                      1e-17L,
-                  "reference not stationary: %Lg",
-                  fabsl(t[0] - la * a[0]) + fabsl(t[1] - la * a[1]) + fabsl(t[2] - la * b[0]) +
-                      fabsl(t[3] - la * b[1]));
+    /* absolute, normalised (1e-28 is 6e-26 px) */
+    ck_assert_msg(hp_abs(r) <= (hp)1e-28, "reference off the constraint: %g", (double)r);
+    ck_assert_msg(hp_abs(t[0] - la * a[0]) + hp_abs(t[1] - la * a[1]) + hp_abs(t[2] - la * b[0]) +
+                          hp_abs(t[3] - la * b[1]) <=
+                      (hp)1e-28,
+                  "reference not stationary: %g",
+                  (double)(hp_abs(t[0] - la * a[0]) + hp_abs(t[1] - la * a[1]) +
+                           hp_abs(t[2] - la * b[0]) + hp_abs(t[3] - la * b[1])));
 }
 
-/* The normalised residual defined at the top, in long double from the double outputs. */
+/* The normalised residual defined at the top, in binary128 from the double outputs. */
 static hp hp_residual(const hp Fn[9], const double q1[2], const double q2[2])
 {
     const hp a[3] = {q1[0] / (hp)F0, q1[1] / (hp)F0, 1}, b[3] = {q2[0] / (hp)F0, q2[1] / (hp)F0, 1};
@@ -241,7 +269,7 @@ static hp hp_residual(const hp Fn[9], const double q1[2], const double q2[2])
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             r += b[i] * Fn[3 * i + j] * a[j];
-    return fabsl(r) / sqrtl((a[0] * a[0] + a[1] * a[1] + 1) * (b[0] * b[0] + b[1] * b[1] + 1));
+    return hp_abs(r) / hp_sqrt((a[0] * a[0] + a[1] * a[1] + 1) * (b[0] * b[0] + b[1] * b[1] + 1));
 }
 
 static hp hp_dist(const hp r1[2], const hp r2[2], const double *q1, const double *q2)
@@ -249,8 +277,8 @@ static hp hp_dist(const hp r1[2], const hp r2[2], const double *q1, const double
     hp d = 0;
     int k;
     for (k = 0; k < 2; k++) {
-        d = fmaxl(d, fabsl(r1[k] - (hp)q1[k]));
-        d = fmaxl(d, fabsl(r2[k] - (hp)q2[k]));
+        d = hp_max(d, hp_abs(r1[k] - (hp)q1[k]));
+        d = hp_max(d, hp_abs(r2[k] - (hp)q2[k]));
     }
     return d;
 }
@@ -277,13 +305,13 @@ static worst check_scene(const scene *s, int method, int passes, double tol)
             check_stationary(Fn, s->p1 + 2 * i, s->p2 + 2 * i, r1, r2);
         d = hp_dist(r1, r2, q1 + 2 * i, q2 + 2 * i);
         res = hp_residual(Fn, q1 + 2 * i, q2 + 2 * i);
-        ck_assert_msg(d <= tol, "%s, method %d, pair %d: %Lg px from the reference", s->name,
-                      method, i, d);
+        ck_assert_msg(d <= tol, "%s, method %d, pair %d: %g px from the reference", s->name, method,
+                      i, (double)d);
         if (method == TVG_CORRECT_OPTIMAL)
-            ck_assert_msg(res <= RESIDUAL_TOL, "%s, pair %d: normalised residual %Lg", s->name, i,
-                          res);
-        w.dist = fmaxl(w.dist, d);
-        w.residual = fmaxl(w.residual, res);
+            ck_assert_msg(res <= RESIDUAL_TOL, "%s, pair %d: normalised residual %g", s->name, i,
+                          (double)res);
+        w.dist = hp_max(w.dist, d);
+        w.residual = hp_max(w.residual, res);
     }
     return w;
 }
@@ -303,12 +331,12 @@ START_TEST(test_reference_precision)
 {
     static scene s;
     worst o, f;
-    ck_assert(LDBL_MANT_DIG >= 64);
+    ck_assert((hp)1 + (hp)1e-30 != (hp)1); /* binary128 at run time */
     make_scene(_i, &s);
     o = check_scene(&s, TVG_CORRECT_OPTIMAL, 0, OPT_TOL);
     f = check_scene(&s, TVG_CORRECT_FIRST_ORDER, 1, FIRST_TOL);
-    printf("precision, %-22s OPTIMAL %.2Le px (residual %.2Le), FIRST_ORDER %.2Le px\n", s.name,
-           o.dist, o.residual, f.dist);
+    printf("precision, %-22s OPTIMAL %.2e px (residual %.2e), FIRST_ORDER %.2e px\n", s.name,
+           (double)o.dist, (double)o.residual, (double)f.dist);
 }
 END_TEST
 
@@ -336,9 +364,9 @@ START_TEST(test_rectified_closed_form)
         hp_correct(Fn, s.p1 + 2 * i, s.p2 + 2 * i, 0, r1, r2);
         ck_assert_msg(hp_dist(c1, c2, q1 + 2 * i, q2 + 2 * i) <= 1e-12, "OPTIMAL, pair %d", i);
         ck_assert_msg(hp_dist(c1, c2, f1 + 2 * i, f2 + 2 * i) <= 1e-12, "FIRST_ORDER, pair %d", i);
-        ck_assert_msg(fabsl(r1[0] - c1[0]) + fabsl(r1[1] - m) + fabsl(r2[0] - c2[0]) +
-                              fabsl(r2[1] - m) <=
-                          1e-15L,
+        ck_assert_msg(hp_abs(r1[0] - c1[0]) + hp_abs(r1[1] - m) + hp_abs(r2[0] - c2[0]) +
+                              hp_abs(r2[1] - m) <=
+                          (hp)1e-25,
                       "reference, pair %d", i);
     }
 }
