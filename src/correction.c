@@ -61,8 +61,12 @@ static void write_point(const tvg__correction *c, size_t a, lane_out *r, double 
 }
 
 /* ---- the kernel, once per instruction set ------------------------------------------------- */
+/* Slots per group, measured best (thread CPU time): 3 with SSE2 (4 % faster than 2), 2 with
+   AVX2 (3 made it 5 % slower: eight lanes already wait for their slowest). */
 #define KFN(name) name##_sse2
+#define KSLOTS 3
 #include "correction_kernel.h"
+#undef KSLOTS
 #undef KFN
 
 /* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per call when the processor
@@ -78,7 +82,9 @@ static void write_point(const tvg__correction *c, size_t a, lane_out *r, double 
 #  endif
 #  include "simd_avx2.h"
 #  define KFN(name) name##_avx2
+#  define KSLOTS 2
 #  include "correction_kernel.h"
+#  undef KSLOTS
 #  undef KFN
 #  if defined(__clang__)
 #    pragma clang attribute pop

@@ -2,15 +2,16 @@
 /* The vector kernel of OPTIMAL and FIRST_ORDER (src/correction.c), written once for any lane
    count and included by correction.c once per instruction set: SSE2 (2 lanes, every x86-64) and,
    where the compiler can target it, AVX2 (4 lanes, chosen at run time). The includer defines
-   tvg__vec, tvg__mask, TVG__LANES and the TVG__ lane operations of simd.h (plus
-   TVG__GATHER), KFN(name) for the names of
-   this instance, and lane_out, write_point and SLOW_PASSES. No FMA: every instance rounds the
+   tvg__vec, tvg__mask, TVG__LANES and the TVG__ lane operations of simd.h (with TVG__GATHER),
+   KSLOTS (slots per group), KFN(name) for the names of this instance, and lane_out, write_point
+   and SLOW_PASSES. No FMA: every instance rounds the
    same operations in the same order, so that the results are bit-identical whichever runs. */
 
-/* Points per group: SLOTS independent vector chains of TVG__LANES points. A pass is a chain of
-   dependent operations (2x2 products, a dot product, a division), so one point alone leaves the
-   processor mostly waiting; interleaving several keeps it busy. */
-#define SLOTS 2
+/* Points per group: SLOTS (the includer's KSLOTS) independent vector chains of TVG__LANES points.
+   A pass is a chain of dependent operations (2x2 products, a dot product, a division), so one
+   point alone leaves the processor mostly waiting; interleaving several keeps it busy, but every
+   lane of a group waits for its slowest. */
+#define SLOTS KSLOTS
 #define GROUP (SLOTS * TVG__LANES)
 
 /* The data enter a pass only through their epipolar lines and residual, evaluated once per point
