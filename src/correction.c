@@ -6,7 +6,9 @@
      num = xh2^T F xh1 + xt2 . (F xh1) + xt1 . (F^T xh2),   den = |Pk F^T xh2|^2 + |Pk F xh1|^2,
      xt1 = (num / den) Pk F^T xh2,   xt2 = (num / den) Pk F xh1.
    Iterated, it converges to the exact minimum of the reprojection error; one pass is Kanatani's
-   first approximation. */
+   first approximation. The passes run in src/correction_kernel.h (in the displacements alone,
+   vectorised over points, once per instruction set); this file holds the call's validation,
+   Hartley-Sturm point by point, the per-point writing and the choice of kernel. */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>

@@ -4,8 +4,8 @@
    where the compiler can target it, AVX2 (4 lanes, chosen at run time). The includer defines
    tvg__vec, tvg__mask, TVG__LANES and the TVG__ lane operations of simd.h (with TVG__GATHER),
    KSLOTS (slots per group), KFN(name) for the names of this instance, and lane_out, write_point
-   and SLOW_PASSES. No FMA: every instance rounds the
-   same operations in the same order, so that the results are bit-identical whichever runs. */
+   and SLOW_PASSES. No FMA: every instance rounds the same operations in the same order, so that
+   the results are bit-identical whichever runs. */
 
 /* Points per group: SLOTS (the includer's KSLOTS) independent vector chains of TVG__LANES points.
    A pass is a chain of dependent operations (2x2 products, a dot product, a division), so one
