@@ -58,6 +58,8 @@ static hp hp_sqrt(hp x)
 #define OPT_TOL 1e-10
 #define FIRST_TOL 1e-11
 #define RESIDUAL_TOL 1e-15
+/* tol = 0 iterates to rounding: every point converges (no TVG_ENOCONVERGE) and ends this close. */
+#define ROUNDING_TOL 2e-12
 
 /* A pair of cameras P1 = K [I | 0], P2 = K R [I | -C] whose epipoles are both about `dist` px
    from the principal point (dist = 0: at infinity): C = (2, 0.2, -2.412e3 / dist) and R the
@@ -288,15 +290,17 @@ typedef struct worst {
     hp dist, residual;
 } worst;
 
-/* Corrects every pair of s with method and compares with the reference of `passes` passes. */
-static worst check_scene(const scene *s, int method, int passes, double tol)
+/* Corrects every pair of s with method and options o (NULL: the defaults) and compares with the
+   reference of `passes` passes. */
+static worst check_scene(const scene *s, int method, const tvg_correct_options *o, int passes,
+                         double tol)
 {
     static double q1[2 * NPT], q2[2 * NPT];
     int ps[NPT], i, st;
     worst w = {0, 0};
     hp Fn[9];
     hp_fn(s->F, Fn);
-    st = tvg_correct_matches(s->F, s->p1, s->p2, NPT, method, NULL, q1, q2, NULL, ps, NULL);
+    st = tvg_correct_matches(s->F, s->p1, s->p2, NPT, method, o, q1, q2, NULL, ps, NULL);
     ck_assert_msg(st == TVG_OK, "%s, method %d: status %d", s->name, method, st);
     for (i = 0; i < NPT; i++) {
         hp r1[2], r2[2], d, res;
@@ -330,13 +334,18 @@ static void make_scene(int k, scene *s)
 START_TEST(test_reference_precision)
 {
     static scene s;
-    worst o, f;
+    worst o, f, z;
+    tvg_correct_options zero;
     ck_assert((hp)1 + (hp)1e-30 != (hp)1); /* binary128 at run time */
     make_scene(_i, &s);
-    o = check_scene(&s, TVG_CORRECT_OPTIMAL, 0, OPT_TOL);
-    f = check_scene(&s, TVG_CORRECT_FIRST_ORDER, 1, FIRST_TOL);
-    printf("precision, %-22s OPTIMAL %.2e px (residual %.2e), FIRST_ORDER %.2e px\n", s.name,
-           (double)o.dist, (double)o.residual, (double)f.dist);
+    o = check_scene(&s, TVG_CORRECT_OPTIMAL, NULL, 0, OPT_TOL);
+    f = check_scene(&s, TVG_CORRECT_FIRST_ORDER, NULL, 1, FIRST_TOL);
+    tvg_correct_options_init(&zero);
+    zero.tol = 0;
+    z = check_scene(&s, TVG_CORRECT_OPTIMAL, &zero, 0, ROUNDING_TOL);
+    printf(
+        "precision, %-22s OPTIMAL %.2e px (residual %.2e; tol 0: %.2e px), FIRST_ORDER %.2e px\n",
+        s.name, (double)o.dist, (double)o.residual, (double)z.dist, (double)f.dist);
 }
 END_TEST
 
