@@ -287,7 +287,7 @@ typedef struct tvg_correct_result {
     int32_t max_iterations; /* the largest iteration count over the points (OPTIMAL; 1 for
                                FIRST_ORDER, 0 for HARTLEY_STURM) */
     uint64_t n_failed;      /* points whose status is not TVG_OK */
-    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 20
+    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 30
                                passes: grossly mismatched pairs in flat minima) and that were
                                finished exactly by the sextic method */
 } tvg_correct_result;

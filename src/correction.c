@@ -20,8 +20,11 @@
 #include "validate.h"
 
 /* Passes after which a still-moving point is finished exactly by the sextic (SPEC.md section 3:
-   realistic inliers take 3-6, grossly mismatched forward pairs up to thousands). */
-#define SLOW_PASSES 20
+   realistic inliers take 3-6, grossly mismatched forward pairs up to thousands). 30, not 20: in
+   forward motion near the epipoles at sigma 2 px, 221 of 100 000 points were still moving after 20
+   passes and 147 of them converged by 30, each a sextic (some us) saved for ten passes (some ns)
+   of its group. */
+#define SLOW_PASSES 30
 
 /* Per-point results, ready to write (pixels). */
 typedef struct lane_out {
