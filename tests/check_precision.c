@@ -391,6 +391,7 @@ static void run_kernel(const double F[9], const double *p1, const double *p2, si
     tvg__copt o;
     tvg__correction c;
     ck_assert_int_eq(tvg__correct_options_read(NULL, &o), TVG_OK);
+    o.f0 = F0; /* explicit: the entry points, not init, resolve an automatic f0 */
     ck_assert_int_eq(tvg__correction_init(&c, F, p1, p2, n, method, &o), TVG_OK);
     c.avx2 = avx2;
     tvg__correction_run(&c, out, out + 2 * n, out + 4 * n, ps, stats);
