@@ -275,7 +275,7 @@ typedef struct tvg_correct_options {
                              the observed linear rate of convergence, are below tol pixels (then
                              it is within about tol of the minimum), or when the step is rounding
                              of its coordinates (tol = 0: iterate to rounding); >= 0; default
-                             1e-10 (a test on E alone stalls at rounding) */
+                             1e-11 (a test on E alone stalls at rounding) */
 } tvg_correct_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Since 0.1. */

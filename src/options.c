@@ -81,7 +81,7 @@ void tvg_correct_options_init(tvg_correct_options *opt)
     opt->struct_size = (uint32_t)sizeof *opt;
     opt->max_iter = 100;
     opt->f0 = 600.0;
-    opt->tol = 1e-10;
+    opt->tol = 1e-11;
 }
 
 void tvg_correct_result_init(tvg_correct_result *res)

@@ -84,7 +84,7 @@ START_TEST(test_correct_options_init)
                       (unsigned)o.struct_size);
         ck_assert_msg(o.max_iter == 100, "fill %#x: max_iter %d", byte, (int)o.max_iter);
         ck_assert_msg(o.f0 == 600.0, "fill %#x: f0 %g", byte, o.f0);
-        ck_assert_msg(o.tol == 1e-10, "fill %#x: tol %g", byte, o.tol);
+        ck_assert_msg(o.tol == 1e-11, "fill %#x: tol %g", byte, o.tol);
         memset(&r, byte, sizeof r);
         tvg_correct_result_init(&r);
         ck_assert_msg(r.struct_size == sizeof r, "fill %#x: result struct_size %u", byte,

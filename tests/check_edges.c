@@ -158,7 +158,7 @@ START_TEST(test_correct_megapixel_coordinates)
     }
     tvg_correct_options_init(&o);
     o.f0 = 600 * k;
-    o.tol = 1e-10 * k;
+    o.tol = 1e-11 * k;
     for (m = 0; m < 3; m++) {
         const int method = CMETHODS[m];
         ck_assert_int_eq(tvg_correct_matches(F, p1, p2, SIM_N, method, NULL, q1, q2, NULL, NULL,
