@@ -278,9 +278,11 @@ typedef struct tvg_correct_options {
     uint32_t struct_size; /* sizeof(tvg_correct_options), set by the init function */
     int32_t max_iter;     /* OPTIMAL iteration limit per point, >= 1; default 100 */
     double f0;            /* scale constant in pixels, finite and > 0; default 600 */
-    double tol;           /* OPTIMAL stops when the corrected points move less than tol pixels in
-                             an iteration, >= 0; default 1e-9 (a test on E alone stalls at
-                             rounding) */
+    double tol;           /* OPTIMAL stops a point when its step, and the step extrapolated at
+                             the observed linear rate of convergence, are below tol pixels (then
+                             it is within about tol of the minimum), or when the step is rounding
+                             of its coordinates (tol = 0: iterate to rounding); >= 0; default
+                             1e-11 (a test on E alone stalls at rounding) */
 } tvg_correct_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Since 0.1. */
@@ -292,7 +294,7 @@ typedef struct tvg_correct_result {
     int32_t max_iterations; /* the largest iteration count over the points (OPTIMAL; 1 for
                                FIRST_ORDER, 0 for HARTLEY_STURM) */
     uint64_t n_failed;      /* points whose status is not TVG_OK */
-    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 20
+    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 30
                                passes: grossly mismatched pairs in flat minima) and that were
                                finished exactly by the sextic method */
 } tvg_correct_result;
@@ -323,6 +325,14 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  *         singular value above 1e-10 of its largest, taken on the f0-normalised F
  *         diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown method, bad
  *         options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is written.
+ * @note Precision (OPTIMAL, FIRST_ORDER), wherever the epipoles are (near, 1e8 px away or at
+ *       infinity): OPTIMAL's pairs are on the constraint to rounding, a normalised residual
+ *       |x2^T Fn x1| / (|Fn| |x1| |x2|) of a few 1e-16, with x = (qx / f0, qy / f0, 1),
+ *       Fn = diag(f0, f0, 1) F diag(f0, f0, 1), Euclidean and Frobenius norms; FIRST_ORDER is its
+ *       exact one-pass formula to about 1e-13 px (tests/check_precision.c measures both against
+ *       a long-double evaluation). Each point's result depends on its own data only (not on
+ *       the other points of the call) and is bit-identical whether the SSE2 or the AVX2 code
+ *       runs (chosen at run time on x86; no FMA).
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
