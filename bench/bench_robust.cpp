@@ -1,26 +1,109 @@
 // SPDX-License-Identifier: MIT
-// make bench: tvg_homography_robust against cv::findHomography(RANSAC, 3.0) on the same SIFT
-// matches of graf1 -> graf3 (opencv-doc), microseconds per call (median of 15 interleaved rounds).
+// make bench: tvg_homography_robust beside cv::findHomography(RANSAC, 3.0) and
+// cv::findHomography(USAC_MAGSAC, 3.0) on the same data in the same run, single thread:
+//  - graf1 -> graf3 of opencv-doc (SIFT, ratio test 0.8): time per call and the mean error
+//    against the ground truth H1to3p over a 20x20 grid covering graf1 (tvg: every seed 0-10);
+//  - synthetic planes, 1000 matches, 10-70 % outliers, sigma = 1 px in both images: time per
+//    call, and the RMS over the true inliers of |H x - H_true x| at their true positions x, also
+//    for FNS fitted to exactly the true inliers (the bound a robust estimator can reach), with
+//    the recall and precision of the true inliers.
+// Times are medians of interleaved rounds (every round times each candidate in turn).
+//   bench_robust [DATA_DIR] [--only graf|SYN_PERCENT] [--loop SECONDS]
+// --only/--loop run one candidate set, tvg alone, for a profiler (perf record -g).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sim.h"
 #include "tvg.h"
 
-int main(int argc, char **argv)
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int SEEDS = 11; // tvg runs cycle through seeds 0-10
+
+double seconds_since(Clock::time_point t0)
 {
-    const std::string data = argc > 1 ? argv[1] : "/usr/share/doc/opencv-doc/examples/data";
-    const cv::Mat a = cv::imread(data + "/graf1.png"), b = cv::imread(data + "/graf3.png");
-    if (a.empty() || b.empty()) {
-        std::fprintf(stderr, "bench_robust: no graf images in %s\n", data.c_str());
-        return 1;
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Interleaved timing, as bench_homography: batches of ~5 ms, median over the rounds.
+struct Timer {
+    std::vector<std::function<void()>> fns;
+    std::vector<int> reps;
+    std::vector<std::vector<double>> samples;
+
+    size_t add(std::function<void()> f)
+    {
+        int r = 1;
+        for (;;) {
+            const auto t0 = Clock::now();
+            for (int i = 0; i < r; i++)
+                f();
+            if (seconds_since(t0) > 0.005)
+                break;
+            r *= 2;
+        }
+        fns.push_back(std::move(f));
+        reps.push_back(r);
+        samples.emplace_back();
+        return fns.size() - 1;
     }
+
+    void run(int rounds)
+    {
+        for (int k = 0; k < rounds; k++)
+            for (size_t j = 0; j < fns.size(); j++) {
+                const auto t0 = Clock::now();
+                for (int i = 0; i < reps[j]; i++)
+                    fns[j]();
+                samples[j].push_back(seconds_since(t0) * 1e6 / reps[j]);
+            }
+    }
+
+    double median_us(size_t j) const
+    {
+        std::vector<double> t = samples[j];
+        std::sort(t.begin(), t.end());
+        return t[t.size() / 2];
+    }
+};
+
+struct Data {
+    std::vector<double> p1, p2; // interleaved pixels
+    std::vector<double> t1;     // true positions in image 1 (synthetic)
+    std::vector<unsigned char> truth;
+    double Ht[9];
+};
+
+std::vector<cv::Point2d> points(const std::vector<double> &p)
+{
+    std::vector<cv::Point2d> q(p.size() / 2);
+    for (size_t i = 0; i < q.size(); i++)
+        q[i] = cv::Point2d(p[2 * i], p[2 * i + 1]);
+    return q;
+}
+
+bool load_graf(const std::string &dir, Data *d, cv::Size *size)
+{
+    const cv::Mat a = cv::imread(dir + "/graf1.png"), b = cv::imread(dir + "/graf3.png");
+    cv::FileStorage fs(dir + "/H1to3p.xml", cv::FileStorage::READ);
+    cv::Mat Hgt;
+    if (fs.isOpened())
+        fs["H13"] >> Hgt;
+    if (a.empty() || b.empty() || Hgt.empty())
+        return false;
     cv::Ptr<cv::SIFT> sift = cv::SIFT::create();
     std::vector<cv::KeyPoint> ka, kb;
     cv::Mat da, db;
@@ -28,36 +111,287 @@ int main(int argc, char **argv)
     sift->detectAndCompute(b, cv::noArray(), kb, db);
     std::vector<std::vector<cv::DMatch>> knn;
     cv::BFMatcher(cv::NORM_L2).knnMatch(da, db, knn, 2);
-    std::vector<cv::Point2d> p1, p2;
     for (const auto &k : knn)
         if (k.size() == 2 && k[0].distance < 0.8f * k[1].distance) {
-            p1.push_back(ka[k[0].queryIdx].pt);
-            p2.push_back(kb[k[0].trainIdx].pt);
+            const cv::Point2f u = ka[k[0].queryIdx].pt, v = kb[k[0].trainIdx].pt;
+            d->p1.insert(d->p1.end(), {u.x, u.y});
+            d->p2.insert(d->p2.end(), {v.x, v.y});
         }
-    const size_t n = p1.size();
-    std::vector<unsigned char> mask(n);
-    double H[9];
-    using Clock = std::chrono::steady_clock;
-    std::vector<double> t_tvg, t_cv;
-    for (int r = 0; r < 15; r++) {
-        auto t0 = Clock::now();
-        for (int k = 0; k < 10; k++) {
-            tvg_robust_options o;
-            tvg_robust_options_init(&o);
-            o.seed = (uint64_t)k;
-            tvg_homography_robust(&p1[0].x, &p2[0].x, n, &o, nullptr, H, mask.data(), nullptr);
+    for (int i = 0; i < 9; i++)
+        d->Ht[i] = Hgt.at<double>(i / 3, i % 3);
+    *size = a.size();
+    return true;
+}
+
+// n matches of a random plane homography of a 1000 x 1000 image, a fraction `out` of them
+// outliers (image 2 point uniform), inliers with sigma px of Gaussian noise in both images.
+Data synthetic(uint64_t seed, size_t n, double out, double sigma)
+{
+    sim_rng r;
+    sim_seed(&r, seed);
+    Data d;
+    double *H = d.Ht;
+    H[0] = 1 + 0.3 * (sim_uniform(&r) - 0.5);
+    H[1] = 0.3 * (sim_uniform(&r) - 0.5);
+    H[2] = 100 * (sim_uniform(&r) - 0.5);
+    H[3] = 0.3 * (sim_uniform(&r) - 0.5);
+    H[4] = 1 + 0.3 * (sim_uniform(&r) - 0.5);
+    H[5] = 100 * (sim_uniform(&r) - 0.5);
+    H[6] = 4e-4 * (sim_uniform(&r) - 0.5);
+    H[7] = 4e-4 * (sim_uniform(&r) - 0.5);
+    H[8] = 1;
+    // exactly round(out * n) outliers, at random places
+    const size_t n_out = (size_t)std::lround(out * (double)n);
+    d.truth.assign(n, 1);
+    for (size_t k = 0; k < n_out;) {
+        const size_t i = (size_t)(sim_uniform(&r) * (double)n);
+        if (d.truth[i]) {
+            d.truth[i] = 0;
+            k++;
         }
-        t_tvg.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / 10);
-        t0 = Clock::now();
-        for (int k = 0; k < 10; k++)
-            cv::findHomography(p1, p2, cv::RANSAC, 3.0);
-        t_cv.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / 10);
     }
-    std::sort(t_tvg.begin(), t_tvg.end());
-    std::sort(t_cv.begin(), t_cv.end());
-    std::printf("robust homography, graf1 -> graf3, %zu SIFT matches: us per call\n", n);
-    std::printf("  tvg_homography_robust (FNS refit)   %9.1f\n", t_tvg[7]);
-    std::printf("  cv::findHomography(RANSAC, 3.0)     %9.1f\n", t_cv[7]);
-    std::printf("  ratio tvg / OpenCV                  %9.2f\n", t_tvg[7] / t_cv[7]);
-    return 0;
+    for (size_t i = 0; i < n; i++) {
+        const double x = 1000 * sim_uniform(&r), y = 1000 * sim_uniform(&r);
+        double u, v;
+        sim_apply(H, x, y, &u, &v);
+        d.t1.insert(d.t1.end(), {x, y});
+        if (d.truth[i]) {
+            d.p1.insert(d.p1.end(), {x + sigma * sim_gauss(&r), y + sigma * sim_gauss(&r)});
+            d.p2.insert(d.p2.end(), {u + sigma * sim_gauss(&r), v + sigma * sim_gauss(&r)});
+        } else {
+            d.p1.insert(d.p1.end(), {x, y});
+            d.p2.insert(d.p2.end(), {1000 * sim_uniform(&r), 1000 * sim_uniform(&r)});
+        }
+    }
+    return d;
+}
+
+// RMS over the true inliers of |H x - H_true x| at their true positions x, pixels.
+double transfer_rms(const double *H, const Data &d)
+{
+    double sum = 0;
+    size_t m = 0;
+    for (size_t i = 0; i < d.truth.size(); i++)
+        if (d.truth[i]) {
+            double u, v, ut, vt;
+            sim_apply(H, d.t1[2 * i], d.t1[2 * i + 1], &u, &v);
+            sim_apply(d.Ht, d.t1[2 * i], d.t1[2 * i + 1], &ut, &vt);
+            sum += (u - ut) * (u - ut) + (v - vt) * (v - vt);
+            m++;
+        }
+    return std::sqrt(sum / (double)m);
+}
+
+// Mean distance between H-mapped and truth-mapped points of a 20x20 grid over image 1.
+double grid_error(const double *H, const double *Ht, cv::Size size)
+{
+    double sum = 0;
+    for (int i = 0; i < 20; i++)
+        for (int j = 0; j < 20; j++) {
+            const double x = (size.width - 1) * j / 19.0, y = (size.height - 1) * i / 19.0;
+            double u, v, ut, vt;
+            sim_apply(H, x, y, &u, &v);
+            sim_apply(Ht, x, y, &ut, &vt);
+            sum += std::hypot(u - ut, v - vt);
+        }
+    return sum / 400;
+}
+
+int tvg_run(const Data &d, uint64_t seed, double *H, unsigned char *mask)
+{
+    tvg_robust_options o;
+    tvg_robust_options_init(&o);
+    o.seed = seed;
+    return tvg_homography_robust(d.p1.data(), d.p2.data(),
+                                 d.truth.empty() ? d.p1.size() / 2 : d.truth.size(), &o, nullptr, H,
+                                 mask, nullptr);
+}
+
+void cv_run(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b, int method,
+            double *H, std::vector<unsigned char> *mask)
+{
+    cv::Mat m;
+    const cv::Mat Hc = cv::findHomography(a, b, method, 3.0, m);
+    if (Hc.empty()) {
+        std::fill(H, H + 9, 0.0);
+        mask->assign(a.size(), 0);
+        return;
+    }
+    for (int i = 0; i < 9; i++)
+        H[i] = Hc.at<double>(i / 3, i % 3);
+    mask->assign(m.ptr<unsigned char>(), m.ptr<unsigned char>() + a.size());
+}
+
+void loop(const Data &d, double secs)
+{
+    std::vector<unsigned char> mask(d.p1.size() / 2);
+    double H[9];
+    const auto t0 = Clock::now();
+    long calls = 0;
+    while (seconds_since(t0) < secs)
+        tvg_run(d, (uint64_t)(calls++ % SEEDS), H, mask.data());
+    std::printf("%ld calls, %.1f us per call\n", calls, seconds_since(t0) * 1e6 / (double)calls);
+}
+
+void bench_graf(const Data &d, cv::Size size)
+{
+    const size_t n = d.p1.size() / 2;
+    const auto a = points(d.p1), b = points(d.p2);
+    std::vector<unsigned char> mask(n), cmask;
+    double H[9], worst = 0, best = HUGE_VAL;
+    size_t in_lo = n, in_hi = 0;
+    for (int s = 0; s < SEEDS; s++) {
+        if (tvg_run(d, (uint64_t)s, H, mask.data()) != TVG_OK) {
+            std::printf("tvg failed for seed %d\n", s);
+            continue;
+        }
+        const double e = grid_error(H, d.Ht, size);
+        const size_t k = (size_t)std::count(mask.begin(), mask.end(), 1);
+        worst = std::max(worst, e);
+        best = std::min(best, e);
+        in_lo = std::min(in_lo, k);
+        in_hi = std::max(in_hi, k);
+    }
+    double Hr[9], Hm[9];
+    cv_run(a, b, cv::RANSAC, Hr, &cmask);
+    const size_t in_r = (size_t)std::count(cmask.begin(), cmask.end(), 1);
+    cv_run(a, b, cv::USAC_MAGSAC, Hm, &cmask);
+    const size_t in_m = (size_t)std::count(cmask.begin(), cmask.end(), 1);
+
+    Timer t;
+    long call = 0;
+    const size_t jt = t.add([&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data()); });
+    const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, Hr, &cmask); });
+    const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, Hm, &cmask); });
+    t.run(15);
+    const double tr = t.median_us(jr);
+    std::printf("graf1 -> graf3, %zu SIFT matches (error: mean px over a 20x20 grid against "
+                "H1to3p)\n",
+                n);
+    std::printf("  %-36s %10s %8s %12s %14s\n", "", "us/call", "/ RANSAC", "grid err px",
+                "inliers");
+    std::printf("  %-36s %10.1f %8.2f  %.3f-%.3f %8zu-%zu\n", "tvg_homography_robust, seeds 0-10",
+                t.median_us(jt), t.median_us(jt) / tr, best, worst, in_lo, in_hi);
+    std::printf("  %-36s %10.1f %8.2f  %11.3f %14zu\n", "cv::findHomography(RANSAC, 3.0)", tr, 1.0,
+                grid_error(Hr, d.Ht, size), in_r);
+    std::printf("  %-36s %10.1f %8.2f  %11.3f %14zu\n", "cv::findHomography(USAC_MAGSAC, 3.0)",
+                t.median_us(jm), t.median_us(jm) / tr, grid_error(Hm, d.Ht, size), in_m);
+}
+
+struct Accuracy {
+    double rms = 0, recall = 0, precision = 0;
+};
+
+void score(const double *H, const unsigned char *mask, const Data &d, Accuracy *a, int reps)
+{
+    size_t tp = 0, fp = 0, fn = 0;
+    for (size_t i = 0; i < d.truth.size(); i++) {
+        tp += mask[i] && d.truth[i];
+        fp += mask[i] && !d.truth[i];
+        fn += !mask[i] && d.truth[i];
+    }
+    const double e = transfer_rms(H, d);
+    a->rms += e * e / reps;
+    a->recall += (double)tp / (double)(tp + fn) / reps;
+    a->precision += tp + fp ? (double)tp / (double)(tp + fp) / reps : 0;
+}
+
+void bench_synthetic(double sigma)
+{
+    static const int percents[] = {10, 30, 50, 60, 70};
+    const size_t n = 1000;
+    const int sets = 5; // data sets per outlier fraction: accuracy over all, time on the first
+    std::printf("synthetic plane, %zu matches, sigma = %.2f px in both images, threshold 3 px; "
+                "accuracy over %d data sets x seeds 0-10 (tvg)\n",
+                n, sigma, sets);
+    std::printf("  RMS: over the true inliers of |H x - H_true x| at their true positions, px; "
+                "FNS(true): FNS fitted to exactly the true inliers\n");
+    std::printf("  %-4s %9s %9s %9s %6s %6s | %7s %7s %7s %7s %8s | %6s %6s\n", "out", "tvg us",
+                "RANSAC us", "MAGSAC us", "tvg/R", "tvg/M", "RMS tvg", "RANSAC", "MAGSAC",
+                "FNS(tr)", "tvg/FNS", "recall", "prec");
+    for (int pc : percents) {
+        Accuracy at, ar, am;
+        double fns2 = 0;
+        std::vector<Data> data;
+        for (int s = 0; s < sets; s++)
+            data.push_back(
+                synthetic(1000 + 100 * (uint64_t)pc + (uint64_t)s, n, pc / 100.0, sigma));
+        std::vector<unsigned char> mask(n), cmask;
+        double H[9];
+        for (const Data &d : data) {
+            std::vector<double> g1, g2;
+            for (size_t i = 0; i < n; i++)
+                if (d.truth[i]) {
+                    g1.insert(g1.end(), {d.p1[2 * i], d.p1[2 * i + 1]});
+                    g2.insert(g2.end(), {d.p2[2 * i], d.p2[2 * i + 1]});
+                }
+            tvg_homography_estimate(g1.data(), g2.data(), g1.size() / 2, TVG_HOMOGRAPHY_FNS,
+                                    nullptr, H, nullptr);
+            const double e = transfer_rms(H, d);
+            fns2 += e * e / sets;
+            for (int s = 0; s < SEEDS; s++) {
+                if (tvg_run(d, (uint64_t)s, H, mask.data()) != TVG_OK)
+                    std::fill(mask.begin(), mask.end(), 0);
+                score(H, mask.data(), d, &at, sets * SEEDS);
+            }
+            const auto a = points(d.p1), b = points(d.p2);
+            cv_run(a, b, cv::RANSAC, H, &cmask);
+            score(H, cmask.data(), d, &ar, sets);
+            cv_run(a, b, cv::USAC_MAGSAC, H, &cmask);
+            score(H, cmask.data(), d, &am, sets);
+        }
+        const Data &d = data[0];
+        const auto a = points(d.p1), b = points(d.p2);
+        Timer t;
+        long call = 0;
+        const size_t jt = t.add([&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data()); });
+        const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, H, &cmask); });
+        const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, H, &cmask); });
+        t.run(11);
+        const double tt = t.median_us(jt), tr = t.median_us(jr), tm = t.median_us(jm);
+        std::printf("  %3d%% %9.1f %9.1f %9.1f %6.2f %6.2f | %7.3f %7.3f %7.3f %7.3f %8.3f | "
+                    "%6.4f %6.4f\n",
+                    pc, tt, tr, tm, tt / tr, tt / tm, std::sqrt(at.rms), std::sqrt(ar.rms),
+                    std::sqrt(am.rms), std::sqrt(fns2), std::sqrt(at.rms / fns2), at.recall,
+                    at.precision);
+    }
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    std::string dir = "/usr/share/doc/opencv-doc/examples/data", only;
+    double secs = 10;
+    for (int i = 1; i < argc; i++) {
+        if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
+            only = argv[++i];
+        else if (!std::strcmp(argv[i], "--loop") && i + 1 < argc)
+            secs = std::atof(argv[++i]);
+        else
+            dir = argv[i];
+    }
+    cv::setNumThreads(1);
+    Data graf;
+    cv::Size size;
+    const bool have_graf = (only.empty() || only == "graf") && load_graf(dir, &graf, &size);
+    if (!only.empty()) {
+        if (only == "graf" && have_graf)
+            loop(graf, secs);
+        else if (only != "graf")
+            loop(synthetic(1000 + 100 * (uint64_t)std::atoi(only.c_str()), 1000,
+                           std::atoi(only.c_str()) / 100.0, 1.0),
+                 secs);
+        return 0;
+    }
+    if (have_graf)
+        bench_graf(graf, size);
+    else
+        std::fprintf(stderr, "bench_robust: no graf1.png, graf3.png, H1to3p.xml in %s\n",
+                     dir.c_str());
+    std::printf("\n");
+    bench_synthetic(1.0);
+    std::printf("\n");
+    bench_synthetic(0.75);
+    return have_graf ? 0 : 1;
 }

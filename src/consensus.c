@@ -257,49 +257,82 @@ static int search(tvg__consensus *c)
     return trial;
 }
 
-/* The final refit on the points within the scoring threshold of the best model, re-evaluated
-   until that set no longer changes. Refitting on everything within `threshold` instead lets an
-   off-plane cluster pull the fit back into the wrong basin (graf1 -> graf3: 1.8 px instead of
-   0.4-0.6 px for 12 of 30 seeds). c->d2 ends with the distances from out. */
+/* The basin of the final model: the quick fit on the points within the scoring threshold of the
+   best model, re-evaluated until that set no longer changes. Refitting on everything within
+   `threshold` from the search's best model instead lets an off-plane cluster pull the fit back
+   into the wrong basin (graf1 -> graf3: 1.8 px instead of 0.4-0.6 px for 12 of 30 seeds).
+   Leaves in m the last model whose cost did not increase. */
+static void settle_basin(tvg__consensus *c, double *m)
+{
+    double cost;
+    size_t count;
+    int round;
+    memcpy(m, c->best, sizeof c->best);
+    cost = msac(c, m, HUGE_VAL, &count);
+    for (round = 0; round < REFIT_ROUNDS; round++) {
+        double fitted[TVG__MODEL_MAX], cf;
+        size_t i, changed = 0, cf_count;
+        mask_below(c, m);
+        if (c->model->fit(c, c->mask, fitted) != TVG_OK)
+            break;
+        cf = msac(c, fitted, HUGE_VAL, &cf_count);
+        if (!(cf <= cost))
+            break;
+        c->model->residuals(fitted, c->x1, c->x2, c->n, c->d2);
+        for (i = 0; i < c->n; i++)
+            changed += (c->d2[i] < c->ts2) != c->mask[i];
+        memcpy(m, fitted, sizeof fitted);
+        cost = cf;
+        if (changed == 0)
+            break;
+    }
+}
+
+/* The final model: the model's refit of the points within `threshold` of the previous model,
+   starting from the settled basin, until the set no longer changes. So out is the refit of
+   exactly the points of c->mask, and c->mask those within `threshold` of out (of the previous
+   iterate, if the set has not settled in REFIT_ROUNDS). c->d2 ends with the distances from
+   out. Fitting the full set and not the scoring set matters for accuracy: the points within half
+   the threshold are a truncated sample of the noise (2/3 of the inliers at sigma = threshold /
+   3), and their fit is 1.2-2.9x less accurate than that of all the inliers. */
 static int refit_until_stable(tvg__consensus *c, double *out)
 {
+    double start[TVG__MODEL_MAX];
     size_t i, m;
     int round, st;
-    mask_below(c, c->best);
+    settle_basin(c, start);
+    c->model->residuals(start, c->x1, c->x2, c->n, c->d2);
+    for (i = 0; i < c->n; i++)
+        c->mask[i] = c->d2[i] < c->t2;
     for (round = 0; round < REFIT_ROUNDS; round++) {
-        double fitted[TVG__MODEL_MAX];
         size_t changed = 0;
         for (i = 0, m = 0; i < c->n; i++)
             m += c->mask[i];
         if (m < (size_t)c->model->min_support)
             return TVG_EDEGENERATE;
-        st = c->model->refit(c, c->mask, fitted, c->d2);
+        st = c->model->refit(c, c->mask, out, c->d2);
         if (st != TVG_OK)
             return st;
-        for (i = 0; i < c->n; i++) {
-            const unsigned char in = c->d2[i] < c->ts2;
-            changed += in != c->mask[i];
-            c->mask[i] = in;
-        }
-        memcpy(out, fitted, sizeof fitted);
-        if (changed == 0)
+        for (i = 0; i < c->n; i++)
+            changed += (c->d2[i] < c->t2) != c->mask[i];
+        if (changed == 0 || round + 1 == REFIT_ROUNDS)
             break;
+        for (i = 0; i < c->n; i++)
+            c->mask[i] = c->d2[i] < c->t2;
     }
     return TVG_OK;
 }
 
-/* The inliers are those within `threshold` of the final model. */
+/* The inliers are the points out was fitted to; their RMS distance from out. */
 static size_t final_inliers(tvg__consensus *c, double *rms)
 {
     double sum = 0;
     size_t i, n_in = 0;
-    for (i = 0; i < c->n; i++) {
-        c->mask[i] = c->d2[i] < c->t2;
+    for (i = 0; i < c->n; i++)
         if (c->mask[i]) {
             n_in++;
             sum += c->d2[i];
         }
-    }
     *rms = n_in ? c->f0 * sqrt(sum / (double)n_in) : 0;
     return n_in;
 }
