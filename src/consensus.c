@@ -55,7 +55,7 @@ static size_t rng_below(uint64_t s[4], size_t n)
 /* Local optimisation runs from every sample whose cost is within this factor of the best sample
    so far: graf1 -> graf3 reached the true plane (0.58 px) for 400 of 400 seeds with 1.5, 399 with
    1.2, 95 with 1.0 (only strictly better samples). */
-#define LO_MARGIN 1.5
+#define LO_GAIN 0.3
 #define LO_ROUNDS 4    /* local optimisation: refits while the cost decreases */
 #define REFIT_ROUNDS 8 /* final refit: re-evaluations until the inlier set is stable */
 /* MSAC sums stop once a model's cost passes the bail-out, tested every BLOCK points. */
@@ -71,9 +71,10 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     size_t i;
     memset(c, 0, sizeof *c);
     c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
-    c->mask = malloc(n);
+    c->mask = malloc(2 * n);
     if (!c->x1 || !c->mask)
         return TVG_ENOMEM;
+    c->mask2 = c->mask + n;
     c->x2 = c->x1 + 2 * n;
     c->g1 = c->x1 + 4 * n;
     c->g2 = c->x1 + 6 * n;
@@ -104,7 +105,8 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->max_trials = o->max_trials;
     for (i = 0; i < 4; i++)
         c->rng[i] = splitmix(&seed);
-    c->best_cost = c->best_raw = HUGE_VAL;
+    c->best_cost = HUGE_VAL;
+    c->best_gain = 0;
     c->need = (double)o->max_trials;
     return TVG_OK;
 }
@@ -128,9 +130,11 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
 }
 
 /* ---- scoring -------------------------------------------------------------------------------- */
-/* MSAC cost of model m and its inlier count; +inf once the sum passes `bail`, as the cost only
-   grows and such a model will not be used. */
-static double msac(const tvg__consensus *c, const double *m, double bail, size_t *count)
+/* MSAC cost of model m and its inlier count, with the flags of the points within the scoring
+   threshold in mask (n bytes, or NULL); +inf once the sum passes `bail`, as the cost only grows
+   and such a model will not be used (mask and count are then partial). */
+static double msac(const tvg__consensus *c, const double *m, double bail, size_t *count,
+                   unsigned char *mask)
 {
     double d2[BLOCK], cost = 0;
     size_t i, k, cnt = 0;
@@ -138,13 +142,13 @@ static double msac(const tvg__consensus *c, const double *m, double bail, size_t
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
         c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
         for (k = 0; k < len; k++) {
-            if (d2[k] < c->ts2) {
-                cost += d2[k];
-                cnt++;
-            } else
-                cost += c->ts2;
+            const int in = d2[k] < c->ts2;
+            cost += in ? d2[k] : c->ts2;
+            cnt += (size_t)in;
+            if (mask)
+                mask[i + k] = (unsigned char)in;
         }
-        if (len == BLOCK && cost > bail) {
+        if (cost > bail) {
             *count = cnt;
             return HUGE_VAL;
         }
@@ -196,25 +200,31 @@ static void draw_sample(tvg__consensus *c, double *s1, double *s2)
 }
 
 /* Refit on the inliers (the model's quick fit; the final refit is the accurate one) while the
-   cost decreases; the result replaces the best model if it is better. */
+   cost decreases; the result replaces the best model if it is better. On entry c->mask holds the
+   inliers of m. */
 static void local_optimise(tvg__consensus *c, const double *m, double cost, size_t count)
 {
     double hc[TVG__MODEL_MAX], cc = cost;
+    unsigned char *cur = c->mask, *next = c->mask2;
     size_t kc = count;
     int round;
     memcpy(hc, m, sizeof hc);
     for (round = 0; round < LO_ROUNDS && kc >= (size_t)c->model->min_support; round++) {
         double hl[TVG__MODEL_MAX], cl;
         size_t c2;
-        mask_below(c, hc);
-        if (c->model->fit(c, c->mask, hl) != TVG_OK)
+        unsigned char *t;
+        memcpy(hl, hc, sizeof hl);
+        if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        cl = msac(c, hl, HUGE_VAL, &c2);
+        cl = msac(c, hl, cc, &c2, next);
         if (!(cl < cc))
             break;
         cc = cl;
         kc = c2;
         memcpy(hc, hl, sizeof hl);
+        t = cur;
+        cur = next;
+        next = t;
     }
     if (cc < c->best_cost) {
         c->best_cost = cc;
@@ -223,18 +233,21 @@ static void local_optimise(tvg__consensus *c, const double *m, double cost, size
     }
 }
 
-/* Scores a model of a sample and, when it is within LO_MARGIN of the best sample so far,
+/* Scores a model of a sample and, when its MSAC gain (n T^2 - cost: what its inliers save over
+   calling every point an outlier) is at least LO_GAIN of the best gain of a sample so far,
    refines it. Every near-best sample is refined, not only those that beat the refined models: a
    raw sample rarely beats a refined model, and the basin of the true plane would never be
    explored once another basin was refined. */
 static void consider(tvg__consensus *c, const double *m)
 {
+    const double all_out = (double)c->n * c->ts2;
+    const double bail = all_out - LO_GAIN * c->best_gain;
     size_t count;
-    const double cost = msac(c, m, LO_MARGIN * c->best_raw, &count);
-    if (!(cost < LO_MARGIN * c->best_raw))
+    const double cost = msac(c, m, bail, &count, c->mask);
+    if (!(cost <= bail) || !(all_out - cost > 0))
         return;
-    if (cost < c->best_raw)
-        c->best_raw = cost;
+    if (all_out - cost > c->best_gain)
+        c->best_gain = all_out - cost;
     local_optimise(c, m, cost, count);
     c->need = trials_needed((double)c->best_count / (double)c->n, c->model->sample_size,
                             c->confidence);
@@ -268,14 +281,15 @@ static void settle_basin(tvg__consensus *c, double *m)
     size_t count;
     int round;
     memcpy(m, c->best, sizeof c->best);
-    cost = msac(c, m, HUGE_VAL, &count);
+    cost = msac(c, m, HUGE_VAL, &count, NULL);
     for (round = 0; round < REFIT_ROUNDS; round++) {
         double fitted[TVG__MODEL_MAX], cf;
         size_t i, changed = 0, cf_count;
         mask_below(c, m);
+        memcpy(fitted, m, sizeof fitted);
         if (c->model->fit(c, c->mask, fitted) != TVG_OK)
             break;
-        cf = msac(c, fitted, HUGE_VAL, &cf_count);
+        cf = msac(c, fitted, HUGE_VAL, &cf_count, NULL);
         if (!(cf <= cost))
             break;
         c->model->residuals(fitted, c->x1, c->x2, c->n, c->d2);

@@ -27,7 +27,8 @@ typedef struct tvg__model {
     int (*solve)(const double *s1, const double *s2, double *models);
     /* The squared distances d2[i] of n points from model m (the scoring distance). */
     void (*residuals)(const double *m, const double *x1, const double *x2, size_t n, double *d2);
-    /* Local optimisation: a quick fit m to the points of mask; a tvg status. */
+    /* Local optimisation: a quick fit m to the points of mask; a tvg status. On entry m holds the
+       model whose inliers mask are (a starting point the fit may use or ignore). */
     int (*fit)(const tvg__consensus *c, const unsigned char *mask, double *m);
     /* The final refit to the points of mask: the model as returned to the caller in out, and the
        squared distances of all n points from it in d2; a tvg status (not TVG_OK: the call
@@ -41,19 +42,21 @@ struct tvg__consensus {
     const void *model_ctx; /* the model's own parameters (refit options) */
     const double *p1, *p2; /* the caller's points, pixels */
     size_t n;
-    double f0;           /* x = p / f0 */
-    double *x1, *x2;     /* the normalised points */
-    double *g1, *g2;     /* scratch for tvg__consensus_gather */
-    double *d2;          /* scratch: n squared distances */
-    unsigned char *mask; /* scratch: n flags */
-    double scale2;       /* mean squared distance of x1 from its centroid */
-    double t2, ts2;      /* squared thresholds (normalised): inlier, scoring */
+    double f0;            /* x = p / f0 */
+    double *x1, *x2;      /* the normalised points */
+    double *g1, *g2;      /* scratch for tvg__consensus_gather */
+    double *d2;           /* scratch: n squared distances */
+    unsigned char *mask;  /* scratch: n flags */
+    unsigned char *mask2; /* scratch: n more flags */
+    double scale2;        /* mean squared distance of x1 from its centroid */
+    double t2, ts2;       /* squared thresholds (normalised): inlier, scoring */
     double confidence;
     int max_trials;
     uint64_t rng[4]; /* xoshiro256** state */
     /* the best locally optimised model so far */
     double best[TVG__MODEL_MAX];
-    double best_cost, best_raw; /* its MSAC cost; the least cost of a raw sample */
+    double best_cost; /* its MSAC cost */
+    double best_gain; /* the largest MSAC gain (n T^2 - cost) of a raw sample */
     size_t best_count;
     double need; /* trials needed for the confidence at the best inlier ratio */
 };

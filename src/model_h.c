@@ -10,6 +10,7 @@
 #include "homography_fit.h"
 #include "hyperls.h"
 #include "model_h.h"
+#include "simd.h"
 #include "small.h"
 #include "tvg.h"
 
@@ -76,28 +77,40 @@ static int solve(const double *x1, const double *x2, double *h)
 
 /* Squared Sampson distance of x1 -> x2 from h, from the first two rows of x2 x (h x1) and their
    2x4 Jacobian (Hartley-Zisserman 4.2.6): the first-order joint distance, cheap enough for every
-   point of every sample. */
-static double sampson2(const double h[9], const double *a, const double *b)
+   point of every sample. Two points at a time (src/simd.h); +inf where the Jacobian is rank
+   deficient. */
+TVG__INLINE tvg__vec sampson2(const double h[9], tvg__vec x, tvg__vec y, tvg__vec u, tvg__vec v)
 {
-    const double x = a[0], y = a[1], u = b[0], v = b[1];
-    const double y0 = h[0] * x + h[1] * y + h[2], y1 = h[3] * x + h[4] * y + h[5];
-    const double y2 = h[6] * x + h[7] * y + h[8];
-    const double e0 = v * y2 - y1, e1 = y0 - u * y2;
-    const double j0 = v * h[6] - h[3], j1 = v * h[7] - h[4], k0 = h[0] - u * h[6],
-                 k1 = h[1] - u * h[7];
-    const double p = j0 * j0 + j1 * j1 + y2 * y2, q = j0 * k0 + j1 * k1,
-                 r = k0 * k0 + k1 * k1 + y2 * y2;
-    const double det = p * r - q * q;
-    if (!(det > 0))
-        return HUGE_VAL;
-    return (r * e0 * e0 - 2 * q * e0 * e1 + p * e1 * e1) / det;
+    const tvg__vec y0 = h[0] * x + h[1] * y + h[2], y1 = h[3] * x + h[4] * y + h[5];
+    const tvg__vec y2 = h[6] * x + h[7] * y + h[8];
+    const tvg__vec e0 = v * y2 - y1, e1 = y0 - u * y2;
+    const tvg__vec j0 = v * h[6] - h[3], j1 = v * h[7] - h[4], k0 = h[0] - u * h[6],
+                   k1 = h[1] - u * h[7];
+    const tvg__vec y22 = y2 * y2;
+    const tvg__vec p = j0 * j0 + j1 * j1 + y22, q = j0 * k0 + j1 * k1, r = k0 * k0 + k1 * k1 + y22;
+    const tvg__vec det = p * r - q * q, num = r * e0 * e0 - 2.0 * q * e0 * e1 + p * e1 * e1;
+    const tvg__mask bad = TVG__NOT_GT(det, TVG__VDUP(0.0));
+    return TVG__SELECT(TVG__NOT(bad), num / det) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
 }
 
 static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
 {
-    size_t i;
-    for (i = 0; i < n; i++)
-        d2[i] = sampson2(h, x1 + 2 * i, x2 + 2 * i);
+    size_t i = 0;
+#if TVG__LANES == 2
+    for (; i + 2 <= n; i += 2) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__vec d = sampson2(h, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
+                                    tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
+        d2[i] = TVG__LANE(d, 0);
+        d2[i + 1] = TVG__LANE(d, 1);
+    }
+#endif
+    for (; i < n; i++) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__vec d = sampson2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(b[0]),
+                                    TVG__VDUP(b[1]));
+        d2[i] = TVG__LANE(d, 0);
+    }
 }
 
 static int degenerate(const tvg__consensus *c, const double *s1, const double *s2)
@@ -105,10 +118,109 @@ static int degenerate(const tvg__consensus *c, const double *s1, const double *s
     return !sample_ok(s1, s2, c->scale2);
 }
 
+/* ---- the quick fit of local optimisation: no LAPACK ---------------------------------------- */
+/* M = sum over the points of mask of r1 r1^T + r2 r2^T, the first two rows of the DLT system
+   x2 x (h x1) = 0: with a = (x, y, 1), r1 = (0, -a, v a), r2 = (a, 0, -u a), so that M is made of
+   the four sums of a a^T weighted by 1, u, v and u^2 + v^2 (6 distinct entries each). */
+static void dlt_normal(const tvg__consensus *c, const unsigned char *mask, double M[81])
+{
+    double s[4][6] = {{0}};
+    size_t i;
+    int w, j, k, l;
+    for (i = 0; i < c->n; i++)
+        if (mask[i]) {
+            const double x = c->x1[2 * i], y = c->x1[2 * i + 1], u = c->x2[2 * i],
+                         v = c->x2[2 * i + 1];
+            const double aa[6] = {x * x, x * y, x, y * y, y, 1};
+            const double wt[4] = {1, u, v, u * u + v * v};
+            for (w = 0; w < 4; w++)
+                for (k = 0; k < 6; k++)
+                    s[w][k] += wt[w] * aa[k];
+        }
+    {
+        /* block (r, c) of M is coef[r][c] times the weighted a a^T sum, wsel[r][c] */
+        static const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+        static const int wsel[3][3] = {{0, -1, 1}, {-1, 0, 2}, {1, 2, 3}};
+        static const double sign[3][3] = {{1, 0, -1}, {0, 1, -1}, {-1, -1, 1}};
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                for (l = 0; l < 3; l++) {
+                    int m;
+                    for (m = 0; m < 3; m++)
+                        M[9 * (3 * j + l) + 3 * k + m] = wsel[j][k] < 0
+                                                             ? 0
+                                                             : sign[j][k] *
+                                                                   s[wsel[j][k]][idx[l][m]];
+                }
+    }
+}
+
+/* Cholesky factor L (lower, row-major) of the symmetric positive definite 9x9 A; 0 if A is not
+   numerically positive definite. */
+static int cholesky9(const double A[81], double L[81])
+{
+    int i, j, k;
+    memset(L, 0, 81 * sizeof *L);
+    for (j = 0; j < 9; j++) {
+        double d = A[9 * j + j];
+        for (k = 0; k < j; k++)
+            d -= L[9 * j + k] * L[9 * j + k];
+        if (!(d > 0))
+            return 0;
+        L[9 * j + j] = sqrt(d);
+        for (i = j + 1; i < 9; i++) {
+            double t = A[9 * i + j];
+            for (k = 0; k < j; k++)
+                t -= L[9 * i + k] * L[9 * j + k];
+            L[9 * i + j] = t / L[9 * j + j];
+        }
+    }
+    return 1;
+}
+
+/* x = (L L^T)^-1 b, in place. */
+static void cholesky9_solve(const double L[81], double x[9])
+{
+    int i, k;
+    for (i = 0; i < 9; i++) {
+        for (k = 0; k < i; k++)
+            x[i] -= L[9 * i + k] * x[k];
+        x[i] /= L[9 * i + i];
+    }
+    for (i = 8; i >= 0; i--) {
+        for (k = i + 1; k < 9; k++)
+            x[i] -= L[9 * k + i] * x[k];
+        x[i] /= L[9 * i + i];
+    }
+}
+
+/* Shift of the inverse iteration, relative to the trace of M: makes M + shift I positive definite
+   when M is singular (noise-free inliers) and costs nothing in accuracy, as the gap between the
+   two smallest eigenvalues of M is many orders larger. */
+#define LO_SHIFT 1e-12
+#define LO_INVERSE_STEPS 3
+
+/* The algebraic least-squares h of the points of mask: the smallest eigenvector of M, by inverse
+   iteration from the model the mask came from (h on entry), which is close to it. */
 static int fit(const tvg__consensus *c, const unsigned char *mask, double *h)
 {
-    const size_t m = tvg__consensus_gather(c, mask);
-    return tvg__ls_quick(c->g1, c->g2, m, c->f0, h);
+    double M[81], L[81], tr = 0;
+    int i, k;
+    dlt_normal(c, mask, M);
+    for (i = 0; i < 9; i++)
+        tr += M[10 * i];
+    if (!(tr > 0) || !isfinite(tr))
+        return TVG_EDEGENERATE;
+    for (i = 0; i < 9; i++)
+        M[10 * i] += LO_SHIFT * tr;
+    if (!cholesky9(M, L) || tvg__unit_norm(h, 9) == 0)
+        return TVG_EDEGENERATE;
+    for (k = 0; k < LO_INVERSE_STEPS; k++) {
+        cholesky9_solve(L, h);
+        if (!(tvg__unit_norm(h, 9) > 0))
+            return TVG_EDEGENERATE;
+    }
+    return TVG_OK;
 }
 
 /* The caller's method on the inliers; the distances are re-evaluated with the Sampson distance of
