@@ -8,8 +8,9 @@
 //    for FNS fitted to exactly the true inliers (the bound a robust estimator can reach), with
 //    the recall and precision of the true inliers.
 // Times are medians of interleaved rounds (every round times each candidate in turn).
-//   bench_robust [DATA_DIR] [--only graf|SYN_PERCENT] [--loop SECONDS]
-// --only/--loop run one candidate set, tvg alone, for a profiler (perf record -g).
+//   bench_robust [DATA_DIR] [--only graf|SYN_PERCENT [--loop SECONDS] [--calls N] [--opencv]]
+// --only runs tvg alone (seeds 0-10 in turn) or cv::findHomography(RANSAC) on one data set, for a
+// profiler (perf record -g, valgrind --tool=callgrind).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -222,14 +223,20 @@ void cv_run(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b
     mask->assign(m.ptr<unsigned char>(), m.ptr<unsigned char>() + a.size());
 }
 
-void loop(const Data &d, double secs)
+void loop(const Data &d, double secs, long max_calls, bool opencv)
 {
     std::vector<unsigned char> mask(d.p1.size() / 2);
+    const auto a = points(d.p1), b = points(d.p2);
     double H[9];
     const auto t0 = Clock::now();
     long calls = 0;
-    while (seconds_since(t0) < secs)
-        tvg_run(d, (uint64_t)(calls++ % SEEDS), H, mask.data());
+    while (seconds_since(t0) < secs && calls < max_calls) {
+        if (opencv)
+            cv_run(a, b, cv::RANSAC, H, &mask);
+        else
+            tvg_run(d, (uint64_t)(calls % SEEDS), H, mask.data());
+        calls++;
+    }
     std::printf("%ld calls, %.1f us per call\n", calls, seconds_since(t0) * 1e6 / (double)calls);
 }
 
@@ -363,11 +370,17 @@ int main(int argc, char **argv)
 {
     std::string dir = "/usr/share/doc/opencv-doc/examples/data", only;
     double secs = 10;
+    long calls = 1L << 40;
+    bool opencv = false;
     for (int i = 1; i < argc; i++) {
         if (!std::strcmp(argv[i], "--only") && i + 1 < argc)
             only = argv[++i];
         else if (!std::strcmp(argv[i], "--loop") && i + 1 < argc)
             secs = std::atof(argv[++i]);
+        else if (!std::strcmp(argv[i], "--opencv"))
+            opencv = true;
+        else if (!std::strcmp(argv[i], "--calls") && i + 1 < argc)
+            calls = std::atol(argv[++i]);
         else
             dir = argv[i];
     }
@@ -377,11 +390,11 @@ int main(int argc, char **argv)
     const bool have_graf = (only.empty() || only == "graf") && load_graf(dir, &graf, &size);
     if (!only.empty()) {
         if (only == "graf" && have_graf)
-            loop(graf, secs);
+            loop(graf, secs, calls, opencv);
         else if (only != "graf")
             loop(synthetic(1000 + 100 * (uint64_t)std::atoi(only.c_str()), 1000,
                            std::atoi(only.c_str()) / 100.0, 1.0),
-                 secs);
+                 secs, calls, opencv);
         return 0;
     }
     if (have_graf)

@@ -56,12 +56,89 @@ static size_t rng_below(uint64_t s[4], size_t n)
    so far: graf1 -> graf3 reached the true plane (0.58 px) for 400 of 400 seeds with 1.5, 399 with
    1.2, 95 with 1.0 (only strictly better samples). */
 #define LO_GAIN 0.3
+/* A sample whose inliers are at least this share of the best model's inliers is not refined
+   (unless it is the best sample yet): its refinement would find the best model's basin again. */
+#define SAME_BASIN 0.8
+/* ... and stops once a round gains less than this share of the cost: such rounds stay in the
+   basin they started in */
+#define LO_TOL 1e-3
 #define LO_ROUNDS 4    /* local optimisation: refits while the cost decreases */
 #define REFIT_ROUNDS 8 /* final refit: re-evaluations until the inlier set is stable */
-/* MSAC sums stop once a model's cost passes the bail-out, tested every BLOCK points. */
-#define BLOCK 32
+/* Scoring tests the bail-out and the SPRT every BLOCK points. */
+#define BLOCK 16
+
+/* ---- early rejection of bad models: SPRT ------------------------------------------------- */
+/* The sequential probability ratio test of Matas and Chum ("Randomized RANSAC with sequential
+   probability ratio test", ICCV 2005; Chum and Matas, "Optimal randomized RANSAC", PAMI 2008):
+   the points are read in order, each within the scoring threshold multiplies the likelihood
+   ratio by delta / eps, each outside it by (1 - delta) / (1 - eps), where eps is the inlier
+   ratio of a good model (the best so far) and delta that of a bad one (the mean over the models
+   scored); the model is rejected once the ratio passes A. A is the optimum of the PAMI paper,
+   A = K + 1 + log A with K = t_M C / m_S, C the Kullback-Leibler divergence of the two Bernoulli
+   models, t_M the time of a sample's solution in point evaluations and m_S models per sample. */
+#define SPRT_TM 200.0 /* the papers' measurement for the homography */
+#define SPRT_EPS0 0.1 /* inlier ratio of a good model before one is found */
+/* A good model is one worth refining: the test is designed for the inlier ratio of the best raw
+   sample times this share, not for the best model's, since a raw sample of the right basin has
+   far fewer inliers than its refinement, and the search relies on refining such samples. */
+#define SPRT_EPS_SHARE 0.3
+#define SPRT_DELTA0 0.01 /* inlier ratio of a bad model before one is measured */
+
+static void sprt_design(tvg__consensus *c)
+{
+    const double e = c->sprt_eps, d = c->sprt_delta;
+    double C, K, A;
+    int k;
+    if (!(d < e)) { /* the test cannot tell the models apart: never reject */
+        c->sprt_log_in = c->sprt_log_out = 0;
+        c->sprt_log_a = HUGE_VAL;
+        return;
+    }
+    C = (1 - d) * log((1 - d) / (1 - e)) + d * log(d / e);
+    K = SPRT_TM * C / (c->model->models_per_sample > 0 ? c->model->models_per_sample : 1.0);
+    A = K + 1;
+    for (k = 0; k < 10; k++)
+        A = K + 1 + log(A);
+    c->sprt_log_in = log(d / e);
+    c->sprt_log_out = log((1 - d) / (1 - e));
+    c->sprt_log_a = log(A);
+}
+
+/* A bad model's inlier ratio joins the running mean of delta. */
+static void sprt_update_delta(tvg__consensus *c, double ratio)
+{
+    const double d = (c->sprt_delta * c->sprt_models + ratio) / (c->sprt_models + 1);
+    c->sprt_models += 1;
+    if (fabs(d - c->sprt_delta) > 0.05 * c->sprt_delta) {
+        c->sprt_delta = d < 1e-4 ? 1e-4 : d;
+        sprt_design(c);
+    } else
+        c->sprt_delta = d;
+}
 
 /* ---- state ---------------------------------------------------------------------------------- */
+/* The points in a random order (Fisher-Yates, from the seed) into q1, q2, which become c->p1 and
+   c->p2: the SPRT assumes that whether a point fits a model is independent of its place, and
+   matches come ordered (by position, scale or strength), so that a model good in one region
+   would otherwise meet its outliers in a run. c->order[k] is the caller's index of point k. */
+static void permute(tvg__consensus *c, const double *p1, const double *p2, double *q1, double *q2)
+{
+    size_t i;
+    for (i = 0; i < c->n; i++)
+        c->order[i] = i;
+    for (i = c->n - 1; i > 0; i--) {
+        const size_t j = rng_below(c->rng, i + 1), t = c->order[i];
+        c->order[i] = c->order[j];
+        c->order[j] = t;
+    }
+    for (i = 0; i < c->n; i++) {
+        memcpy(q1 + 2 * i, p1 + 2 * c->order[i], 2 * sizeof *q1);
+        memcpy(q2 + 2 * i, p2 + 2 * c->order[i], 2 * sizeof *q2);
+    }
+    c->p1 = q1;
+    c->p2 = q2;
+}
+
 static int state_init(tvg__consensus *c, const tvg__model *model, const void *model_ctx,
                       const double *p1, const double *p2, size_t n, double f0, const tvg__ropt *o)
 {
@@ -70,24 +147,27 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     uint64_t seed = o->seed;
     size_t i;
     memset(c, 0, sizeof *c);
-    c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
-    c->mask = malloc(2 * n);
-    if (!c->x1 || !c->mask)
+    c->x1 = malloc(12 * n * sizeof *c->x1 + n * sizeof *c->d2);
+    c->mask = malloc(3 * n);
+    c->order = malloc(n * sizeof *c->order);
+    if (!c->x1 || !c->mask || !c->order)
         return TVG_ENOMEM;
     c->mask2 = c->mask + n;
+    c->best_mask = c->mask + 2 * n;
     c->x2 = c->x1 + 2 * n;
     c->g1 = c->x1 + 4 * n;
     c->g2 = c->x1 + 6 * n;
     c->d2 = c->x1 + 8 * n;
     c->model = model;
     c->model_ctx = model_ctx;
-    c->p1 = p1;
-    c->p2 = p2;
     c->n = n;
     c->f0 = f0;
+    for (i = 0; i < 4; i++)
+        c->rng[i] = splitmix(&seed);
+    permute(c, p1, p2, c->x1 + 9 * n, c->x1 + 11 * n);
     for (i = 0; i < 2 * n; i++) {
-        c->x1[i] = p1[i] * s;
-        c->x2[i] = p2[i] * s;
+        c->x1[i] = c->p1[i] * s;
+        c->x2[i] = c->p2[i] * s;
     }
     for (i = 0; i < n; i++) {
         mx += c->x1[2 * i];
@@ -103,10 +183,12 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->ts2 = c->t2 * SCORE_FRACTION * SCORE_FRACTION;
     c->confidence = o->confidence;
     c->max_trials = o->max_trials;
-    for (i = 0; i < 4; i++)
-        c->rng[i] = splitmix(&seed);
     c->best_cost = HUGE_VAL;
     c->best_gain = 0;
+    c->sprt_eps = SPRT_EPS0;
+    c->sprt_delta = SPRT_DELTA0;
+    c->sprt_models = 1;
+    sprt_design(c);
     c->need = (double)o->max_trials;
     return TVG_OK;
 }
@@ -115,6 +197,7 @@ static void state_free(tvg__consensus *c)
 {
     free(c->x1);
     free(c->mask);
+    free(c->order);
 }
 
 size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
@@ -130,31 +213,48 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
 }
 
 /* ---- scoring -------------------------------------------------------------------------------- */
-/* MSAC cost of model m and its inlier count, with the flags of the points within the scoring
-   threshold in mask (n bytes, or NULL); +inf once the sum passes `bail`, as the cost only grows
-   and such a model will not be used (mask and count are then partial). */
-static double msac(const tvg__consensus *c, const double *m, double bail, size_t *count,
-                   unsigned char *mask)
+/* The score of a model: its MSAC cost at the scoring threshold, the points within it (count,
+   and their flags in mask if not NULL) and those within the inlier threshold (count_t, which
+   sets the number of trials). */
+typedef struct score {
+    double cost;
+    size_t count, count_t;
+} score;
+
+/* Scores model m into *sc; 0 (sc partial) once the cost passes `bail`, as the cost only grows
+   and such a model will not be used, or, when sprt, once the sequential probability ratio test
+   says the model is bad. */
+static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
+                score *sc)
 {
-    double d2[BLOCK], cost = 0;
-    size_t i, k, cnt = 0;
+    double d2[BLOCK], cost = 0, log_lambda = 0;
+    size_t i, k, cnt = 0, cnt_t = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
+        size_t in_block = 0;
         c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
         for (k = 0; k < len; k++) {
             const int in = d2[k] < c->ts2;
-            cost += in ? d2[k] : c->ts2;
-            cnt += (size_t)in;
-            if (mask)
-                mask[i + k] = (unsigned char)in;
+            cost += d2[k] < c->ts2 ? d2[k] : c->ts2;
+            in_block += (size_t)in;
+            cnt_t += (size_t)(d2[k] < c->t2);
         }
-        if (cost > bail) {
-            *count = cnt;
-            return HUGE_VAL;
+        if (mask)
+            for (k = 0; k < len; k++)
+                mask[i + k] = d2[k] < c->ts2;
+        cnt += in_block;
+        log_lambda += (double)in_block * c->sprt_log_in +
+                      (double)(len - in_block) * c->sprt_log_out;
+        if (cost > bail || (sprt && log_lambda > c->sprt_log_a)) {
+            if (sprt)
+                sprt_update_delta(c, (double)cnt / (double)(i + len));
+            return 0;
         }
     }
-    *count = cnt;
-    return cost;
+    sc->cost = cost;
+    sc->count = cnt;
+    sc->count_t = cnt_t;
+    return 1;
 }
 
 /* mask = the points within the scoring threshold of m. */
@@ -166,10 +266,11 @@ static void mask_below(tvg__consensus *c, const double *m)
         c->mask[i] = c->d2[i] < c->ts2;
 }
 
-/* Trials needed for `confidence` of one all-inlier sample at inlier ratio w. */
-static double trials_needed(double w, int sample_size, double confidence)
+/* Trials needed for `confidence` of one all-inlier sample at inlier ratio w that the SPRT of
+   threshold exp(log_a) keeps (it rejects a good model with probability at most 1 / A). */
+static double trials_needed(double w, int sample_size, double confidence, double log_a)
 {
-    double p = 1;
+    double p = 1 - exp(-log_a);
     int k;
     for (k = 0; k < sample_size; k++)
         p *= w;
@@ -202,35 +303,51 @@ static void draw_sample(tvg__consensus *c, double *s1, double *s2)
 /* Refit on the inliers (the model's quick fit; the final refit is the accurate one) while the
    cost decreases; the result replaces the best model if it is better. On entry c->mask holds the
    inliers of m. */
-static void local_optimise(tvg__consensus *c, const double *m, double cost, size_t count)
+static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
-    double hc[TVG__MODEL_MAX], cc = cost;
+    double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
-    size_t kc = count;
+    score sc = *raw;
     int round;
     memcpy(hc, m, sizeof hc);
-    for (round = 0; round < LO_ROUNDS && kc >= (size_t)c->model->min_support; round++) {
-        double hl[TVG__MODEL_MAX], cl;
-        size_t c2;
+    for (round = 0; round < LO_ROUNDS && sc.count >= (size_t)c->model->min_support; round++) {
+        double hl[TVG__MODEL_MAX];
+        score sl;
         unsigned char *t;
+        int small;
         memcpy(hl, hc, sizeof hl);
         if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        cl = msac(c, hl, cc, &c2, next);
-        if (!(cl < cc))
+        if (!msac(c, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
             break;
-        cc = cl;
-        kc = c2;
+        small = sl.cost > (1 - LO_TOL) * sc.cost;
+        sc = sl;
         memcpy(hc, hl, sizeof hl);
         t = cur;
         cur = next;
         next = t;
+        if (small)
+            break;
     }
-    if (cc < c->best_cost) {
-        c->best_cost = cc;
-        c->best_count = kc;
+    if (sc.cost < c->best_cost) {
+        c->best_cost = sc.cost;
+        c->best_count = sc.count;
+        c->best_count_t = sc.count_t;
         memcpy(c->best, hc, sizeof hc);
+        memcpy(c->best_mask, cur, c->n);
     }
+}
+
+/* 1 when the raw sample's inliers (c->mask) are mostly inliers of the best model: its
+   refinement would end in the best model's basin again. */
+static int in_best_basin(const tvg__consensus *c, const score *sc)
+{
+    size_t i, shared = 0;
+    if (c->best_cost == HUGE_VAL)
+        return 0;
+    for (i = 0; i < c->n; i++)
+        shared += c->mask[i] & c->best_mask[i];
+    return (double)shared >= SAME_BASIN * (double)sc->count;
 }
 
 /* Scores a model of a sample and, when its MSAC gain (n T^2 - cost: what its inliers save over
@@ -242,15 +359,21 @@ static void consider(tvg__consensus *c, const double *m)
 {
     const double all_out = (double)c->n * c->ts2;
     const double bail = all_out - LO_GAIN * c->best_gain;
-    size_t count;
-    const double cost = msac(c, m, bail, &count, c->mask);
-    if (!(cost <= bail) || !(all_out - cost > 0))
+    score sc;
+    if (!msac(c, m, bail, 1, c->mask, &sc))
         return;
-    if (all_out - cost > c->best_gain)
-        c->best_gain = all_out - cost;
-    local_optimise(c, m, cost, count);
+    sprt_update_delta(c, (double)sc.count / (double)c->n);
+    if (!(all_out - sc.cost > 0))
+        return;
+    if (all_out - sc.cost > c->best_gain) {
+        c->best_gain = all_out - sc.cost;
+        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)c->n;
+        sprt_design(c);
+    } else if (in_best_basin(c, &sc))
+        return;
+    local_optimise(c, m, &sc);
     c->need = trials_needed((double)c->best_count / (double)c->n, c->model->sample_size,
-                            c->confidence);
+                            c->confidence, c->sprt_log_a);
 }
 
 static int search(tvg__consensus *c)
@@ -277,26 +400,24 @@ static int search(tvg__consensus *c)
    Leaves in m the last model whose cost did not increase. */
 static void settle_basin(tvg__consensus *c, double *m)
 {
-    double cost;
-    size_t count;
+    double cost = c->best_cost;
     int round;
     memcpy(m, c->best, sizeof c->best);
-    cost = msac(c, m, HUGE_VAL, &count, NULL);
     for (round = 0; round < REFIT_ROUNDS; round++) {
-        double fitted[TVG__MODEL_MAX], cf;
-        size_t i, changed = 0, cf_count;
+        double fitted[TVG__MODEL_MAX];
+        size_t i, changed = 0;
+        score sf;
         mask_below(c, m);
         memcpy(fitted, m, sizeof fitted);
         if (c->model->fit(c, c->mask, fitted) != TVG_OK)
             break;
-        cf = msac(c, fitted, HUGE_VAL, &cf_count, NULL);
-        if (!(cf <= cost))
+        if (!msac(c, fitted, cost, 0, NULL, &sf))
             break;
         c->model->residuals(fitted, c->x1, c->x2, c->n, c->d2);
         for (i = 0; i < c->n; i++)
             changed += (c->d2[i] < c->ts2) != c->mask[i];
         memcpy(m, fitted, sizeof fitted);
-        cost = cf;
+        cost = sf.cost;
         if (changed == 0)
             break;
     }
@@ -311,7 +432,7 @@ static void settle_basin(tvg__consensus *c, double *m)
    3), and their fit is 1.2-2.9x less accurate than that of all the inliers. */
 static int refit_until_stable(tvg__consensus *c, double *out)
 {
-    double start[TVG__MODEL_MAX];
+    double start[TVG__MODEL_MAX], prev[TVG__MODEL_MAX];
     size_t i, m;
     int round, st;
     settle_basin(c, start);
@@ -324,9 +445,12 @@ static int refit_until_stable(tvg__consensus *c, double *out)
             m += c->mask[i];
         if (m < (size_t)c->model->min_support)
             return TVG_EDEGENERATE;
+        c->refit_prev = round == 0 ? NULL : prev;
         st = c->model->refit(c, c->mask, out, c->d2);
+        c->refit_prev = NULL;
         if (st != TVG_OK)
             return st;
+        memcpy(prev, out, sizeof prev);
         for (i = 0; i < c->n; i++)
             changed += (c->d2[i] < c->t2) != c->mask[i];
         if (changed == 0 || round + 1 == REFIT_ROUNDS)
@@ -371,8 +495,11 @@ int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const dou
     }
     if (st == TVG_OK) {
         memcpy(out, fitted, sizeof fitted);
-        if (mask_out)
-            memcpy(mask_out, c.mask, n);
+        if (mask_out) {
+            size_t i;
+            for (i = 0; i < n; i++)
+                mask_out[c.order[i]] = c.mask[i];
+        }
         res->trials = trials;
         res->n_inliers = n_in;
         res->inlier_rms = rms;

@@ -34,31 +34,41 @@ typedef struct tvg__model {
        squared distances of all n points from it in d2; a tvg status (not TVG_OK: the call
        fails with it). */
     int (*refit)(const tvg__consensus *c, const unsigned char *mask, double *out, double *d2);
+    /* ---- optional, added in 0.2 (0 or NULL: the default stated) ---- */
+    /* mean number of models solve returns per sample, for the SPRT; 0 means 1 */
+    double models_per_sample;
 } tvg__model;
 
 /* The state of one call. Models read it; only the engine writes it. */
 struct tvg__consensus {
     const tvg__model *model;
     const void *model_ctx; /* the model's own parameters (refit options) */
-    const double *p1, *p2; /* the caller's points, pixels */
+    const double *p1, *p2; /* the caller's points, pixels, in the engine's random order */
+    size_t *order;         /* order[k]: the caller's index of point k */
     size_t n;
-    double f0;            /* x = p / f0 */
-    double *x1, *x2;      /* the normalised points */
-    double *g1, *g2;      /* scratch for tvg__consensus_gather */
-    double *d2;           /* scratch: n squared distances */
-    unsigned char *mask;  /* scratch: n flags */
-    unsigned char *mask2; /* scratch: n more flags */
-    double scale2;        /* mean squared distance of x1 from its centroid */
-    double t2, ts2;       /* squared thresholds (normalised): inlier, scoring */
+    double f0;                /* x = p / f0 */
+    double *x1, *x2;          /* the normalised points */
+    double *g1, *g2;          /* scratch for tvg__consensus_gather */
+    double *d2;               /* scratch: n squared distances */
+    unsigned char *mask;      /* scratch: n flags */
+    unsigned char *mask2;     /* scratch: n more flags */
+    unsigned char *best_mask; /* the points within the scoring threshold of best */
+    double scale2;            /* mean squared distance of x1 from its centroid */
+    double t2, ts2;           /* squared thresholds (normalised): inlier, scoring */
     double confidence;
     int max_trials;
     uint64_t rng[4]; /* xoshiro256** state */
     /* the best locally optimised model so far */
     double best[TVG__MODEL_MAX];
-    double best_cost; /* its MSAC cost */
-    double best_gain; /* the largest MSAC gain (n T^2 - cost) of a raw sample */
-    size_t best_count;
-    double need; /* trials needed for the confidence at the best inlier ratio */
+    double best_cost;                /* its MSAC cost */
+    double best_gain;                /* the largest MSAC gain (n T^2 - cost) of a raw sample */
+    size_t best_count, best_count_t; /* its points within the scoring, inlier threshold */
+    double need;                     /* trials needed for the confidence at the best inlier ratio */
+    /* during the final refit: NULL in its first round, else the previous round's refit (the
+       model as returned to the caller), from which an iterative refit may start */
+    const double *refit_prev;
+    /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
+    double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
 };
 
 /* Copies the pixel points of mask into c->g1, c->g2; returns how many. */

@@ -119,23 +119,54 @@ static int degenerate(const tvg__consensus *c, const double *s1, const double *s
 }
 
 /* ---- the quick fit of local optimisation: no LAPACK ---------------------------------------- */
-/* M = sum over the points of mask of r1 r1^T + r2 r2^T, the first two rows of the DLT system
+/* Local optimisation fits at most this many points of its mask: the first ones, a random subset
+   since the engine keeps the points in random order. The fit only has to find the basin and the
+   inliers; the final refit, on all of them, is the accurate one. */
+#define LO_POINTS 256
+
+/* M = sum over the chosen points of r1 r1^T + r2 r2^T, the first two rows of the DLT system
    x2 x (h x1) = 0: with a = (x, y, 1), r1 = (0, -a, v a), r2 = (a, 0, -u a), so that M is made of
-   the four sums of a a^T weighted by 1, u, v and u^2 + v^2 (6 distinct entries each). */
+   the four sums of a a^T weighted by 1, u, v and u^2 + v^2 (6 distinct entries each). Two points
+   at a time. */
 static void dlt_normal(const tvg__consensus *c, const unsigned char *mask, double M[81])
 {
-    double s[4][6] = {{0}};
-    size_t i;
+    tvg__vec s[4][6];
+    double t[4][6];
+    size_t i, m = 0, pick[LO_POINTS + 1];
     int w, j, k, l;
-    for (i = 0; i < c->n; i++)
-        if (mask[i]) {
-            const double x = c->x1[2 * i], y = c->x1[2 * i + 1], u = c->x2[2 * i],
-                         v = c->x2[2 * i + 1];
-            const double aa[6] = {x * x, x * y, x, y * y, y, 1};
-            const double wt[4] = {1, u, v, u * u + v * v};
-            for (w = 0; w < 4; w++)
-                for (k = 0; k < 6; k++)
-                    s[w][k] += wt[w] * aa[k];
+    for (i = 0; i < c->n && m < LO_POINTS; i++)
+        if (mask[i])
+            pick[m++] = i;
+    pick[m] = pick[0]; /* an odd count: the pair's second lane gets weight 0 */
+    for (w = 0; w < 4; w++)
+        for (k = 0; k < 6; k++)
+            s[w][k] = TVG__VDUP(0.0);
+    for (i = 0; i < m; i += TVG__LANES) {
+        const double *a0 = c->x1 + 2 * pick[i], *b0 = c->x2 + 2 * pick[i];
+#if TVG__LANES == 2
+        const double *a1 = c->x1 + 2 * pick[i + 1], *b1 = c->x2 + 2 * pick[i + 1];
+        const tvg__vec x = tvg__vset(a0[0], a1[0]), y = tvg__vset(a0[1], a1[1]);
+        const tvg__vec u = tvg__vset(b0[0], b1[0]), v = tvg__vset(b0[1], b1[1]);
+        const tvg__vec g = tvg__vset(1.0, i + 1 < m ? 1.0 : 0.0);
+#else
+        const tvg__vec x = a0[0], y = a0[1], u = b0[0], v = b0[1], g = 1.0;
+#endif
+        const tvg__vec gx = g * x, gy = g * y;
+        const tvg__vec aa[6] = {gx * x, gx * y, gx, gy * y, gy, g};
+        const tvg__vec wt[3] = {u, v, u * u + v * v};
+        for (k = 0; k < 6; k++) {
+            s[0][k] += aa[k];
+            s[1][k] += wt[0] * aa[k];
+            s[2][k] += wt[1] * aa[k];
+            s[3][k] += wt[2] * aa[k];
+        }
+    }
+    for (w = 0; w < 4; w++)
+        for (k = 0; k < 6; k++) {
+            t[w][k] = TVG__LANE(s[w][k], 0);
+#if TVG__LANES == 2
+            t[w][k] += TVG__LANE(s[w][k], 1);
+#endif
         }
     {
         /* block (r, c) of M is coef[r][c] times the weighted a a^T sum, wsel[r][c] */
@@ -145,12 +176,12 @@ static void dlt_normal(const tvg__consensus *c, const unsigned char *mask, doubl
         for (j = 0; j < 3; j++)
             for (k = 0; k < 3; k++)
                 for (l = 0; l < 3; l++) {
-                    int m;
-                    for (m = 0; m < 3; m++)
-                        M[9 * (3 * j + l) + 3 * k + m] = wsel[j][k] < 0
+                    int q;
+                    for (q = 0; q < 3; q++)
+                        M[9 * (3 * j + l) + 3 * k + q] = wsel[j][k] < 0
                                                              ? 0
                                                              : sign[j][k] *
-                                                                   s[wsel[j][k]][idx[l][m]];
+                                                                   t[wsel[j][k]][idx[l][q]];
                 }
     }
 }
@@ -223,6 +254,24 @@ static int fit(const tvg__consensus *c, const unsigned char *mask, double *h)
     return TVG_OK;
 }
 
+/* FNS from the previous round's H (pixels): the few points that entered or left the inlier set
+   move the minimum little, so it converges in an iteration or two instead of starting over from
+   HyperLS. It ends at the same minimum of the Sampson cost, to FNS's tolerance. */
+static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, const double *prev,
+                    double Hp[9])
+{
+    double hn[9];
+    int iterations, st;
+    if (!tvg__h_to_normalised(prev, o->f0, hn))
+        return TVG_EDEGENERATE;
+    st = tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, &iterations);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    if (!tvg__h_to_normalised(hn, 1.0, hn) || !tvg__h_to_pixels(hn, o->f0, Hp))
+        return TVG_EDEGENERATE;
+    return TVG_OK;
+}
+
 /* The caller's method on the inliers; the distances are re-evaluated with the Sampson distance of
    the API (the rank-2 weights of FNS), which the returned inliers are judged by. */
 static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, double *d2)
@@ -230,8 +279,12 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     const tvg__model_h_ctx *ctx = c->model_ctx;
     const size_t m = tvg__consensus_gather(c, mask);
     double Hp[9], hn[9], X[81];
-    int iterations, st = tvg__homography_fit(c->g1, c->g2, m, ctx->refine_method, &ctx->hopt, Hp,
-                                             NULL, &iterations);
+    int iterations, st;
+    if (c->refit_prev && ctx->refine_method == TVG_HOMOGRAPHY_FNS)
+        st = fns_warm(c, &ctx->hopt, m, c->refit_prev, Hp);
+    else
+        st = tvg__homography_fit(c->g1, c->g2, m, ctx->refine_method, &ctx->hopt, Hp, NULL,
+                                 &iterations);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
     if (!tvg__h_to_normalised(Hp, c->f0, hn))
@@ -241,4 +294,5 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     return TVG_OK;
 }
 
-const tvg__model tvg__model_homography = {4, MIN_SUPPORT, degenerate, solve, residuals, fit, refit};
+const tvg__model tvg__model_homography = {4,         MIN_SUPPORT, degenerate, solve,
+                                          residuals, fit,         refit,      1.0};
