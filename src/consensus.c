@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "consensus.h"
+#include "simd.h"
 #include "tvg.h"
 
 /* ---- a generator of its own (xoshiro256**, seeded by splitmix64): no rand(), no global state */
@@ -61,7 +62,7 @@ static size_t rng_below(uint64_t s[4], size_t n)
 #define SAME_BASIN 0.8
 /* ... and stops once a round gains less than this share of the cost: such rounds stay in the
    basin they started in */
-#define LO_TOL 1e-3
+#define LO_TOL 1e-2
 #define LO_ROUNDS 4    /* local optimisation: refits while the cost decreases */
 #define REFIT_ROUNDS 8 /* final refit: re-evaluations until the inlier set is stable */
 /* Scoring tests the bail-out and the SPRT every BLOCK points. */
@@ -227,22 +228,33 @@ typedef struct score {
 static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
                 score *sc)
 {
-    double d2[BLOCK], cost = 0, log_lambda = 0;
+    const tvg__vec ts2 = TVG__VDUP(c->ts2), t2 = TVG__VDUP(c->t2), one = TVG__VDUP(1.0);
+    double d2[BLOCK + 1], cost = 0, log_lambda = 0;
     size_t i, k, cnt = 0, cnt_t = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
-        size_t in_block = 0;
+        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0), vin_t = TVG__VDUP(0.0);
+        size_t in_block;
         c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
-        for (k = 0; k < len; k++) {
-            const int in = d2[k] < c->ts2;
-            cost += d2[k] < c->ts2 ? d2[k] : c->ts2;
-            in_block += (size_t)in;
-            cnt_t += (size_t)(d2[k] < c->t2);
+        for (k = len; k % TVG__LANES; k++)
+            d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
+        for (k = 0; k < len; k += TVG__LANES) {
+            const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
+            const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
+            vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
+            vin += TVG__SELECT(in, one);
+            vin_t += TVG__SELECT(TVG__NOT(TVG__NOT_GT(t2, d)), one);
         }
+        in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+        cnt += in_block;
+        cnt_t += (size_t)(TVG__LANE(vin_t, 0) +
+                          TVG__LANE(vin_t, TVG__LANES - 1) * (TVG__LANES - 1));
+        /* the padded lane was counted as an outlier at ts2: take it out again */
+        cost += TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
+                (double)(len % TVG__LANES) * c->ts2;
         if (mask)
             for (k = 0; k < len; k++)
-                mask[i + k] = d2[k] < c->ts2;
-        cnt += in_block;
+                mask[i + k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
         log_lambda += (double)in_block * c->sprt_log_in +
                       (double)(len - in_block) * c->sprt_log_out;
         if (cost > bail || (sprt && log_lambda > c->sprt_log_a)) {
@@ -346,7 +358,7 @@ static int in_best_basin(const tvg__consensus *c, const score *sc)
     if (c->best_cost == HUGE_VAL)
         return 0;
     for (i = 0; i < c->n; i++)
-        shared += c->mask[i] & c->best_mask[i];
+        shared += c->mask[i] & c->best_mask[i] & 1;
     return (double)shared >= SAME_BASIN * (double)sc->count;
 }
 

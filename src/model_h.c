@@ -272,13 +272,14 @@ static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, const
     return TVG_OK;
 }
 
-/* The caller's method on the inliers; the distances are re-evaluated with the Sampson distance of
-   the API (the rank-2 weights of FNS), which the returned inliers are judged by. */
+/* The caller's method on the inliers; the distances of all points from it are the scoring's
+   Sampson distance (two rows of x2 x H x1: the same first-order distance as the rank-2 weights of
+   FNS, without the 9x9 accumulation that FNS needs and this does not). */
 static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, double *d2)
 {
     const tvg__model_h_ctx *ctx = c->model_ctx;
     const size_t m = tvg__consensus_gather(c, mask);
-    double Hp[9], hn[9], X[81];
+    double Hp[9], hn[9];
     int iterations, st;
     if (c->refit_prev && ctx->refine_method == TVG_HOMOGRAPHY_FNS)
         st = fns_warm(c, &ctx->hopt, m, c->refit_prev, Hp);
@@ -289,7 +290,7 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
         return st;
     if (!tvg__h_to_normalised(Hp, c->f0, hn))
         return TVG_EDEGENERATE;
-    tvg__fns_accumulate(c->x1, c->x2, c->n, 1.0, hn, 0, X, NULL, d2);
+    residuals(hn, c->x1, c->x2, c->n, d2);
     memcpy(H, Hp, sizeof Hp);
     return TVG_OK;
 }
