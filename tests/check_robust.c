@@ -93,6 +93,139 @@ START_TEST(test_outliers_found_and_h_as_good_as_fns_on_the_true_inliers)
 }
 END_TEST
 
+/* ---- the final fit: 1000 matches with Gaussian inlier noise ----------------------------------- */
+#define NB 1000
+
+/* NB matches of a random homography of a 1000 x 1000 image, exactly round(out * NB) of them
+   outliers (image 2 point uniform, at random places), inliers with sigma px of noise in both
+   images; t1 gets the true positions in image 1. */
+static void dataset_big(sim_rng *r, double out, double sigma, double *p1, double *p2, double *t1,
+                        unsigned char *truth, double H[9])
+{
+    int i, k;
+    H[0] = 1 + 0.3 * (sim_uniform(r) - 0.5);
+    H[1] = 0.3 * (sim_uniform(r) - 0.5);
+    H[2] = 100 * (sim_uniform(r) - 0.5);
+    H[3] = 0.3 * (sim_uniform(r) - 0.5);
+    H[4] = 1 + 0.3 * (sim_uniform(r) - 0.5);
+    H[5] = 100 * (sim_uniform(r) - 0.5);
+    H[6] = 4e-4 * (sim_uniform(r) - 0.5);
+    H[7] = 4e-4 * (sim_uniform(r) - 0.5);
+    H[8] = 1;
+    memset(truth, 1, NB);
+    for (k = 0; k < (int)lround(out * NB);) {
+        i = (int)(sim_uniform(r) * NB);
+        if (truth[i]) {
+            truth[i] = 0;
+            k++;
+        }
+    }
+    for (i = 0; i < NB; i++) {
+        double u, v;
+        t1[2 * i] = 1000 * sim_uniform(r);
+        t1[2 * i + 1] = 1000 * sim_uniform(r);
+        sim_apply(H, t1[2 * i], t1[2 * i + 1], &u, &v);
+        p1[2 * i] = t1[2 * i];
+        p1[2 * i + 1] = t1[2 * i + 1];
+        if (truth[i]) {
+            p1[2 * i] += sigma * sim_gauss(r);
+            p1[2 * i + 1] += sigma * sim_gauss(r);
+            p2[2 * i] = u + sigma * sim_gauss(r);
+            p2[2 * i + 1] = v + sigma * sim_gauss(r);
+        } else {
+            p2[2 * i] = 1000 * sim_uniform(r);
+            p2[2 * i + 1] = 1000 * sim_uniform(r);
+        }
+    }
+}
+
+/* Sum over the true inliers of |H x - H_true x|^2 at their true positions x; *m gets their
+   count. */
+static double transfer_sq(const double H[9], const double Ht[9], const double *t1,
+                          const unsigned char *truth, int *m)
+{
+    double sum = 0;
+    int i;
+    *m = 0;
+    for (i = 0; i < NB; i++)
+        if (truth[i]) {
+            double u, v, ut, vt;
+            sim_apply(H, t1[2 * i], t1[2 * i + 1], &u, &v);
+            sim_apply(Ht, t1[2 * i], t1[2 * i + 1], &ut, &vt);
+            sum += (u - ut) * (u - ut) + (v - vt) * (v - vt);
+            ++*m;
+        }
+    return sum;
+}
+
+static int gather_flagged(const double *p1, const double *p2, const unsigned char *flag, double *g1,
+                          double *g2)
+{
+    int i, m = 0;
+    for (i = 0; i < NB; i++)
+        if (flag[i]) {
+            memcpy(g1 + 2 * m, p1 + 2 * i, 2 * sizeof *g1);
+            memcpy(g2 + 2 * m, p2 + 2 * i, 2 * sizeof *g2);
+            m++;
+        }
+    return m;
+}
+
+/* The returned H is the FNS fit of exactly the returned inliers (the same minimum as
+   tvg_homography_estimate on them, to FNS's tolerance), and it is as accurate as FNS fitted to
+   the true inliers: RMS over the true inliers of the error at their true positions within 1.10
+   of it, recall and precision >= 0.99. sigma = 0.75 px makes the 3 px threshold 4 sigma of the
+   Sampson distance (Rayleigh), so that all but exp(-8) = 3e-4 of the true inliers lie within it
+   of the true H: at sigma = 1 px, 1 - exp(-4.5) = 1.1 % lie outside, and no mask of the points
+   within the threshold could reach a recall of 0.99. */
+START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inliers)
+{
+    static const double fractions[] = {0.1, 0.3, 0.6};
+    static double p1[2 * NB], p2[2 * NB], t1[2 * NB], g1[2 * NB], g2[2 * NB];
+    static unsigned char truth[NB], mask[NB];
+    double Ht[9], H[9], Hm[9], Hf[9], err;
+    tvg_robust_options o;
+    sim_rng r;
+    int k, set, seed, i, m;
+    sim_seed(&r, 2027);
+    tvg_robust_options_init(&o);
+    for (k = 0; k < 3; k++) {
+        double e_rob = 0, e_fns = 0, tp = 0, fp = 0, fn = 0;
+        for (set = 0; set < 4; set++) {
+            dataset_big(&r, fractions[k], 0.75, p1, p2, t1, truth, Ht);
+            m = gather_flagged(p1, p2, truth, g1, g2);
+            ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS, NULL,
+                                                     Hf, NULL),
+                             TVG_OK);
+            for (seed = 0; seed < 3; seed++) {
+                o.seed = (uint64_t)(10 * set + seed);
+                ck_assert_int_eq(tvg_homography_robust(p1, p2, NB, &o, NULL, H, mask, NULL),
+                                 TVG_OK);
+                for (i = 0; i < NB; i++) {
+                    tp += mask[i] && truth[i];
+                    fp += mask[i] && !truth[i];
+                    fn += !mask[i] && truth[i];
+                }
+                m = gather_flagged(p1, p2, mask, g1, g2);
+                ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS,
+                                                         NULL, Hm, NULL),
+                                 TVG_OK);
+                ck_assert_int_eq(tvg_homography_error(H, Hm, 600, &err), TVG_OK);
+                ck_assert_msg(err < 1e-8, "H is %g from the FNS fit of its inliers", err);
+                e_rob += transfer_sq(H, Ht, t1, truth, &m);
+                e_fns += transfer_sq(Hf, Ht, t1, truth, &m);
+            }
+        }
+        printf("robust, %d matches, %.0f%% outliers, sigma 0.75: recall %.4f precision %.4f, RMS "
+               "/ RMS(FNS on true inliers) %.3f\n",
+               NB, 100 * fractions[k], tp / (tp + fn), tp / (tp + fp), sqrt(e_rob / e_fns));
+        ck_assert_msg(tp / (tp + fn) >= 0.99 && tp / (tp + fp) >= 0.99, "recall %g precision %g",
+                      tp / (tp + fn), tp / (tp + fp));
+        ck_assert_msg(sqrt(e_rob / e_fns) <= 1.10, "RMS ratio %g", sqrt(e_rob / e_fns));
+    }
+}
+END_TEST
+
 START_TEST(test_same_seed_same_result)
 {
     double p1[2 * NR], p2[2 * NR], Ht[9], H1[9], H2[9];
@@ -312,6 +445,7 @@ Suite *robust_suite(void)
     TCase *tc = tcase_create("robust");
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_outliers_found_and_h_as_good_as_fns_on_the_true_inliers);
+    tcase_add_test(tc, test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inliers);
     tcase_add_test(tc, test_same_seed_same_result);
     tcase_add_loop_test(tc, test_robust_bad_input, 0, N_RBAD);
     suite_add_tcase(s, tc);
