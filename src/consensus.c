@@ -1,8 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* Sample consensus (SPEC.md section 7). Samples are scored by MSAC, the truncated quadratic cost
-   sum min(d^2, T^2), which ranks models by how well their inliers fit and not only by how many
-   there are; near-best samples are refined on their inliers (local optimisation); the final
-   inliers are refitted with the model's refit and re-evaluated until the set is stable. */
+   sum min(d^2, T^2) at half the inlier threshold, which ranks models by how well their inliers
+   fit and not only by how many there are; bad models are rejected early by a sequential
+   probability ratio test over the points in a random order; near-best samples outside the best
+   model's basin are refined on their inliers (local optimisation, LAPACK-free quick fits); the
+   basin of the best model is settled at the scoring threshold, then the points within the inlier
+   threshold are refitted with the model's refit and re-evaluated until the set is stable, so that
+   the returned model is the refit of exactly the returned inliers. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,18 +57,26 @@ static size_t rng_below(uint64_t s[4], size_t n)
    that agree with each other a few pixels from the true homography wins a plain 3 px consensus;
    at half the threshold the true plane's matches outweigh it (SPEC.md section 7). */
 #define SCORE_FRACTION 0.5
-/* Local optimisation runs from every sample whose cost is within this factor of the best sample
-   so far: graf1 -> graf3 reached the true plane (0.58 px) for 400 of 400 seeds with 1.5, 399 with
-   1.2, 95 with 1.0 (only strictly better samples). */
+/* Local optimisation runs from every sample whose MSAC gain (n T^2 - cost) is at least this share
+   of the best sample's so far, not only from samples better than the best: a raw sample rarely
+   beats a refined model, and the basin of the true plane of graf1 -> graf3 is found only by
+   refining many near-best samples (with a cost margin of 1.5, 1.2, 1.0 the true plane was
+   reached for 400, 399, 95 of 400 seeds in 0.1). A share of the gain, unlike a factor on the
+   cost, lets the bail-out reject bad models when the inliers' noise is close to T: their cost is
+   then close to that of calling every point an outlier. With 0.3 and the rules below: 400 of 400
+   seeds, 0.427-0.439 px. */
 #define LO_GAIN 0.3
 /* A sample whose inliers are at least this share of the best model's inliers is not refined
-   (unless it is the best sample yet): its refinement would find the best model's basin again. */
+   (unless it is the best sample yet): its refinement would find the best model's basin again.
+   0.5 lost the true plane of graf1 -> graf3 for 24 of 400 seeds, and so did a test of the shared
+   points within the inlier threshold (31 of 400): models of the plane and of the plane with the
+   cluster beside it share most of those. */
 #define SAME_BASIN 0.8
-/* ... and stops once a round gains less than this share of the cost: such rounds stay in the
-   basin they started in */
+#define LO_ROUNDS 4 /* local optimisation: refits while the cost decreases by ... */
+/* ... at least this share per round (stopping below it: 5 % less time on graf1 -> graf3 and on
+   the synthetic sets of make bench, the same results on graf for 400 seeds) */
 #define LO_TOL 1e-2
-#define LO_ROUNDS 4    /* local optimisation: refits while the cost decreases */
-#define REFIT_ROUNDS 8 /* final refit: re-evaluations until the inlier set is stable */
+#define REFIT_ROUNDS 8 /* basin and final refit: re-evaluations until the inlier set is stable */
 /* Scoring tests the bail-out and the SPRT every BLOCK points. */
 #define BLOCK 16
 
@@ -214,26 +226,26 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
 }
 
 /* ---- scoring -------------------------------------------------------------------------------- */
-/* The score of a model: its MSAC cost at the scoring threshold, the points within it (count,
-   and their flags in mask if not NULL) and those within the inlier threshold (count_t, which
-   sets the number of trials). */
+/* The score of a model: its MSAC cost at the scoring threshold and the points within it. */
 typedef struct score {
     double cost;
-    size_t count, count_t;
+    size_t count;
 } score;
 
-/* Scores model m into *sc; 0 (sc partial) once the cost passes `bail`, as the cost only grows
-   and such a model will not be used, or, when sprt, once the sequential probability ratio test
-   says the model is bad. */
+/* Scores model m into *sc and, when mask is not NULL, flags each point: bit 0 within the scoring
+   threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero, the points
+   within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
+   the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
+   sprt, once the sequential probability ratio test says the model is bad. */
 static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
                 score *sc)
 {
-    const tvg__vec ts2 = TVG__VDUP(c->ts2), t2 = TVG__VDUP(c->t2), one = TVG__VDUP(1.0);
+    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
     double d2[BLOCK + 1], cost = 0, log_lambda = 0;
-    size_t i, k, cnt = 0, cnt_t = 0;
+    size_t i, k, cnt = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
-        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0), vin_t = TVG__VDUP(0.0);
+        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
         size_t in_block;
         c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
         for (k = len; k % TVG__LANES; k++)
@@ -243,12 +255,9 @@ static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsig
             const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
             vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
             vin += TVG__SELECT(in, one);
-            vin_t += TVG__SELECT(TVG__NOT(TVG__NOT_GT(t2, d)), one);
         }
         in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
         cnt += in_block;
-        cnt_t += (size_t)(TVG__LANE(vin_t, 0) +
-                          TVG__LANE(vin_t, TVG__LANES - 1) * (TVG__LANES - 1));
         /* the padded lane was counted as an outlier at ts2: take it out again */
         cost += TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
                 (double)(len % TVG__LANES) * c->ts2;
@@ -265,7 +274,6 @@ static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsig
     }
     sc->cost = cost;
     sc->count = cnt;
-    sc->count_t = cnt_t;
     return 1;
 }
 
@@ -312,9 +320,11 @@ static void draw_sample(tvg__consensus *c, double *s1, double *s2)
     }
 }
 
-/* Refit on the inliers (the model's quick fit; the final refit is the accurate one) while the
-   cost decreases; the result replaces the best model if it is better. On entry c->mask holds the
-   inliers of m. */
+/* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
+   accurate one) while the scoring cost decreases; the result replaces the best model if it is
+   better. Fitting the points within half the threshold instead (a truncated sample of the noise,
+   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. On
+   entry c->mask holds the flags of m (msac). */
 static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
     double hc[TVG__MODEL_MAX];
@@ -344,7 +354,6 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;
         c->best_count = sc.count;
-        c->best_count_t = sc.count_t;
         memcpy(c->best, hc, sizeof hc);
         memcpy(c->best_mask, cur, c->n);
     }
@@ -384,6 +393,9 @@ static void consider(tvg__consensus *c, const double *m)
     } else if (in_best_basin(c, &sc))
         return;
     local_optimise(c, m, &sc);
+    /* the inlier ratio at the scoring threshold: the share of points whose samples lead to the
+       basin; the ratio at the inlier threshold stopped the search before the true plane of
+       graf1 -> graf3 was found for 41 of 400 seeds */
     c->need = trials_needed((double)c->best_count / (double)c->n, c->model->sample_size,
                             c->confidence, c->sprt_log_a);
 }

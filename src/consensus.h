@@ -1,8 +1,25 @@
 /* SPDX-License-Identifier: MIT */
 /* The sample-consensus engine (src/consensus.c): minimal samples scored by MSAC on a squared
-   distance, local optimisation of near-best samples, and a final refit re-evaluated until the
-   inlier set is stable. It knows a model only through tvg__model, so that each robust estimator
-   is a model table and a thin entry point. */
+   distance with early rejection (SPRT), local optimisation of near-best samples, and a final
+   refit re-evaluated until the inlier set is stable. It knows a model only through tvg__model, so
+   that each robust estimator is a model table and a thin entry point.
+
+   What the engine expects of a model, and what changed in 0.2 (a model written against 0.1
+   keeps working; its results change as the engine's do):
+   - The engine keeps the points in a random order of its own (from the seed): c->p1, c->p2,
+     c->x1, c->x2 and every mask are in that order, the caller's mask is put back at the end.
+     A model must not assume the caller's order (tvg__consensus_gather is the way to the pixels).
+   - fit (local optimisation) gets, in mask, the points within the INLIER threshold of the model
+     it starts from (0.1: within the scoring threshold), and in m that model (0.1: garbage). The
+     mask's nonzero bytes are the points to fit; their value carries engine flags.
+   - refit is called first on the points within the inlier threshold of the settled basin, then
+     on those of its own previous result until the set is stable; the model returned to the
+     caller is the refit of exactly the returned inliers. c->refit_prev is NULL in the first
+     round and the previous round's refit after it; an iterative refit may start from it. The d2
+     it writes decide the inliers (d2 < t2): they must be the scoring distance of residuals, or
+     one that agrees with it. (0.1: refit was also used for the basin rounds, at the scoring
+     threshold, and its last result was returned with the points within the inlier threshold.)
+   - models_per_sample (optional, at the end) tunes the SPRT. */
 #ifndef TVG_CONSENSUS_H
 #define TVG_CONSENSUS_H
 
@@ -27,12 +44,13 @@ typedef struct tvg__model {
     int (*solve)(const double *s1, const double *s2, double *models);
     /* The squared distances d2[i] of n points from model m (the scoring distance). */
     void (*residuals)(const double *m, const double *x1, const double *x2, size_t n, double *d2);
-    /* Local optimisation: a quick fit m to the points of mask; a tvg status. On entry m holds the
-       model whose inliers mask are (a starting point the fit may use or ignore). */
+    /* Local optimisation: a quick fit m to the points of mask (nonzero bytes); a tvg status. On
+       entry m holds the model whose inliers mask are (a starting point the fit may use or
+       ignore). */
     int (*fit)(const tvg__consensus *c, const unsigned char *mask, double *m);
     /* The final refit to the points of mask: the model as returned to the caller in out, and the
-       squared distances of all n points from it in d2; a tvg status (not TVG_OK: the call
-       fails with it). */
+       squared distances of all n points from it in d2 (the scoring distance); a tvg status (not
+       TVG_OK: the call fails with it). */
     int (*refit)(const tvg__consensus *c, const unsigned char *mask, double *out, double *d2);
     /* ---- optional, added in 0.2 (0 or NULL: the default stated) ---- */
     /* mean number of models solve returns per sample, for the SPRT; 0 means 1 */
@@ -60,10 +78,10 @@ struct tvg__consensus {
     uint64_t rng[4]; /* xoshiro256** state */
     /* the best locally optimised model so far */
     double best[TVG__MODEL_MAX];
-    double best_cost;                /* its MSAC cost */
-    double best_gain;                /* the largest MSAC gain (n T^2 - cost) of a raw sample */
-    size_t best_count, best_count_t; /* its points within the scoring, inlier threshold */
-    double need;                     /* trials needed for the confidence at the best inlier ratio */
+    double best_cost;  /* its MSAC cost */
+    double best_gain;  /* the largest MSAC gain (n T^2 - cost) of a raw sample */
+    size_t best_count; /* its points within the scoring threshold */
+    double need;       /* trials needed for the confidence at the best inlier ratio */
     /* during the final refit: NULL in its first round, else the previous round's refit (the
        model as returned to the caller), from which an iterative refit may start */
     const double *refit_prev;
