@@ -239,9 +239,15 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
 /**
  * Robust homography: sample consensus over minimal 4-point samples (samples with three collinear
  * points in either image, or whose orientations disagree between the images, are rejected),
- * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, each
- * new best model locally refined; then the inliers are refitted with refine_method and
- * re-evaluated, until the inlier set is stable.
+ * scored by MSAC on the Sampson distance at half the threshold, bad models rejected early by a
+ * sequential probability ratio test, with the trial count adapted to the confidence; near-best
+ * samples are locally refined. Then the correspondences within threshold of the best model are
+ * refitted with refine_method and re-evaluated until that set is stable.
+ *
+ * The returned H is the refine_method fit of exactly the returned inliers (for FNS: the same
+ * minimum as tvg_homography_estimate on them, to its tolerance hopt->tol), and the returned
+ * inliers are the correspondences within threshold of H (should the set still change after 8
+ * refits: of the previous refit). res->inlier_rms is their RMS Sampson distance from H.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 4.
  * @param[in]  opt    robust options, or NULL for the defaults.
@@ -251,7 +257,8 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
  * @param[out] res    details, or NULL.
  * @return TVG_OK; TVG_EINVAL (NULL, n < 4, NaN/Inf, bad options); TVG_ESIZE; TVG_EDEGENERATE when
  *         no model is supported by at least 8 correspondences (no inliers, all-degenerate data);
- *         TVG_ENOMEM. Deterministic for a given seed; no global state. Thread-safe. Since 0.1.
+ *         TVG_ENOMEM. Deterministic for a given seed (the seed also sets the order in which the
+ *         points are scored); no global state. Thread-safe. Since 0.1.
  */
 TVG_API int tvg_homography_robust(const double *p1, const double *p2, size_t n,
                                   const tvg_robust_options *opt, const tvg_homography_options *hopt,
