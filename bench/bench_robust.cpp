@@ -7,7 +7,9 @@
 //    call, and the RMS over the true inliers of |H x - H_true x| at their true positions x, also
 //    for FNS fitted to exactly the true inliers (the bound a robust estimator can reach), with
 //    the recall and precision of the true inliers.
-// Times are medians of interleaved rounds (every round times each candidate in turn).
+// Times are medians of interleaved rounds (every round times each candidate in turn), in CPU time
+// of the calling thread (CLOCK_THREAD_CPUTIME_ID; all candidates run single-threaded), so that
+// time the thread spends descheduled on a loaded machine is not counted.
 //   bench_robust [DATA_DIR] [--only graf|SYN_PERCENT [--loop SECONDS] [--calls N] [--opencv]]
 // --only runs tvg alone (seeds 0-10 in turn) or cv::findHomography(RANSAC) on one data set, for a
 // profiler (perf record -g, valgrind --tool=callgrind).
@@ -20,6 +22,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <time.h>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -39,6 +43,13 @@ double seconds_since(Clock::time_point t0)
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+double thread_seconds()
+{
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 // Interleaved timing, as bench_homography: batches of ~5 ms, median over the rounds.
 struct Timer {
     std::vector<std::function<void()>> fns;
@@ -49,10 +60,10 @@ struct Timer {
     {
         int r = 1;
         for (;;) {
-            const auto t0 = Clock::now();
+            const double t0 = thread_seconds();
             for (int i = 0; i < r; i++)
                 f();
-            if (seconds_since(t0) > 0.005)
+            if (thread_seconds() - t0 > 0.005)
                 break;
             r *= 2;
         }
@@ -66,10 +77,10 @@ struct Timer {
     {
         for (int k = 0; k < rounds; k++)
             for (size_t j = 0; j < fns.size(); j++) {
-                const auto t0 = Clock::now();
+                const double t0 = thread_seconds();
                 for (int i = 0; i < reps[j]; i++)
                     fns[j]();
-                samples[j].push_back(seconds_since(t0) * 1e6 / reps[j]);
+                samples[j].push_back((thread_seconds() - t0) * 1e6 / reps[j]);
             }
     }
 
@@ -228,16 +239,17 @@ void loop(const Data &d, double secs, long max_calls, bool opencv)
     std::vector<unsigned char> mask(d.p1.size() / 2);
     const auto a = points(d.p1), b = points(d.p2);
     double H[9];
-    const auto t0 = Clock::now();
+    const double t0 = thread_seconds();
     long calls = 0;
-    while (seconds_since(t0) < secs && calls < max_calls) {
+    while (thread_seconds() - t0 < secs && calls < max_calls) {
         if (opencv)
             cv_run(a, b, cv::RANSAC, H, &mask);
         else
             tvg_run(d, (uint64_t)(calls % SEEDS), H, mask.data());
         calls++;
     }
-    std::printf("%ld calls, %.1f us per call\n", calls, seconds_since(t0) * 1e6 / (double)calls);
+    std::printf("%ld calls, %.1f us per call (thread CPU time)\n", calls,
+                (thread_seconds() - t0) * 1e6 / (double)calls);
 }
 
 void bench_graf(const Data &d, cv::Size size)
@@ -270,7 +282,7 @@ void bench_graf(const Data &d, cv::Size size)
     const size_t jt = t.add([&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data()); });
     const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, Hr, &cmask); });
     const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, Hm, &cmask); });
-    t.run(15);
+    t.run(21);
     const double tr = t.median_us(jr);
     std::printf("graf1 -> graf3, %zu SIFT matches (error: mean px over a 20x20 grid against "
                 "H1to3p)\n",
@@ -354,7 +366,7 @@ void bench_synthetic(double sigma)
         const size_t jt = t.add([&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data()); });
         const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, H, &cmask); });
         const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, H, &cmask); });
-        t.run(11);
+        t.run(15);
         const double tt = t.median_us(jt), tr = t.median_us(jr), tm = t.median_us(jm);
         std::printf("  %3d%% %9.1f %9.1f %9.1f %6.2f %6.2f | %7.3f %7.3f %7.3f %7.3f %8.3f | "
                     "%6.4f %6.4f\n",
