@@ -470,8 +470,9 @@ static int refit_until_stable(tvg__consensus *c, double *out)
         if (m < (size_t)c->model->min_support)
             return TVG_EDEGENERATE;
         c->refit_prev = round == 0 ? NULL : prev;
+        c->refit_start = start;
         st = c->model->refit(c, c->mask, out, c->d2);
-        c->refit_prev = NULL;
+        c->refit_prev = c->refit_start = NULL;
         if (st != TVG_OK)
             return st;
         memcpy(prev, out, sizeof prev);

@@ -15,7 +15,8 @@
    - refit is called first on the points within the inlier threshold of the settled basin, then
      on those of its own previous result until the set is stable; the model returned to the
      caller is the refit of exactly the returned inliers. c->refit_prev is NULL in the first
-     round and the previous round's refit after it; an iterative refit may start from it. The d2
+     round and the previous round's refit after it, c->refit_start the settled basin's model; an
+     iterative refit may start from them. The d2
      it writes decide the inliers (d2 < t2): they must be the scoring distance of residuals, or
      one that agrees with it. (0.1: refit was also used for the basin rounds, at the scoring
      threshold, and its last result was returned with the points within the inlier threshold.)
@@ -85,6 +86,9 @@ struct tvg__consensus {
     /* during the final refit: NULL in its first round, else the previous round's refit (the
        model as returned to the caller), from which an iterative refit may start */
     const double *refit_prev;
+    /* during the final refit: the settled basin's model (normalised, as residuals takes it),
+       from which an iterative refit may start its first round */
+    const double *refit_start;
     /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
     double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
 };

@@ -254,15 +254,18 @@ static int fit(const tvg__consensus *c, const unsigned char *mask, double *h)
     return TVG_OK;
 }
 
-/* FNS from the previous round's H (pixels): the few points that entered or left the inlier set
-   move the minimum little, so it converges in an iteration or two instead of starting over from
-   HyperLS. It ends at the same minimum of the Sampson cost, to FNS's tolerance. */
-static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, const double *prev,
-                    double Hp[9])
+/* FNS from a nearby start instead of from HyperLS: the previous round's H (pixels), where the few
+   points that entered or left the inlier set move the minimum little, or in the first round the
+   settled basin's model (normalised). It converges in fewer iterations, to the same minimum of
+   the Sampson cost, to FNS's tolerance. */
+static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, double Hp[9])
 {
     double hn[9];
     int iterations, st;
-    if (!tvg__h_to_normalised(prev, o->f0, hn))
+    if (c->refit_prev) {
+        if (!tvg__h_to_normalised(c->refit_prev, o->f0, hn))
+            return TVG_EDEGENERATE;
+    } else if (!tvg__h_to_normalised(c->refit_start, 1.0, hn))
         return TVG_EDEGENERATE;
     st = tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, &iterations);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
@@ -281,8 +284,8 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     const size_t m = tvg__consensus_gather(c, mask);
     double Hp[9], hn[9];
     int iterations, st;
-    if (c->refit_prev && ctx->refine_method == TVG_HOMOGRAPHY_FNS)
-        st = fns_warm(c, &ctx->hopt, m, c->refit_prev, Hp);
+    if ((c->refit_prev || c->refit_start) && ctx->refine_method == TVG_HOMOGRAPHY_FNS)
+        st = fns_warm(c, &ctx->hopt, m, Hp);
     else
         st = tvg__homography_fit(c->g1, c->g2, m, ctx->refine_method, &ctx->hopt, Hp, NULL,
                                  &iterations);
