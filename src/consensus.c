@@ -94,8 +94,9 @@ static size_t rng_below(uint64_t s[4], size_t n)
 /* A good model is one worth refining: the test is designed for the inlier ratio of the best raw
    sample times this share, not for the best model's, since a raw sample of the right basin has
    far fewer inliers than its refinement, and the search relies on refining such samples. With
-   eps the best model's own ratio, graf1 -> graf3 lost its true plane for 72 of 400 seeds; with
-   shares 0.3, 0.4, 0.5 for 0, 0, 1 (0.4: 12 % less time than 0.3). */
+   eps the best model's own ratio (and the points in the caller's order), graf1 -> graf3 lost its
+   true plane for 72 of 400 seeds; with shares 0.3, 0.4, 0.5 for 0, 0, 1 (0.4: 12 % less time
+   than 0.3). */
 #define SPRT_EPS_SHARE 0.4
 #define SPRT_DELTA0 0.01 /* inlier ratio of a bad model before one is measured */
 

@@ -121,8 +121,9 @@ static int degenerate(const tvg__consensus *c, const double *s1, const double *s
 /* ---- the quick fit of local optimisation: no LAPACK ---------------------------------------- */
 /* Local optimisation fits at most this many points of its mask: the first ones, a random subset
    since the engine keeps the points in random order. The fit only has to find the basin and the
-   inliers; the final refit, on all of them, is the accurate one. */
-#define LO_POINTS 256
+   inliers; the final refit, on all of them, is the accurate one. graf1 -> graf3, 400 seeds: all
+   in the true plane's basin with 128 (0.427-0.484 px, 5 % less time) and with 256 (0.427-0.439). */
+#define LO_POINTS 128
 
 /* M = sum over the chosen points of r1 r1^T + r2 r2^T, the first two rows of the DLT system
    x2 x (h x1) = 0: with a = (x, y, 1), r1 = (0, -a, v a), r2 = (a, 0, -u a), so that M is made of
