@@ -1,13 +1,18 @@
 /* SPDX-License-Identifier: MIT */
 /* Sample consensus (SPEC.md section 7). Samples are scored by MSAC, the truncated quadratic cost
-   sum min(d^2, T^2), which ranks models by how well their inliers fit and not only by how many
-   there are; near-best samples are refined on their inliers (local optimisation); the final
-   inliers are refitted with the model's refit and re-evaluated until the set is stable. */
+   sum min(d^2, T^2) at half the inlier threshold, which ranks models by how well their inliers
+   fit and not only by how many there are; bad models are rejected early by a sequential
+   probability ratio test over the points in a random order; near-best samples outside the best
+   model's basin are refined on their inliers (local optimisation, LAPACK-free quick fits); the
+   basin of the best model is settled at the scoring threshold, then the points within the inlier
+   threshold are refitted with the model's refit and re-evaluated until the set is stable, so that
+   the returned model is the refit of exactly the returned inliers. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "consensus.h"
+#include "simd.h"
 #include "tvg.h"
 
 /* ---- a generator of its own (xoshiro256**, seeded by splitmix64): no rand(), no global state */
@@ -52,16 +57,104 @@ static size_t rng_below(uint64_t s[4], size_t n)
    that agree with each other a few pixels from the true homography wins a plain 3 px consensus;
    at half the threshold the true plane's matches outweigh it (SPEC.md section 7). */
 #define SCORE_FRACTION 0.5
-/* Local optimisation runs from every sample whose cost is within this factor of the best sample
-   so far: graf1 -> graf3 reached the true plane (0.58 px) for 400 of 400 seeds with 1.5, 399 with
-   1.2, 95 with 1.0 (only strictly better samples). */
-#define LO_MARGIN 1.5
-#define LO_ROUNDS 4    /* local optimisation: refits while the cost decreases */
-#define REFIT_ROUNDS 8 /* final refit: re-evaluations until the inlier set is stable */
-/* MSAC sums stop once a model's cost passes the bail-out, tested every BLOCK points. */
-#define BLOCK 32
+/* Local optimisation runs from every sample whose MSAC gain (n T^2 - cost) is at least this share
+   of the best sample's so far, not only from samples better than the best: a raw sample rarely
+   beats a refined model, and the basin of the true plane of graf1 -> graf3 is found only by
+   refining many near-best samples (with a cost margin of 1.5, 1.2, 1.0 the true plane was
+   reached for 400, 399, 95 of 400 seeds in 0.1). A share of the gain, unlike a factor on the
+   cost, lets the bail-out reject bad models when the inliers' noise is close to T: their cost is
+   then close to that of calling every point an outlier. With 0.3 and the rules below: 400 of 400
+   seeds, 0.427-0.439 px. */
+#define LO_GAIN 0.3
+/* A sample whose inliers are at least this share of the best model's inliers is not refined
+   (unless it is the best sample yet): its refinement would find the best model's basin again.
+   0.5 lost the true plane of graf1 -> graf3 for 24 of 400 seeds, and so did a test of the shared
+   points within the inlier threshold (31 of 400): models of the plane and of the plane with the
+   cluster beside it share most of those. */
+#define SAME_BASIN 0.8
+#define LO_ROUNDS 4 /* local optimisation: refits while the cost decreases by ... */
+/* ... at least this share per round (stopping below it: 5 % less time on graf1 -> graf3 and on
+   the synthetic sets of make bench, the same results on graf for 400 seeds) */
+#define LO_TOL 1e-2
+#define REFIT_ROUNDS 8 /* basin and final refit: re-evaluations until the inlier set is stable */
+/* Scoring tests the bail-out and the SPRT every BLOCK points. */
+#define BLOCK 16
+
+/* ---- early rejection of bad models: SPRT ------------------------------------------------- */
+/* The sequential probability ratio test of Matas and Chum ("Randomized RANSAC with sequential
+   probability ratio test", ICCV 2005; Chum and Matas, "Optimal randomized RANSAC", PAMI 2008):
+   the points are read in order, each within the scoring threshold multiplies the likelihood
+   ratio by delta / eps, each outside it by (1 - delta) / (1 - eps), where eps is the inlier
+   ratio of a good model (the best so far) and delta that of a bad one (the mean over the models
+   scored); the model is rejected once the ratio passes A. A is the optimum of the PAMI paper,
+   A = K + 1 + log A with K = t_M C / m_S, C the Kullback-Leibler divergence of the two Bernoulli
+   models, t_M the time of a sample's solution in point evaluations and m_S models per sample. */
+#define SPRT_TM 200.0 /* the papers' measurement for the homography */
+#define SPRT_EPS0 0.1 /* inlier ratio of a good model before one is found */
+/* A good model is one worth refining: the test is designed for the inlier ratio of the best raw
+   sample times this share, not for the best model's, since a raw sample of the right basin has
+   far fewer inliers than its refinement, and the search relies on refining such samples. With
+   eps the best model's own ratio (and the points in the caller's order), graf1 -> graf3 lost its
+   true plane for 72 of 400 seeds; with shares 0.3, 0.4, 0.5 for 0, 0, 1 (0.4: 12 % less time
+   than 0.3). */
+#define SPRT_EPS_SHARE 0.4
+#define SPRT_DELTA0 0.01 /* inlier ratio of a bad model before one is measured */
+
+static void sprt_design(tvg__consensus *c)
+{
+    const double e = c->sprt_eps, d = c->sprt_delta;
+    double C, K, A;
+    int k;
+    if (!(d < e)) { /* the test cannot tell the models apart: never reject */
+        c->sprt_log_in = c->sprt_log_out = 0;
+        c->sprt_log_a = HUGE_VAL;
+        return;
+    }
+    C = (1 - d) * log((1 - d) / (1 - e)) + d * log(d / e);
+    K = SPRT_TM * C / (c->model->models_per_sample > 0 ? c->model->models_per_sample : 1.0);
+    A = K + 1;
+    for (k = 0; k < 10; k++)
+        A = K + 1 + log(A);
+    c->sprt_log_in = log(d / e);
+    c->sprt_log_out = log((1 - d) / (1 - e));
+    c->sprt_log_a = log(A);
+}
+
+/* A bad model's inlier ratio joins the running mean of delta. */
+static void sprt_update_delta(tvg__consensus *c, double ratio)
+{
+    const double d = (c->sprt_delta * c->sprt_models + ratio) / (c->sprt_models + 1);
+    c->sprt_models += 1;
+    if (fabs(d - c->sprt_delta) > 0.05 * c->sprt_delta) {
+        c->sprt_delta = d < 1e-4 ? 1e-4 : d;
+        sprt_design(c);
+    } else
+        c->sprt_delta = d;
+}
 
 /* ---- state ---------------------------------------------------------------------------------- */
+/* The points in a random order (Fisher-Yates, from the seed) into q1, q2, which become c->p1 and
+   c->p2: the SPRT assumes that whether a point fits a model is independent of its place, and
+   matches come ordered (by position, scale or strength), so that a model good in one region
+   would otherwise meet its outliers in a run. c->order[k] is the caller's index of point k. */
+static void permute(tvg__consensus *c, const double *p1, const double *p2, double *q1, double *q2)
+{
+    size_t i;
+    for (i = 0; i < c->n; i++)
+        c->order[i] = i;
+    for (i = c->n - 1; i > 0; i--) {
+        const size_t j = rng_below(c->rng, i + 1), t = c->order[i];
+        c->order[i] = c->order[j];
+        c->order[j] = t;
+    }
+    for (i = 0; i < c->n; i++) {
+        memcpy(q1 + 2 * i, p1 + 2 * c->order[i], 2 * sizeof *q1);
+        memcpy(q2 + 2 * i, p2 + 2 * c->order[i], 2 * sizeof *q2);
+    }
+    c->p1 = q1;
+    c->p2 = q2;
+}
+
 static int state_init(tvg__consensus *c, const tvg__model *model, const void *model_ctx,
                       const double *p1, const double *p2, size_t n, double f0, const tvg__ropt *o)
 {
@@ -70,23 +163,27 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     uint64_t seed = o->seed;
     size_t i;
     memset(c, 0, sizeof *c);
-    c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
-    c->mask = malloc(n);
-    if (!c->x1 || !c->mask)
+    c->x1 = malloc(12 * n * sizeof *c->x1 + n * sizeof *c->d2);
+    c->mask = malloc(3 * n);
+    c->order = malloc(n * sizeof *c->order);
+    if (!c->x1 || !c->mask || !c->order)
         return TVG_ENOMEM;
+    c->mask2 = c->mask + n;
+    c->best_mask = c->mask + 2 * n;
     c->x2 = c->x1 + 2 * n;
     c->g1 = c->x1 + 4 * n;
     c->g2 = c->x1 + 6 * n;
     c->d2 = c->x1 + 8 * n;
     c->model = model;
     c->model_ctx = model_ctx;
-    c->p1 = p1;
-    c->p2 = p2;
     c->n = n;
     c->f0 = f0;
+    for (i = 0; i < 4; i++)
+        c->rng[i] = splitmix(&seed);
+    permute(c, p1, p2, c->x1 + 9 * n, c->x1 + 11 * n);
     for (i = 0; i < 2 * n; i++) {
-        c->x1[i] = p1[i] * s;
-        c->x2[i] = p2[i] * s;
+        c->x1[i] = c->p1[i] * s;
+        c->x2[i] = c->p2[i] * s;
     }
     for (i = 0; i < n; i++) {
         mx += c->x1[2 * i];
@@ -102,9 +199,12 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->ts2 = c->t2 * SCORE_FRACTION * SCORE_FRACTION;
     c->confidence = o->confidence;
     c->max_trials = o->max_trials;
-    for (i = 0; i < 4; i++)
-        c->rng[i] = splitmix(&seed);
-    c->best_cost = c->best_raw = HUGE_VAL;
+    c->best_cost = HUGE_VAL;
+    c->best_gain = 0;
+    c->sprt_eps = SPRT_EPS0;
+    c->sprt_delta = SPRT_DELTA0;
+    c->sprt_models = 1;
+    sprt_design(c);
     c->need = (double)o->max_trials;
     return TVG_OK;
 }
@@ -113,6 +213,7 @@ static void state_free(tvg__consensus *c)
 {
     free(c->x1);
     free(c->mask);
+    free(c->order);
 }
 
 size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
@@ -128,29 +229,55 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
 }
 
 /* ---- scoring -------------------------------------------------------------------------------- */
-/* MSAC cost of model m and its inlier count; +inf once the sum passes `bail`, as the cost only
-   grows and such a model will not be used. */
-static double msac(const tvg__consensus *c, const double *m, double bail, size_t *count)
+/* The score of a model: its MSAC cost at the scoring threshold and the points within it. */
+typedef struct score {
+    double cost;
+    size_t count;
+} score;
+
+/* Scores model m into *sc and, when mask is not NULL, flags each point: bit 0 within the scoring
+   threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero, the points
+   within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
+   the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
+   sprt, once the sequential probability ratio test says the model is bad. */
+static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
+                score *sc)
 {
-    double d2[BLOCK], cost = 0;
+    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
+    double d2[BLOCK + 1], cost = 0, log_lambda = 0;
     size_t i, k, cnt = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
+        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
+        size_t in_block;
         c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
-        for (k = 0; k < len; k++) {
-            if (d2[k] < c->ts2) {
-                cost += d2[k];
-                cnt++;
-            } else
-                cost += c->ts2;
+        for (k = len; k % TVG__LANES; k++)
+            d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
+        for (k = 0; k < len; k += TVG__LANES) {
+            const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
+            const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
+            vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
+            vin += TVG__SELECT(in, one);
         }
-        if (len == BLOCK && cost > bail) {
-            *count = cnt;
-            return HUGE_VAL;
+        in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+        cnt += in_block;
+        /* the padded lane was counted as an outlier at ts2: take it out again */
+        cost += TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
+                (double)(len % TVG__LANES) * c->ts2;
+        if (mask)
+            for (k = 0; k < len; k++)
+                mask[i + k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
+        log_lambda += (double)in_block * c->sprt_log_in +
+                      (double)(len - in_block) * c->sprt_log_out;
+        if (cost > bail || (sprt && log_lambda > c->sprt_log_a)) {
+            if (sprt)
+                sprt_update_delta(c, (double)cnt / (double)(i + len));
+            return 0;
         }
     }
-    *count = cnt;
-    return cost;
+    sc->cost = cost;
+    sc->count = cnt;
+    return 1;
 }
 
 /* mask = the points within the scoring threshold of m. */
@@ -162,10 +289,11 @@ static void mask_below(tvg__consensus *c, const double *m)
         c->mask[i] = c->d2[i] < c->ts2;
 }
 
-/* Trials needed for `confidence` of one all-inlier sample at inlier ratio w. */
-static double trials_needed(double w, int sample_size, double confidence)
+/* Trials needed for `confidence` of one all-inlier sample at inlier ratio w that the SPRT of
+   threshold exp(log_a) keeps (it rejects a good model with probability at most 1 / A). */
+static double trials_needed(double w, int sample_size, double confidence, double log_a)
 {
-    double p = 1;
+    double p = 1 - exp(-log_a);
     int k;
     for (k = 0; k < sample_size; k++)
         p *= w;
@@ -195,49 +323,84 @@ static void draw_sample(tvg__consensus *c, double *s1, double *s2)
     }
 }
 
-/* Refit on the inliers (the model's quick fit; the final refit is the accurate one) while the
-   cost decreases; the result replaces the best model if it is better. */
-static void local_optimise(tvg__consensus *c, const double *m, double cost, size_t count)
+/* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
+   accurate one) while the scoring cost decreases; the result replaces the best model if it is
+   better. Fitting the points within half the threshold instead (a truncated sample of the noise,
+   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. On
+   entry c->mask holds the flags of m (msac). */
+static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
-    double hc[TVG__MODEL_MAX], cc = cost;
-    size_t kc = count;
+    double hc[TVG__MODEL_MAX];
+    unsigned char *cur = c->mask, *next = c->mask2;
+    score sc = *raw;
     int round;
     memcpy(hc, m, sizeof hc);
-    for (round = 0; round < LO_ROUNDS && kc >= (size_t)c->model->min_support; round++) {
-        double hl[TVG__MODEL_MAX], cl;
-        size_t c2;
-        mask_below(c, hc);
-        if (c->model->fit(c, c->mask, hl) != TVG_OK)
+    for (round = 0; round < LO_ROUNDS && sc.count >= (size_t)c->model->min_support; round++) {
+        double hl[TVG__MODEL_MAX];
+        score sl;
+        unsigned char *t;
+        int small;
+        memcpy(hl, hc, sizeof hl);
+        if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        cl = msac(c, hl, HUGE_VAL, &c2);
-        if (!(cl < cc))
+        if (!msac(c, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
             break;
-        cc = cl;
-        kc = c2;
+        small = sl.cost > (1 - LO_TOL) * sc.cost;
+        sc = sl;
         memcpy(hc, hl, sizeof hl);
+        t = cur;
+        cur = next;
+        next = t;
+        if (small)
+            break;
     }
-    if (cc < c->best_cost) {
-        c->best_cost = cc;
-        c->best_count = kc;
+    if (sc.cost < c->best_cost) {
+        c->best_cost = sc.cost;
+        c->best_count = sc.count;
         memcpy(c->best, hc, sizeof hc);
+        memcpy(c->best_mask, cur, c->n);
     }
 }
 
-/* Scores a model of a sample and, when it is within LO_MARGIN of the best sample so far,
+/* 1 when the raw sample's inliers (c->mask) are mostly inliers of the best model: its
+   refinement would end in the best model's basin again. */
+static int in_best_basin(const tvg__consensus *c, const score *sc)
+{
+    size_t i, shared = 0;
+    if (c->best_cost == HUGE_VAL)
+        return 0;
+    for (i = 0; i < c->n; i++)
+        shared += c->mask[i] & c->best_mask[i] & 1;
+    return (double)shared >= SAME_BASIN * (double)sc->count;
+}
+
+/* Scores a model of a sample and, when its MSAC gain (n T^2 - cost: what its inliers save over
+   calling every point an outlier) is at least LO_GAIN of the best gain of a sample so far,
    refines it. Every near-best sample is refined, not only those that beat the refined models: a
    raw sample rarely beats a refined model, and the basin of the true plane would never be
    explored once another basin was refined. */
 static void consider(tvg__consensus *c, const double *m)
 {
-    size_t count;
-    const double cost = msac(c, m, LO_MARGIN * c->best_raw, &count);
-    if (!(cost < LO_MARGIN * c->best_raw))
+    const double all_out = (double)c->n * c->ts2;
+    const double bail = all_out - LO_GAIN * c->best_gain;
+    score sc;
+    if (!msac(c, m, bail, 1, c->mask, &sc))
         return;
-    if (cost < c->best_raw)
-        c->best_raw = cost;
-    local_optimise(c, m, cost, count);
+    sprt_update_delta(c, (double)sc.count / (double)c->n);
+    if (!(all_out - sc.cost > 0))
+        return;
+    if (all_out - sc.cost > c->best_gain) {
+        c->best_gain = all_out - sc.cost;
+        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)c->n;
+        sprt_design(c);
+    } else if (in_best_basin(c, &sc))
+        return;
+    local_optimise(c, m, &sc);
+    /* the inlier ratio at the scoring threshold: the share of points whose samples lead to the
+       basin; the ratio at the inlier threshold stopped the search before the true plane of
+       graf1 -> graf3 was found for 41 of 400 seeds */
     c->need = trials_needed((double)c->best_count / (double)c->n, c->model->sample_size,
-                            c->confidence);
+                            c->confidence, c->sprt_log_a);
 }
 
 static int search(tvg__consensus *c)
@@ -257,49 +420,85 @@ static int search(tvg__consensus *c)
     return trial;
 }
 
-/* The final refit on the points within the scoring threshold of the best model, re-evaluated
-   until that set no longer changes. Refitting on everything within `threshold` instead lets an
-   off-plane cluster pull the fit back into the wrong basin (graf1 -> graf3: 1.8 px instead of
-   0.4-0.6 px for 12 of 30 seeds). c->d2 ends with the distances from out. */
-static int refit_until_stable(tvg__consensus *c, double *out)
+/* The basin of the final model: the quick fit on the points within the scoring threshold of the
+   best model, re-evaluated until that set no longer changes. Refitting on everything within
+   `threshold` from the search's best model instead lets an off-plane cluster pull the fit back
+   into the wrong basin (graf1 -> graf3: 1.8 px instead of 0.4-0.6 px for 12 of 30 seeds).
+   Leaves in m the last model whose cost did not increase. */
+static void settle_basin(tvg__consensus *c, double *m)
 {
-    size_t i, m;
-    int round, st;
-    mask_below(c, c->best);
+    double cost = c->best_cost;
+    int round;
+    memcpy(m, c->best, sizeof c->best);
     for (round = 0; round < REFIT_ROUNDS; round++) {
         double fitted[TVG__MODEL_MAX];
+        size_t i, changed = 0;
+        score sf;
+        mask_below(c, m);
+        memcpy(fitted, m, sizeof fitted);
+        if (c->model->fit(c, c->mask, fitted) != TVG_OK)
+            break;
+        if (!msac(c, fitted, cost, 0, NULL, &sf))
+            break;
+        c->model->residuals(fitted, c->x1, c->x2, c->n, c->d2);
+        for (i = 0; i < c->n; i++)
+            changed += (c->d2[i] < c->ts2) != c->mask[i];
+        memcpy(m, fitted, sizeof fitted);
+        cost = sf.cost;
+        if (changed == 0)
+            break;
+    }
+}
+
+/* The final model: the model's refit of the points within `threshold` of the previous model,
+   starting from the settled basin, until the set no longer changes. So out is the refit of
+   exactly the points of c->mask, and c->mask those within `threshold` of out (of the previous
+   iterate, if the set has not settled in REFIT_ROUNDS). c->d2 ends with the distances from
+   out. Fitting the full set and not the scoring set matters for accuracy: the points within half
+   the threshold are a truncated sample of the noise (2/3 of the inliers at sigma = threshold /
+   3), and their fit is 1.2-2.9x less accurate than that of all the inliers. */
+static int refit_until_stable(tvg__consensus *c, double *out)
+{
+    double start[TVG__MODEL_MAX], prev[TVG__MODEL_MAX];
+    size_t i, m;
+    int round, st;
+    settle_basin(c, start);
+    c->model->residuals(start, c->x1, c->x2, c->n, c->d2);
+    for (i = 0; i < c->n; i++)
+        c->mask[i] = c->d2[i] < c->t2;
+    for (round = 0; round < REFIT_ROUNDS; round++) {
         size_t changed = 0;
         for (i = 0, m = 0; i < c->n; i++)
             m += c->mask[i];
         if (m < (size_t)c->model->min_support)
             return TVG_EDEGENERATE;
-        st = c->model->refit(c, c->mask, fitted, c->d2);
+        c->refit_prev = round == 0 ? NULL : prev;
+        c->refit_start = start;
+        st = c->model->refit(c, c->mask, out, c->d2);
+        c->refit_prev = c->refit_start = NULL;
         if (st != TVG_OK)
             return st;
-        for (i = 0; i < c->n; i++) {
-            const unsigned char in = c->d2[i] < c->ts2;
-            changed += in != c->mask[i];
-            c->mask[i] = in;
-        }
-        memcpy(out, fitted, sizeof fitted);
-        if (changed == 0)
+        memcpy(prev, out, sizeof prev);
+        for (i = 0; i < c->n; i++)
+            changed += (c->d2[i] < c->t2) != c->mask[i];
+        if (changed == 0 || round + 1 == REFIT_ROUNDS)
             break;
+        for (i = 0; i < c->n; i++)
+            c->mask[i] = c->d2[i] < c->t2;
     }
     return TVG_OK;
 }
 
-/* The inliers are those within `threshold` of the final model. */
+/* The inliers are the points out was fitted to; their RMS distance from out. */
 static size_t final_inliers(tvg__consensus *c, double *rms)
 {
     double sum = 0;
     size_t i, n_in = 0;
-    for (i = 0; i < c->n; i++) {
-        c->mask[i] = c->d2[i] < c->t2;
+    for (i = 0; i < c->n; i++)
         if (c->mask[i]) {
             n_in++;
             sum += c->d2[i];
         }
-    }
     *rms = n_in ? c->f0 * sqrt(sum / (double)n_in) : 0;
     return n_in;
 }
@@ -324,8 +523,11 @@ int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const dou
     }
     if (st == TVG_OK) {
         memcpy(out, fitted, sizeof fitted);
-        if (mask_out)
-            memcpy(mask_out, c.mask, n);
+        if (mask_out) {
+            size_t i;
+            for (i = 0; i < n; i++)
+                mask_out[c.order[i]] = c.mask[i];
+        }
         res->trials = trials;
         res->n_inliers = n_in;
         res->inlier_rms = rms;
