@@ -227,6 +227,18 @@ typedef struct tvg_robust_options {
     uint64_t seed;         /* random generator seed: the same seed and data give the same result */
     int32_t refine_method; /* TVG_HOMOGRAPHY_* fitted to the final inliers, default FNS */
     int32_t reserved;      /* must be 0 */
+    /* ---- since 0.2 (a struct of 0.1's size, struct_size == offsetof(..., quality), is read as
+       if this were NULL) ---- */
+    /* Match qualities, n values in the caller's order, higher = more likely an inlier (for SIFT
+       matches, e.g. minus the ratio of the best to the second-best descriptor distance; only
+       their order matters), or NULL (default): uniform sampling. Given, the samples are drawn
+       PROSAC's way (Chum and Matas, "Matching with PROSAC -- progressive sample consensus",
+       CVPR 2005) from a growing set of the best-ranked matches (ties broken by index), uniform
+       over all matches from max_trials samples on, and the search also stops once the best
+       model's inlier ratio within a set of top-ranked matches, at a size where its support is
+       not random, gives the confidence. Read during the call only, never kept; NaN/Inf values
+       are TVG_EINVAL. The same for every function that takes these options. */
+    const double *quality;
 } tvg_robust_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Since 0.1. */
@@ -262,7 +274,8 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
  * @param[out] H      9 doubles as in tvg_homography_estimate.
  * @param[out] inlier_mask  n bytes (1 = inlier), or NULL.
  * @param[out] res    details, or NULL.
- * @return TVG_OK; TVG_EINVAL (NULL, n < 4, NaN/Inf, bad options); TVG_ESIZE; TVG_EDEGENERATE when
+ * @return TVG_OK; TVG_EINVAL (NULL, n < 4, NaN/Inf points or qualities, bad options); TVG_ESIZE;
+ *         TVG_EDEGENERATE when
  *         no model is supported by at least 8 correspondences (no inliers, all-degenerate data);
  *         TVG_ENOMEM. Deterministic for a given seed (the seed also sets the order in which the
  *         points are scored); no global state. Thread-safe. Since 0.1.

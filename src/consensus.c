@@ -6,7 +6,8 @@
    model's basin are refined on their inliers (local optimisation, LAPACK-free quick fits); the
    basin of the best model is settled at the scoring threshold, then the points within the inlier
    threshold are refitted with the model's refit and re-evaluated until the set is stable, so that
-   the returned model is the refit of exactly the returned inliers. */
+   the returned model is the refit of exactly the returned inliers. With match qualities the
+   samples are drawn PROSAC's way from the best-ranked matches first. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -132,6 +133,121 @@ static void sprt_update_delta(tvg__consensus *c, double ratio)
         c->sprt_delta = d;
 }
 
+/* ---- PROSAC ------------------------------------------------------------------------------- */
+/* Chum and Matas, "Matching with PROSAC -- progressive sample consensus", CVPR 2005. With T_N
+   samples in all, T_n = T_N C(n, m) / C(N, m) of them would come from the n best-ranked points
+   alone (m = sample size); the growth function T'_{n+1} = T'_n + ceil(T_{n+1} - T_n), T'_m = 1,
+   says after how many samples the set grows from n to n + 1 (section 2.3). The sample t is point
+   n (0-based: n - 1) with m - 1 others of the first n - 1 while t <= T'_n, then m of the first
+   n. Here T_N = max_trials, so that the last sample is drawn from all points: with
+   uninformative qualities the search degrades towards uniform sampling. */
+#define PROSAC_PSI 0.05 /* non-randomness: the chance that a wrong model's support passes */
+
+/* Ranks from qualities: point k of the engine's order is the caller's order[k]; rank[r] is the
+   point of rank r, by decreasing quality and, among equal ones, increasing caller index, so that
+   the ranks do not depend on the seed. */
+typedef struct ranked {
+    double q;
+    size_t caller, point;
+} ranked;
+
+static int by_rank(const void *a, const void *b)
+{
+    const ranked *x = a, *y = b;
+    if (x->q != y->q)
+        return x->q > y->q ? -1 : 1;
+    return x->caller < y->caller ? -1 : x->caller > y->caller;
+}
+
+static int prosac_init(tvg__consensus *c, const double *quality)
+{
+    const int m = c->model->sample_size;
+    ranked *r = malloc(c->n * sizeof *r);
+    size_t i;
+    int k;
+    if (!r)
+        return TVG_ENOMEM;
+    for (i = 0; i < c->n; i++) {
+        r[i].q = quality[c->order[i]];
+        r[i].caller = c->order[i];
+        r[i].point = i;
+    }
+    qsort(r, c->n, sizeof *r, by_rank);
+    for (i = 0; i < c->n; i++)
+        c->rank[i] = r[i].point;
+    free(r);
+    c->prosac_n = (size_t)m < c->n ? (size_t)m : c->n;
+    c->prosac_tn = (double)c->max_trials;
+    for (k = 0; k < m; k++)
+        c->prosac_tn *= (double)(m - k) / (double)(c->n - (size_t)k);
+    c->prosac_tn_prime = 1;
+    c->prosac_need = HUGE_VAL;
+    c->prosac_cost = HUGE_VAL;
+    return TVG_OK;
+}
+
+/* count distinct indices below `below` (count <= below). */
+static void draw_distinct(uint64_t rng[4], size_t below, int count, size_t *idx)
+{
+    int k, j;
+    for (k = 0; k < count; k++) {
+        int again;
+        do {
+            idx[k] = rng_below(rng, below);
+            again = 0;
+            for (j = 0; j < k; j++)
+                again |= idx[j] == idx[k];
+        } while (again);
+    }
+}
+
+/* The points of sample t (1-based), growing the set first when T'_n has been reached. */
+static void prosac_draw(tvg__consensus *c, int t, size_t *idx)
+{
+    const int m = c->model->sample_size;
+    const size_t mm = (size_t)m;
+    int k;
+    if (c->prosac_n < c->n && t > c->prosac_tn_prime) {
+        const double next = c->prosac_tn * (double)(c->prosac_n + 1) /
+                            (double)(c->prosac_n + 1 - mm);
+        c->prosac_tn_prime += ceil(next - c->prosac_tn);
+        c->prosac_tn = next;
+        c->prosac_n++;
+    }
+    if (t >= c->max_trials)
+        c->prosac_n = c->n;
+    if (t > c->prosac_tn_prime || t >= c->max_trials || c->prosac_n == mm)
+        draw_distinct(c->rng, c->prosac_n, m, idx);
+    else {
+        draw_distinct(c->rng, c->prosac_n - 1, m - 1, idx);
+        idx[m - 1] = c->prosac_n - 1;
+    }
+    for (k = 0; k < m; k++)
+        idx[k] = c->rank[idx[k]];
+}
+
+/* The fewest points among n that a wrong model is unlikely (below PROSAC_PSI) to have within
+   the scoring threshold: its m sample points and the upper tail of the binomial count of the
+   n - m others at a bad model's inlier ratio beta (the SPRT's running delta; section 2.2,
+   the non-randomness constraint), with the normal approximation when the count's mean is large. */
+static size_t random_support(size_t n, int m, double beta)
+{
+    const size_t r = n - (size_t)m;
+    const double log_p0 = (double)r * log1p(-beta);
+    double p, cdf;
+    size_t j;
+    if (log_p0 < -500) {
+        const double mu = (double)r * beta, sd = sqrt(mu * (1 - beta));
+        return (size_t)m + (size_t)ceil(mu + 1.645 * sd + 0.5);
+    }
+    p = cdf = exp(log_p0);
+    for (j = 0; j < r && 1 - cdf >= PROSAC_PSI; j++) {
+        p *= (double)(r - j) / (double)(j + 1) * beta / (1 - beta);
+        cdf += p;
+    }
+    return (size_t)m + j + 1;
+}
+
 /* ---- state ---------------------------------------------------------------------------------- */
 /* The points in a random order (Fisher-Yates, from the seed) into q1, q2, which become c->p1 and
    c->p2: the SPRT assumes that whether a point fits a model is independent of its place, and
@@ -166,7 +282,8 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->x1 = malloc(12 * n * sizeof *c->x1 + n * sizeof *c->d2);
     c->mask = malloc(3 * n);
     c->order = malloc(n * sizeof *c->order);
-    if (!c->x1 || !c->mask || !c->order)
+    c->rank = o->quality ? malloc(n * sizeof *c->rank) : NULL;
+    if (!c->x1 || !c->mask || !c->order || (o->quality && !c->rank))
         return TVG_ENOMEM;
     c->mask2 = c->mask + n;
     c->best_mask = c->mask + 2 * n;
@@ -206,7 +323,7 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->sprt_models = 1;
     sprt_design(c);
     c->need = (double)o->max_trials;
-    return TVG_OK;
+    return o->quality ? prosac_init(c, o->quality) : TVG_OK;
 }
 
 static void state_free(tvg__consensus *c)
@@ -214,6 +331,7 @@ static void state_free(tvg__consensus *c)
     free(c->x1);
     free(c->mask);
     free(c->order);
+    free(c->rank);
 }
 
 size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
@@ -305,22 +423,45 @@ static double trials_needed(double w, int sample_size, double confidence, double
 }
 
 /* ---- the search ----------------------------------------------------------------------------- */
-/* A minimal sample of distinct points, normalised. */
-static void draw_sample(tvg__consensus *c, double *s1, double *s2)
+/* Minimal sample t (1-based) of distinct points, normalised: uniform, or PROSAC's. */
+static void draw_sample(tvg__consensus *c, int t, double *s1, double *s2)
 {
     size_t idx[TVG__SAMPLE_MAX];
-    int k, j;
+    int k;
+    if (c->rank)
+        prosac_draw(c, t, idx);
+    else
+        draw_distinct(c->rng, c->n, c->model->sample_size, idx);
     for (k = 0; k < c->model->sample_size; k++) {
-        int again;
-        do {
-            idx[k] = rng_below(c->rng, c->n);
-            again = 0;
-            for (j = 0; j < k; j++)
-                again |= idx[j] == idx[k];
-        } while (again);
         memcpy(s1 + 2 * k, c->x1 + 2 * idx[k], 2 * sizeof *s1);
         memcpy(s2 + 2 * k, c->x2 + 2 * idx[k], 2 * sizeof *s2);
     }
+}
+
+/* PROSAC's stopping rule (section 2.2, maximality): the trials the confidence needs at the best
+   model's inlier ratio within the n best-ranked points, for the n that needs fewest among those
+   where the model's support is not random (and at least min_support). The ratio is counted at
+   the scoring threshold, as for the uniform bound. Recomputed only when the best model changed. */
+static double prosac_bound(tvg__consensus *c)
+{
+    double best_ratio = 0;
+    size_t k, in = 0;
+    if (c->best_cost == c->prosac_cost)
+        return c->prosac_need;
+    for (k = 0; k < c->n; k++) {
+        double ratio;
+        in += c->best_mask[c->rank[k]] & 1;
+        ratio = (double)in / (double)(k + 1);
+        if (in >= (size_t)c->model->min_support && ratio > best_ratio &&
+            k + 1 > (size_t)c->model->sample_size &&
+            in >= random_support(k + 1, c->model->sample_size, c->sprt_delta))
+            best_ratio = ratio;
+    }
+    c->prosac_cost = c->best_cost;
+    c->prosac_need = best_ratio > 0 ? trials_needed(best_ratio, c->model->sample_size,
+                                                    c->confidence, c->sprt_log_a)
+                                    : HUGE_VAL;
+    return c->prosac_need;
 }
 
 /* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
@@ -401,6 +542,11 @@ static void consider(tvg__consensus *c, const double *m)
        graf1 -> graf3 was found for 41 of 400 seeds */
     c->need = trials_needed((double)c->best_count / (double)c->n, c->model->sample_size,
                             c->confidence, c->sprt_log_a);
+    if (c->rank) {
+        const double prosac = prosac_bound(c);
+        if (prosac < c->need)
+            c->need = prosac;
+    }
 }
 
 static int search(tvg__consensus *c)
@@ -410,7 +556,7 @@ static int search(tvg__consensus *c)
         double s1[2 * TVG__SAMPLE_MAX], s2[2 * TVG__SAMPLE_MAX];
         double models[TVG__SOLUTIONS_MAX * TVG__MODEL_MAX];
         int k, count;
-        draw_sample(c, s1, s2);
+        draw_sample(c, trial + 1, s1, s2);
         if (c->model->degenerate(c, s1, s2))
             continue;
         count = c->model->solve(s1, s2, models);
@@ -503,6 +649,15 @@ static size_t final_inliers(tvg__consensus *c, double *rms)
     return n_in;
 }
 
+static int finite_all(const double *v, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
 int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const double *p1,
                        const double *p2, size_t n, double f0, const tvg__ropt *o, double *out,
                        unsigned char *mask_out, tvg__consensus_result *res)
@@ -510,7 +665,10 @@ int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const dou
     tvg__consensus c;
     double fitted[TVG__MODEL_MAX], rms = 0;
     size_t n_in = 0;
-    int trials = 0, st = state_init(&c, model, model_ctx, p1, p2, n, f0, o);
+    int trials = 0, st;
+    if (o->quality && !finite_all(o->quality, n))
+        return TVG_EINVAL;
+    st = state_init(&c, model, model_ctx, p1, p2, n, f0, o);
     if (st == TVG_OK) {
         trials = search(&c);
         st = c.best_count < (size_t)model->min_support ? TVG_EDEGENERATE

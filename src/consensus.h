@@ -91,6 +91,13 @@ struct tvg__consensus {
     const double *refit_start;
     /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
     double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
+    /* PROSAC (src/consensus.c), when the caller gave qualities; else rank is NULL. rank[k]: the
+       point of rank k (by decreasing quality); the samples come from the first prosac_n ranks;
+       T_n and T'_n of the growth function; prosac_need: the trials the best model's ratio within
+       a top-ranked set needs (computed for the model of cost prosac_cost) */
+    size_t *rank;
+    size_t prosac_n;
+    double prosac_tn, prosac_tn_prime, prosac_need, prosac_cost;
 };
 
 /* Copies the pixel points of mask into c->g1, c->g2; returns how many. */
@@ -104,7 +111,8 @@ typedef struct tvg__consensus_result {
 
 /* Robust estimation of model from the n validated correspondences p1, p2 (pixels) with scale f0:
    out (the refit's model), mask_out (n bytes, may be NULL) and res are written on TVG_OK only.
-   TVG_EDEGENERATE when no model reaches min_support; TVG_ENOMEM; or the refit's failure. */
+   TVG_EINVAL when o->quality holds a NaN/Inf; TVG_EDEGENERATE when no model reaches
+   min_support; TVG_ENOMEM; or the refit's failure. */
 int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const double *p1,
                        const double *p2, size_t n, double f0, const tvg__ropt *o, double *out,
                        unsigned char *mask_out, tvg__consensus_result *res);

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "correction.h"
@@ -134,6 +135,7 @@ void tvg_robust_options_init(tvg_robust_options *opt)
     opt->seed = 0;
     opt->refine_method = TVG_HOMOGRAPHY_FNS;
     opt->reserved = 0;
+    opt->quality = NULL;
 }
 
 void tvg_robust_result_init(tvg_robust_result *res)
@@ -144,13 +146,18 @@ void tvg_robust_result_init(tvg_robust_result *res)
     res->struct_size = (uint32_t)sizeof *res;
 }
 
+/* The size of tvg_robust_options in 0.1: quality (0.2) is the first field after it. */
+#define ROBUST_OPTIONS_0_1 offsetof(tvg_robust_options, quality)
+
+/* A 0.1 caller's struct ends before quality: it is not read then (NULL, uniform sampling). The
+   qualities themselves need n and are checked by the engine (tvg__consensus_run). */
 int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
 {
     tvg_robust_options d;
     if (!opt) {
         tvg_robust_options_init(&d);
         opt = &d;
-    } else if (opt->struct_size < sizeof *opt)
+    } else if (opt->struct_size < ROBUST_OPTIONS_0_1)
         return TVG_ESIZE;
     if (opt->max_trials < 1 || !isfinite(opt->threshold) || !(opt->threshold > 0) ||
         !(opt->confidence > 0 && opt->confidence < 1) ||
@@ -161,6 +168,7 @@ int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out)
     out->confidence = opt->confidence;
     out->seed = opt->seed;
     out->refine_method = opt->refine_method;
+    out->quality = opt->struct_size >= sizeof *opt ? opt->quality : NULL;
     return TVG_OK;
 }
 

@@ -36,6 +36,7 @@ typedef struct tvg__ropt {
     double threshold, confidence;
     uint64_t seed;
     int refine_method;
+    const double *quality; /* the caller's n match qualities, or NULL (0.2) */
 } tvg__ropt;
 int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out);
 int tvg__robust_result_check(const tvg_robust_result *res);
