@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Robust homography on synthetic data with a known H and outliers. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -247,6 +248,175 @@ START_TEST(test_same_seed_same_result)
 }
 END_TEST
 
+/* ---- PROSAC: match qualities ------------------------------------------------------------------ */
+/* Qualities of the matches: informative (inliers uniform in [0.5, 1.5), outliers in [0, 1), so
+   that the distributions overlap), adversarial (the outliers' above the inliers') or constant. */
+enum { Q_INFORMATIVE, Q_ADVERSARIAL, Q_CONSTANT };
+static void qualities(sim_rng *r, int kind, const unsigned char *truth, double *q)
+{
+    int i;
+    for (i = 0; i < NB; i++) {
+        const double u = sim_uniform(r);
+        q[i] = kind == Q_CONSTANT ? 1.0 : u + ((kind == Q_INFORMATIVE) == (truth[i] != 0)) * 0.5;
+    }
+}
+
+/* One call on a dataset_big set: its status, trials (max_trials when it failed), squared error
+   sum over the true inliers (transfer_sq), the FNS fit's on the true inliers, recall, precision. */
+typedef struct prun {
+    int st, trials;
+    double e, e_fns, recall, precision;
+} prun;
+
+static prun run_once(const double *p1, const double *p2, const double *t1,
+                     const unsigned char *truth, const double Ht[9], const double *q, uint64_t seed)
+{
+    static double g1[2 * NB], g2[2 * NB];
+    static unsigned char mask[NB];
+    double H[9], Hf[9];
+    tvg_robust_options o;
+    tvg_robust_result res;
+    prun pr;
+    int i, m, tp = 0, fp = 0, fn = 0;
+    tvg_robust_options_init(&o);
+    o.seed = seed;
+    o.quality = q;
+    tvg_robust_result_init(&res);
+    memset(&pr, 0, sizeof pr);
+    pr.st = tvg_homography_robust(p1, p2, NB, &o, NULL, H, mask, &res);
+    pr.trials = pr.st == TVG_OK ? res.trials : o.max_trials;
+    if (pr.st != TVG_OK)
+        return pr;
+    for (i = 0; i < NB; i++) {
+        tp += mask[i] && truth[i];
+        fp += mask[i] && !truth[i];
+        fn += !mask[i] && truth[i];
+    }
+    pr.recall = (double)tp / (tp + fn);
+    pr.precision = tp + fp ? (double)tp / (tp + fp) : 0;
+    pr.e = transfer_sq(H, Ht, t1, truth, &m);
+    m = gather_flagged(p1, p2, truth, g1, g2);
+    ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS, NULL, Hf, NULL),
+                     TVG_OK);
+    pr.e_fns = transfer_sq(Hf, Ht, t1, truth, &m);
+    return pr;
+}
+
+/* With informative qualities, 1000 matches and 70-90 % outliers, PROSAC needs at least 20 times
+   fewer trials than uniform sampling (which, at 90 %, would need some 70000 and fails within
+   its 2000), and its H is as accurate: RMS over the true inliers within 1.10 of FNS on the true
+   inliers, and within 1 % of the uniform search's where that succeeded. */
+START_TEST(test_prosac_informative_qualities_need_far_fewer_trials)
+{
+    static const double fractions[] = {0.7, 0.8, 0.9};
+    static double p1[2 * NB], p2[2 * NB], t1[2 * NB], q[NB];
+    static unsigned char truth[NB];
+    double Ht[9];
+    sim_rng r;
+    int k, t;
+    sim_seed(&r, 2027);
+    for (k = 0; k < 3; k++) {
+        double e_p = 0, e_f = 0, e_pc = 0, e_uc = 0;
+        long tr_p = 0, tr_u = 0;
+        int ok_u = 0;
+        const int reps = 5;
+        for (t = 0; t < reps; t++) {
+            prun pp, pu;
+            dataset_big(&r, fractions[k], 0.75, p1, p2, t1, truth, Ht);
+            qualities(&r, Q_INFORMATIVE, truth, q);
+            pp = run_once(p1, p2, t1, truth, Ht, q, (uint64_t)t);
+            pu = run_once(p1, p2, t1, truth, Ht, NULL, (uint64_t)t);
+            ck_assert_int_eq(pp.st, TVG_OK);
+            ck_assert_msg(pp.recall >= 0.99 && pp.precision >= 0.99, "recall %g precision %g",
+                          pp.recall, pp.precision);
+            e_p += pp.e;
+            e_f += pp.e_fns;
+            tr_p += pp.trials;
+            tr_u += pu.trials;
+            if (pu.st == TVG_OK && pu.recall >= 0.99 && pu.precision >= 0.99) {
+                ok_u++;
+                e_pc += pp.e;
+                e_uc += pu.e;
+            }
+        }
+        printf("prosac, %.0f%% outliers, informative: trials %ld (uniform %ld, right %d of %d), "
+               "RMS / FNS on the true inliers %.4f, / uniform's %.4f\n",
+               100 * fractions[k], tr_p, tr_u, ok_u, reps, sqrt(e_p / e_f),
+               ok_u ? sqrt(e_pc / e_uc) : 0.0);
+        ck_assert_msg(20 * tr_p <= tr_u, "trials %ld against %ld", tr_p, tr_u);
+        ck_assert_msg(sqrt(e_p / e_f) <= 1.10, "RMS ratio %g", sqrt(e_p / e_f));
+        ck_assert_msg(!ok_u || sqrt(e_pc / e_uc) <= 1.01, "against uniform %g", sqrt(e_pc / e_uc));
+    }
+}
+END_TEST
+
+/* With adversarial qualities (every outlier ranked above every inlier) or constant ones the
+   sampling becomes uniform over all matches by max_trials, and the result is still right. */
+START_TEST(test_prosac_adversarial_or_constant_qualities_still_right)
+{
+    static const struct {
+        double out;
+        int kind;
+    } cases[] = {{0.5, Q_ADVERSARIAL}, {0.7, Q_ADVERSARIAL}, {0.7, Q_CONSTANT}};
+    static double p1[2 * NB], p2[2 * NB], t1[2 * NB], q[NB];
+    static unsigned char truth[NB];
+    double Ht[9];
+    sim_rng r;
+    int k, t;
+    sim_seed(&r, 2028);
+    for (k = 0; k < 3; k++) {
+        double e_p = 0, e_f = 0;
+        long tr = 0;
+        const int reps = 5;
+        for (t = 0; t < reps; t++) {
+            prun pp;
+            dataset_big(&r, cases[k].out, 0.75, p1, p2, t1, truth, Ht);
+            qualities(&r, cases[k].kind == Q_ADVERSARIAL ? Q_ADVERSARIAL : Q_CONSTANT, truth, q);
+            pp = run_once(p1, p2, t1, truth, Ht, q, (uint64_t)(10 + t));
+            ck_assert_int_eq(pp.st, TVG_OK);
+            ck_assert_msg(pp.recall >= 0.99 && pp.precision >= 0.99, "recall %g precision %g",
+                          pp.recall, pp.precision);
+            e_p += pp.e;
+            e_f += pp.e_fns;
+            tr += pp.trials;
+        }
+        printf("prosac, %.0f%% outliers, %s qualities: trials %ld, RMS / FNS on the true inliers "
+               "%.4f\n",
+               100 * cases[k].out, cases[k].kind == Q_ADVERSARIAL ? "adversarial" : "constant", tr,
+               sqrt(e_p / e_f));
+        ck_assert_msg(sqrt(e_p / e_f) <= 1.10, "RMS ratio %g", sqrt(e_p / e_f));
+    }
+}
+END_TEST
+
+/* The same seed, data and qualities give the same result; so do qualities with ties (constant),
+   ranked by index. */
+START_TEST(test_prosac_same_seed_same_result)
+{
+    static double p1[2 * NB], p2[2 * NB], t1[2 * NB], q[NB];
+    static unsigned char truth[NB], m1[NB], m2[NB];
+    double Ht[9], H1[9], H2[9];
+    tvg_robust_options o;
+    tvg_robust_result r1, r2;
+    sim_rng r;
+    int kind;
+    sim_seed(&r, 2029);
+    dataset_big(&r, 0.8, 0.75, p1, p2, t1, truth, Ht);
+    for (kind = Q_INFORMATIVE; kind <= Q_CONSTANT; kind += Q_CONSTANT - Q_INFORMATIVE) {
+        qualities(&r, kind, truth, q);
+        tvg_robust_options_init(&o);
+        o.seed = 99;
+        o.quality = q;
+        tvg_robust_result_init(&r1);
+        tvg_robust_result_init(&r2);
+        ck_assert_int_eq(tvg_homography_robust(p1, p2, NB, &o, NULL, H1, m1, &r1),
+                         tvg_homography_robust(p1, p2, NB, &o, NULL, H2, m2, &r2));
+        ck_assert(memcmp(H1, H2, sizeof H1) == 0 && memcmp(m1, m2, sizeof m1) == 0);
+        ck_assert(r1.trials == r2.trials && r1.n_inliers == r2.n_inliers);
+    }
+}
+END_TEST
+
 /* ---- bad input: a table of cases, each its status and nothing written ------------------------ */
 /* Each case starts from valid arguments (a dataset with 30% outliers, default options, H, mask
    and result to write), changes one thing and names it; row 0 is the unchanged control, which
@@ -261,7 +431,7 @@ typedef struct rcall {
     unsigned char *mask;
     tvg_robust_result *res;
     /* the valid data, and storage a case may point the arguments at */
-    double b1[2 * NR], b2[2 * NR], Ht[9], q[2 * NR], Hb[9];
+    double b1[2 * NR], b2[2 * NR], Ht[9], q[2 * NR], Hb[9], quality[NR];
     unsigned char truth[NR], maskb[NR];
     tvg_robust_options o;
     tvg_homography_options ho;
@@ -355,6 +525,31 @@ static void r_opt_size(rcall *c)
     c->o.struct_size = 8;
     c->opt = &c->o;
 }
+static void r_nan_quality(rcall *c)
+{
+    c->quality[NR / 2] = NAN;
+    c->o.quality = c->quality;
+    c->opt = &c->o;
+}
+static void r_inf_quality(rcall *c)
+{
+    c->quality[NR - 1] = -INFINITY;
+    c->o.quality = c->quality;
+    c->opt = &c->o;
+}
+/* A caller built against 0.1 passes that struct's size: quality, beyond it, is not read (a
+   pointer that would crash if it were). */
+static void r_opt_size_0_1(rcall *c)
+{
+    c->o.struct_size = (uint32_t)offsetof(tvg_robust_options, quality);
+    c->o.quality = (const double *)(uintptr_t)8;
+    c->opt = &c->o;
+}
+static void r_opt_size_below_0_1(rcall *c)
+{
+    c->o.struct_size = (uint32_t)offsetof(tvg_robust_options, quality) - 1;
+    c->opt = &c->o;
+}
 static void r_hopt_f0_zero(rcall *c)
 {
     c->ho.f0 = 0;
@@ -416,6 +611,10 @@ static const struct {
     {"refine_method = LS - 1", r_refine_negative, TVG_EINVAL},
     {"reserved = 1", r_reserved, TVG_EINVAL},
     {"options struct_size 8", r_opt_size, TVG_ESIZE},
+    {"NaN quality", r_nan_quality, TVG_EINVAL},
+    {"-Inf quality", r_inf_quality, TVG_EINVAL},
+    {"options of 0.1's size: quality not read", r_opt_size_0_1, TVG_OK},
+    {"options struct_size one below 0.1's", r_opt_size_below_0_1, TVG_ESIZE},
     {"homography options f0 = 0", r_hopt_f0_zero, TVG_EINVAL},
     {"result struct_size 4", r_res_size, TVG_ESIZE},
     {"NaN point in image 1", r_nan_point, TVG_EINVAL},
@@ -447,6 +646,9 @@ Suite *robust_suite(void)
     tcase_add_test(tc, test_outliers_found_and_h_as_good_as_fns_on_the_true_inliers);
     tcase_add_test(tc, test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inliers);
     tcase_add_test(tc, test_same_seed_same_result);
+    tcase_add_test(tc, test_prosac_informative_qualities_need_far_fewer_trials);
+    tcase_add_test(tc, test_prosac_adversarial_or_constant_qualities_still_right);
+    tcase_add_test(tc, test_prosac_same_seed_same_result);
     tcase_add_loop_test(tc, test_robust_bad_input, 0, N_RBAD);
     suite_add_tcase(s, tc);
     return s;
