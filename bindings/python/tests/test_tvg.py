@@ -108,6 +108,40 @@ def test_robust_same_as_c_and_finds_outliers():
         tvg.homography_robust(p1, rng.uniform(0, 800, p1.shape))
 
 
+def test_robust_quality_prosac():
+    """Qualities that rank the inliers first need far fewer trials for the same inliers; the
+    result equals the raw C call with the same qualities; a NaN quality or a wrong length is
+    refused."""
+    rng = np.random.default_rng(11)
+    n = 1000
+    D = np.diag([F0, F0, 1.0])
+    H = D @ HN @ np.linalg.inv(D)
+    p1 = rng.uniform(400, 780, (n, 2))
+    h = np.c_[p1, np.ones(n)] @ H.T
+    p2 = h[:, :2] / h[:, 2:] + rng.normal(0, 0.5, (n, 2))
+    bad = rng.random(n) < 0.8
+    p2[bad] = rng.uniform(0, 800, (bad.sum(), 2))
+    q = rng.random(n) + 0.5 * ~bad
+    Hq, mq, (tq, _, _) = tvg.homography_robust(p1, p2, seed=1, quality=q, full_output=True)
+    Hu, mu, (tu, _, _) = tvg.homography_robust(p1, p2, seed=1, full_output=True)
+    assert (mq == ~bad).mean() > 0.99 and (mu == ~bad).mean() > 0.99
+    assert 20 * tq <= tu
+    assert tvg.homography_error(Hq, H) < 1e-3
+    opt = _lib.robust_options()
+    opt.seed = 1
+    qc = np.ascontiguousarray(q)
+    opt.quality = qc.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    H_raw = np.empty((3, 3))
+    assert _lib.lib.tvg_homography_robust(p1, p2, n, ctypes.byref(opt), None, H_raw, None,
+                                          None) == 0
+    assert np.array_equal(Hq, H_raw)
+    q[5] = np.nan
+    with pytest.raises(tvg.TvgError):
+        tvg.homography_robust(p1, p2, quality=q)
+    with pytest.raises(ValueError):
+        tvg.homography_robust(p1, p2, quality=q[:-1])
+
+
 def test_kcr():
     p1, p2, H = config_a()
     rms, cov = tvg.homography_kcr(p1, p2, H, cov=True)

@@ -69,7 +69,8 @@ class RobustOptions(ctypes.Structure):
     _fields_ = [("struct_size", ctypes.c_uint32), ("max_trials", ctypes.c_int32),
                 ("threshold", ctypes.c_double), ("confidence", ctypes.c_double),
                 ("seed", ctypes.c_uint64), ("refine_method", ctypes.c_int32),
-                ("reserved", ctypes.c_int32)]
+                ("reserved", ctypes.c_int32),
+                ("quality", ctypes.POINTER(ctypes.c_double))]  # since 0.2
 
 
 class RobustResult(ctypes.Structure):

@@ -112,14 +112,29 @@ def homography(p1, p2, method="hyperls", f0=None, max_iter=None, tol=None, fns_i
     return (H, res.iterations, res.residual_rms) if full_output else H
 
 
+def _quality(quality, n):
+    """The (n,) float64 qualities as a C-contiguous array (kept alive by the caller), or None."""
+    if quality is None:
+        return None
+    q = np.ascontiguousarray(quality, dtype=np.float64).reshape(-1)
+    if q.shape[0] != n:
+        raise ValueError("quality must hold one value per match (%d), got %d" % (n, q.shape[0]))
+    return q
+
+
 def homography_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None,
-                      refine=None, f0=None, full_output=False):
+                      refine=None, f0=None, full_output=False, quality=None):
     """Robust H (3, 3) and the inlier mask (n,) bool; with full_output also (trials, n_inliers,
-    inlier_rms). Options left None take the library's defaults."""
+    inlier_rms). Options left None take the library's defaults. quality: n match qualities,
+    higher = more likely an inlier (e.g. minus the SIFT ratio), for PROSAC's sampling order;
+    None: uniform sampling."""
     a, b = _pair(p1, p2)
+    q = _quality(quality, a.shape[0])
     opt = _options(_lib.robust_options, threshold=threshold, confidence=confidence,
                    max_trials=max_trials, seed=seed,
                    refine_method=_optional_method(HomographyMethod, refine))
+    if q is not None:
+        opt.quality = q.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     hopt = _options(_lib.homography_options, f0=f0)
     res = _lib.robust_result()
     H = np.empty((3, 3))
