@@ -10,8 +10,11 @@
 // Times are medians of interleaved rounds (every round times each candidate in turn), in CPU time
 // of the calling thread (CLOCK_THREAD_CPUTIME_ID; all candidates run single-threaded), so that
 // time the thread spends descheduled on a loaded machine is not counted.
+//  - PROSAC: 1000 matches, 80 % outliers, sigma = 1 px, with synthetic match qualities (inliers
+//    uniform in [0.5, 1.5), outliers in [0, 1)): tvg without and with them, RANSAC, USAC_MAGSAC,
+//    and USAC_PROSAC on the matches sorted by decreasing quality (the order it expects).
 //   bench_robust [DATA_DIR] [--only graf|SYN_PERCENT [--loop SECONDS] [--calls N] [--opencv]]
-// --only runs tvg alone (seeds 0-10 in turn) or cv::findHomography(RANSAC) on one data set, for a
+// --only prosac runs the PROSAC table alone; --only graf|SYN_PERCENT runs tvg alone (seeds 0-10 in turn) or cv::findHomography(RANSAC) on one data set, for a
 // profiler (perf record -g, valgrind --tool=callgrind).
 #include <algorithm>
 #include <chrono>
@@ -376,6 +379,148 @@ void bench_synthetic(double sigma)
     }
 }
 
+// The qualities of bench_prosac: overlapping distributions, inliers higher.
+std::vector<double> qualities(const Data &d, uint64_t seed)
+{
+    sim_rng r;
+    sim_seed(&r, seed);
+    std::vector<double> q(d.truth.size());
+    for (size_t i = 0; i < q.size(); i++)
+        q[i] = sim_uniform(&r) + (d.truth[i] ? 0.5 : 0.0);
+    return q;
+}
+
+int tvg_run_q(const Data &d, uint64_t seed, const double *q, double *H, unsigned char *mask,
+              int *trials)
+{
+    tvg_robust_options o;
+    tvg_robust_result res;
+    tvg_robust_options_init(&o);
+    tvg_robust_result_init(&res);
+    o.seed = seed;
+    o.quality = q;
+    const int st = tvg_homography_robust(d.p1.data(), d.p2.data(), d.truth.size(), &o, nullptr, H,
+                                         mask, &res);
+    *trials = st == TVG_OK ? res.trials : o.max_trials;
+    return st;
+}
+
+// cv::findHomography(USAC_PROSAC) on the matches sorted by decreasing quality (perm), the mask
+// put back in the caller's order.
+void cv_prosac(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b,
+               const std::vector<size_t> &perm, double *H, std::vector<unsigned char> *mask)
+{
+    std::vector<cv::Point2d> sa(a.size()), sb(b.size());
+    for (size_t k = 0; k < perm.size(); k++) {
+        sa[k] = a[perm[k]];
+        sb[k] = b[perm[k]];
+    }
+    std::vector<unsigned char> sm;
+    cv_run(sa, sb, cv::USAC_PROSAC, H, &sm);
+    mask->assign(a.size(), 0);
+    for (size_t k = 0; k < perm.size(); k++)
+        (*mask)[perm[k]] = sm[k];
+}
+
+void bench_prosac()
+{
+    const size_t n = 1000;
+    const int sets = 5, pc = 80;
+    const double sigma = 1.0;
+    std::printf("PROSAC: synthetic plane, %zu matches, %d %% outliers, sigma = %.2f px, threshold "
+                "3 px, qualities: inliers U[0.5, 1.5), outliers U[0, 1); accuracy over %d data "
+                "sets x seeds 0-10 (tvg)\n",
+                n, pc, sigma, sets);
+    std::vector<Data> data;
+    std::vector<std::vector<double>> q;
+    std::vector<std::vector<size_t>> perm;
+    for (int s = 0; s < sets; s++) {
+        data.push_back(synthetic(5000 + (uint64_t)s, n, pc / 100.0, sigma));
+        q.push_back(qualities(data.back(), 6000 + (uint64_t)s));
+        std::vector<size_t> p(n);
+        for (size_t i = 0; i < n; i++)
+            p[i] = i;
+        const std::vector<double> &qs = q.back();
+        std::stable_sort(p.begin(), p.end(), [&](size_t x, size_t y) { return qs[x] > qs[y]; });
+        perm.push_back(p);
+    }
+    const char *names[] = {"tvg, no qualities", "tvg, qualities (PROSAC)",
+                           "cv::findHomography(RANSAC, 3.0)", "cv::findHomography(USAC_MAGSAC)",
+                           "cv::findHomography(USAC_PROSAC)"};
+    // accuracy over the calls that returned a model (got[j] of them), right: RMS < 1 px
+    Accuracy acc[5];
+    double fns2 = 0, trials[2] = {0, 0};
+    int right[5] = {0, 0, 0, 0, 0}, got[5] = {0, 0, 0, 0, 0};
+    std::vector<unsigned char> mask(n), cmask;
+    double H[9];
+    auto judge = [&](int j, const Data &d, const unsigned char *m, bool ok) {
+        if (!ok)
+            return;
+        score(H, m, d, &acc[j], 1);
+        got[j]++;
+        right[j] += transfer_rms(H, d) < 1.0;
+    };
+    auto has_model = [&] { return std::any_of(H, H + 9, [](double v) { return v != 0; }); };
+    for (int s = 0; s < sets; s++) {
+        const Data &d = data[s];
+        std::vector<double> g1, g2;
+        for (size_t i = 0; i < n; i++)
+            if (d.truth[i]) {
+                g1.insert(g1.end(), {d.p1[2 * i], d.p1[2 * i + 1]});
+                g2.insert(g2.end(), {d.p2[2 * i], d.p2[2 * i + 1]});
+            }
+        tvg_homography_estimate(g1.data(), g2.data(), g1.size() / 2, TVG_HOMOGRAPHY_FNS, nullptr, H,
+                                nullptr);
+        const double e = transfer_rms(H, d);
+        fns2 += e * e / sets;
+        for (int w = 0; w < 2; w++)
+            for (int seed = 0; seed < SEEDS; seed++) {
+                int tr;
+                const int st = tvg_run_q(d, (uint64_t)seed, w ? q[s].data() : nullptr, H,
+                                         mask.data(), &tr);
+                trials[w] += (double)tr / (sets * SEEDS);
+                judge(w, d, mask.data(), st == TVG_OK);
+            }
+        const auto a = points(d.p1), b = points(d.p2);
+        cv_run(a, b, cv::RANSAC, H, &cmask);
+        judge(2, d, cmask.data(), has_model());
+        cv_run(a, b, cv::USAC_MAGSAC, H, &cmask);
+        judge(3, d, cmask.data(), has_model());
+        cv_prosac(a, b, perm[s], H, &cmask);
+        judge(4, d, cmask.data(), has_model());
+    }
+    const Data &d = data[0];
+    const auto a = points(d.p1), b = points(d.p2);
+    Timer t;
+    long call = 0;
+    int tr;
+    size_t j[5];
+    j[0] = t.add([&] { tvg_run_q(d, (uint64_t)(call++ % SEEDS), nullptr, H, mask.data(), &tr); });
+    j[1] = t.add(
+        [&] { tvg_run_q(d, (uint64_t)(call++ % SEEDS), q[0].data(), H, mask.data(), &tr); });
+    j[2] = t.add([&] { cv_run(a, b, cv::RANSAC, H, &cmask); });
+    j[3] = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, H, &cmask); });
+    j[4] = t.add([&] { cv_prosac(a, b, perm[0], H, &cmask); });
+    t.run(15);
+    const double tref = t.median_us(j[2]);
+    std::printf("  %-34s %9s %8s %8s %8s %7s %6s %6s\n", "", "us/call", "/ RANSAC", "trials",
+                "RMS px", "/FNS(tr)", "recall", "prec");
+    for (int k = 0; k < 5; k++) {
+        const int calls = k < 2 ? sets * SEEDS : sets;
+        char tcol[16] = "";
+        if (k < 2)
+            std::snprintf(tcol, sizeof tcol, "%.0f", trials[k]);
+        const double g = got[k] ? got[k] : 1;
+        std::printf("  %-34s %9.1f %8.2f %8s %8.3f %7.3f %6.4f %6.4f  (right %d of %d)\n", names[k],
+                    t.median_us(j[k]), t.median_us(j[k]) / tref, tcol, std::sqrt(acc[k].rms / g),
+                    std::sqrt(acc[k].rms / g / fns2), acc[k].recall / g, acc[k].precision / g,
+                    right[k], calls);
+    }
+    std::printf("  (accuracy over the calls that returned a model; FNS fitted to the true "
+                "inliers: RMS %.3f px; right: RMS < 1 px)\n",
+                std::sqrt(fns2));
+}
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -400,6 +545,10 @@ int main(int argc, char **argv)
     Data graf;
     cv::Size size;
     const bool have_graf = (only.empty() || only == "graf") && load_graf(dir, &graf, &size);
+    if (only == "prosac") {
+        bench_prosac();
+        return 0;
+    }
     if (!only.empty()) {
         if (only == "graf" && have_graf)
             loop(graf, secs, calls, opencv);
@@ -418,5 +567,7 @@ int main(int argc, char **argv)
     bench_synthetic(1.0);
     std::printf("\n");
     bench_synthetic(0.75);
+    std::printf("\n");
+    bench_prosac();
     return have_graf ? 0 : 1;
 }

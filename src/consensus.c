@@ -143,36 +143,60 @@ static void sprt_update_delta(tvg__consensus *c, double ratio)
    uninformative qualities the search degrades towards uniform sampling. */
 #define PROSAC_PSI 0.05 /* non-randomness: the chance that a wrong model's support passes */
 
-/* Ranks from qualities: point k of the engine's order is the caller's order[k]; rank[r] is the
-   point of rank r, by decreasing quality and, among equal ones, increasing caller index, so that
-   the ranks do not depend on the seed. */
+/* Ranks from qualities: rank[r] is the point of rank r, by decreasing quality and, among equal
+   ones, increasing caller index, so that the ranks do not depend on the seed. A stable LSD radix
+   sort, byte by byte, of keys whose unsigned order is the decreasing order of the qualities,
+   starting from the caller's order (glibc's qsort of the same took a third of a call's time at
+   1000 matches). */
 typedef struct ranked {
-    double q;
-    size_t caller, point;
+    uint64_t key;
+    size_t point;
 } ranked;
 
-static int by_rank(const void *a, const void *b)
+/* The unsigned order of the result is the decreasing order of q (-0 and +0 alike). */
+static uint64_t descending_key(double q)
 {
-    const ranked *x = a, *y = b;
-    if (x->q != y->q)
-        return x->q > y->q ? -1 : 1;
-    return x->caller < y->caller ? -1 : x->caller > y->caller;
+    uint64_t u;
+    q += 0.0;
+    memcpy(&u, &q, sizeof u);
+    u = (u >> 63) ? ~u : u | 0x8000000000000000ULL;
+    return ~u;
+}
+
+static void radix_sort(ranked *a, ranked *tmp, size_t n)
+{
+    int shift;
+    for (shift = 0; shift < 64; shift += 8) {
+        size_t count[256] = {0}, i, sum = 0;
+        int b;
+        for (i = 0; i < n; i++)
+            count[(a[i].key >> shift) & 255]++;
+        if (count[(a[0].key >> shift) & 255] == n)
+            continue; /* every key has this byte: the pass would not move anything */
+        for (b = 0; b < 256; b++) {
+            const size_t c = count[b];
+            count[b] = sum;
+            sum += c;
+        }
+        for (i = 0; i < n; i++)
+            tmp[count[(a[i].key >> shift) & 255]++] = a[i];
+        memcpy(a, tmp, n * sizeof *a);
+    }
 }
 
 static int prosac_init(tvg__consensus *c, const double *quality)
 {
     const int m = c->model->sample_size;
-    ranked *r = malloc(c->n * sizeof *r);
+    ranked *r = malloc(2 * c->n * sizeof *r);
     size_t i;
     int k;
     if (!r)
         return TVG_ENOMEM;
     for (i = 0; i < c->n; i++) {
-        r[i].q = quality[c->order[i]];
-        r[i].caller = c->order[i];
-        r[i].point = i;
+        r[c->order[i]].key = descending_key(quality[c->order[i]]);
+        r[c->order[i]].point = i;
     }
-    qsort(r, c->n, sizeof *r, by_rank);
+    radix_sort(r, r + c->n, c->n);
     for (i = 0; i < c->n; i++)
         c->rank[i] = r[i].point;
     free(r);
