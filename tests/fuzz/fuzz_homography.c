@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Fuzz target: tvg_homography_estimate (every method and option), tvg_homography_robust,
-   tvg_homography_kcr and tvg_homography_error. Besides not crashing, a success must return a
-   finite, unit-norm H. */
+/* Fuzz target: tvg_homography_estimate (every method and option), tvg_homography_robust (with
+   and without match qualities), tvg_homography_kcr and tvg_homography_error. Besides not
+   crashing, a success must return a finite, unit-norm H. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -53,9 +53,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     {
         tvg_robust_options ro;
         unsigned char mask[MAXN];
+        double q[MAXN];
         tvg_robust_options_init(&ro);
         ro.max_trials = (int32_t)(fuzz_byte(&in) % 64) + 1;
         ro.seed = fuzz_byte(&in);
+        if (ro.seed & 1) { /* PROSAC, qualities from the points (no input read: the corpus keeps
+                              its meaning); a huge difference overflows to Inf */
+            for (i = 0; i < (int)n; i++)
+                q[i] = p2[2 * i] - p1[2 * i];
+            ro.quality = q;
+        }
         if (flags & 128)
             ro.threshold = fuzz_double(&in);
         st = tvg_homography_robust(p1, p2, n, &ro, &opt, H2, mask, NULL);
