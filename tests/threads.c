@@ -46,9 +46,13 @@ static void work(job *jb)
         tvg_robust_options ro;
         tvg_robust_result rr;
         unsigned char mask[SIM_N];
+        double quality[SIM_N];
         tvg_robust_options_init(&ro);
         tvg_robust_result_init(&rr);
         ro.seed = jb->seed;
+        for (m = 0; m < SIM_N; m++) /* odd seeds: PROSAC, with ties */
+            quality[m] = (double)(m % 7);
+        ro.quality = jb->seed % 2 ? quality : NULL;
         *s++ = tvg_homography_robust(p1, p2, SIM_N, &ro, &ho, H, mask, &rr);
         memcpy(o, H, sizeof H);
         o += 9;
