@@ -233,8 +233,8 @@ typedef struct tvg_robust_options {
        matches, e.g. minus the ratio of the best to the second-best descriptor distance; only
        their order matters), or NULL (default): uniform sampling. Given, the samples are drawn
        PROSAC's way (Chum and Matas, "Matching with PROSAC -- progressive sample consensus",
-       CVPR 2005) from a growing set of the best-ranked matches (ties broken by index), uniform
-       over all matches from max_trials samples on, and the search also stops once the best
+       CVPR 2005) from a growing set of the best-ranked matches (ties broken by index) that
+       reaches all of them by the max_trials-th sample, and the search also stops once the best
        model's inlier ratio within a set of top-ranked matches, at a size where its support is
        not random, gives the confidence. Read during the call only, never kept; NaN/Inf values
        are TVG_EINVAL. The same for every function that takes these options. */
