@@ -13,5 +13,5 @@ abi-check: all ## compare the shared library's ABI and exported symbols with the
 	@echo "abi-check: ABI and exported symbols equal the baseline in abi/"
 
 abi-update: all ## rewrite the baseline abi/libtvg.abi and abi/libtvg.symbols (intended ABI changes)
-	abidw --headers-dir include --no-corpus-path $(SHARED) > abi/libtvg.abi
+	abidw --headers-dir include --no-corpus-path --no-comp-dir-path $(SHARED) > abi/libtvg.abi
 	nm -D --defined-only $(SHARED) | awk '$$2 ~ /^[TDBRV]$$/ {print $$3}' | sort > abi/libtvg.symbols
