@@ -363,6 +363,118 @@ TVG_API int tvg_triangulate_optimal(const double P1[12], const double P2[12], co
  */
 TVG_API int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9]);
 
+/* ---- fundamental matrix ----------------------------------------------------------------------- */
+/* F from n >= 8 correspondences, (x2, y2, 1) F (x1, y1, 1)^T = 0. The estimators work on the
+   unit f0-normalised theta = vec(D F D) / |.| (row-major, D = diag(f0, f0, 1)), for which each
+   correspondence gives one constraint (xi, theta) = 0, xi = u2 (x) u1, u = (x / f0, y / f0, 1).
+   Every returned F has rank 2 exactly (its smallest singular value at most 1e-12 of its largest),
+   unit Frobenius norm, and the sign that makes its entry of largest magnitude positive. */
+enum tvg_fundamental_method {
+    TVG_FUNDAMENTAL_8POINT = 0,  /* Hartley-normalised 8-point (centroid, mean distance sqrt(2)),
+                                    rank 2 by zeroing the smallest singular value: the usual
+                                    baseline, the algorithm of OpenCV's FM_8POINT */
+    TVG_FUNDAMENTAL_LS = 1,      /* algebraic least squares, then the optimal rank-2 correction */
+    TVG_FUNDAMENTAL_TAUBIN = 2,  /* Taubin, then the optimal rank-2 correction */
+    TVG_FUNDAMENTAL_HYPERLS = 3, /* HyperLS for one constraint, then the optimal rank-2
+                                    correction: no iterations */
+    TVG_FUNDAMENTAL_ML = 4       /* maximum likelihood: the minimum of the Sampson cost J over all
+                                    rank-2 F (Levenberg-Marquardt on the orthonormal
+                                    representation, from several starts) */
+};
+
+/** Options of tvg_fundamental_estimate. Fill with tvg_fundamental_options_init(). */
+typedef struct tvg_fundamental_options {
+    uint32_t struct_size; /* sizeof(tvg_fundamental_options), set by the init function */
+    int32_t max_iter;     /* ML iteration limit per start, >= 1; default 100 */
+    double f0;            /* scale constant in pixels, finite and >= 0; 0 (the default) = chosen
+                             from the data: currently twice the larger of the two images' RMS
+                             coordinate, so that x / f0 is of order 1/2 */
+    double tol;           /* ML stops when the relative decrease of J and the step (radians of
+                             the orthonormal representation) are below tol, >= 0; default 1e-10 */
+} tvg_fundamental_options;
+
+/** Fill opt with the defaults and set opt->struct_size. Thread-safe. Since 0.2. */
+TVG_API void tvg_fundamental_options_init(tvg_fundamental_options *opt);
+
+/** Optional details of a tvg_fundamental_estimate call. */
+typedef struct tvg_fundamental_result {
+    uint32_t struct_size; /* sizeof(tvg_fundamental_result), set by the init function */
+    int32_t iterations;   /* ML: Levenberg-Marquardt iterations summed over the starts; 0 for the
+                             non-iterative methods */
+    double residual_rms;  /* RMS Sampson distance of the correspondences from F, pixels */
+    double cost;          /* J = the sum of the squared Sampson distances, pixels^2 (the Sampson
+                             distance of a pair: |x2^T F x1| / sqrt((F x1)_1^2 + (F x1)_2^2 +
+                             (F^T x2)_1^2 + (F^T x2)_2^2), the first-order distance of both points
+                             to the nearest pair that satisfies F exactly) */
+} tvg_fundamental_result;
+
+/** Fill res with zeros and set res->struct_size. Thread-safe. Since 0.2. */
+TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
+
+/**
+ * Estimate the fundamental matrix of n correspondences p1[i] <-> p2[i].
+ *
+ * @param[in]  p1, p2  n points each, interleaved x, y, pixels; finite.
+ * @param[in]  n       number of correspondences, >= 8.
+ * @param[in]  method  a tvg_fundamental_method.
+ * @param[in]  opt     options, or NULL for the defaults.
+ * @param[out] F       9 doubles, row-major, (x2, y2, 1) F (x1, y1, 1)^T = 0: rank 2, unit
+ *                     Frobenius norm, entry of largest magnitude positive.
+ * @param[out] res     details, or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, an unknown method, a bad option);
+ *         TVG_ESIZE; TVG_EDEGENERATE when the points do not determine F: fewer than 8 distinct
+ *         points, all points on one plane (related by one homography), or any other critical
+ *         configuration, judged by the second smallest eigenvalue of the 8-point's moment matrix
+ *         (Hartley-normalised) against 1e-12 of its largest, the same test for every method;
+ *         TVG_ENOCONVERGE (ML only: the start that gave the lowest J reached max_iter; F and res
+ *         hold its last iterate); TVG_ELAPACK; TVG_ENOMEM. Nothing is written on any other status.
+ * @note 8POINT equals OpenCV's findFundamentalMat(FM_8POINT) on float32-representable input
+ *       (OpenCV rounds the points to float32; this does not). The optimal rank-2 correction
+ *       (Kanatani's a-posteriori correction) moves the unconstrained estimate along the
+ *       covariance of its first-order error until det F = 0. ML minimises
+ *       J = sum (xi, theta)^2 / (theta, V0[xi] theta) over F = U diag(cos phi, sin phi, 0) V^T
+ *       (Bartoli and Sturm, "Nonlinear estimation of the fundamental matrix with minimal
+ *       parameters", PAMI 2004) from HyperLS + the correction, HyperLS + SVD truncation and the
+ *       8-point estimate, and returns the lowest minimum. Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
+                                     const tvg_fundamental_options *opt, double *TVG_RESTRICT F,
+                                     tvg_fundamental_result *TVG_RESTRICT res);
+
+/**
+ * KCR lower bound of F with the rank constraint, for the TRUE points and the TRUE F.
+ *
+ * V = (Q Mbar Q)^-_7 / f0^2 with Mbar = sum xi xi^T / (theta, V0[xi] theta) over the true data,
+ * Q = I - theta theta^T - g g^T (g: the cofactor vector of theta, the gradient of det, made
+ * orthogonal to theta and unit), and ^-_7 the pseudo-inverse of rank 7. Any unbiased estimator of
+ * the unit f0-normalised theta = vec(D F D) / |.| has covariance >= sigma^2 V for iid pixel noise
+ * of standard deviation sigma on every coordinate of both images.
+ *
+ * @param[in]  p1, p2  the TRUE points, n each, interleaved, pixels.
+ * @param[in]  n       >= 8.
+ * @param[in]  F       the TRUE F, pixels, any nonzero scale, rank 2.
+ * @param[in]  f0      scale constant, pixels, finite and > 0 (the error measure depends on it).
+ * @param[out] rms     sqrt(tr V): the bound on the RMS of tvg_fundamental_error per unit sigma.
+ * @param[out] cov     81 doubles (row-major 9x9) or NULL: V, per unit sigma^2.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F/rms, n < 8, NaN/Inf, f0 <= 0, F zero);
+ *         TVG_EDEGENERATE (the points do not determine F: Q Mbar Q of rank < 7); TVG_ELAPACK.
+ *         Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_kcr(const double *p1, const double *p2, size_t n, const double F[9],
+                                double f0, double *TVG_RESTRICT rms, double *TVG_RESTRICT cov);
+
+/**
+ * Error measure of an estimate F against the truth: err = ||(I - tb tb^T) t|| for the unit
+ * f0-normalised t = vec(D F D) / |.| and tb of F_true (the sign of t does not matter).
+ *
+ * @param[in]  F, F_true  9 doubles each, pixels, any nonzero scale.
+ * @param[in]  f0         > 0.
+ * @param[out] err        the error, >= 0.
+ * @return TVG_OK or TVG_EINVAL (NULL, NaN/Inf, zero matrix, f0 <= 0). Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], double f0,
+                                  double *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -177,3 +177,55 @@ void tvg__robust_result_write(tvg_robust_result *res, int trials, size_t n_inlie
     res->n_inliers = (uint64_t)n_inliers;
     res->inlier_rms = rms;
 }
+
+void tvg_fundamental_options_init(tvg_fundamental_options *opt)
+{
+    if (!opt)
+        return;
+    memset(opt, 0, sizeof *opt);
+    opt->struct_size = (uint32_t)sizeof *opt;
+    opt->max_iter = 100;
+    opt->f0 = 0.0;
+    opt->tol = 1e-10;
+}
+
+void tvg_fundamental_result_init(tvg_fundamental_result *res)
+{
+    if (!res)
+        return;
+    memset(res, 0, sizeof *res);
+    res->struct_size = (uint32_t)sizeof *res;
+}
+
+/* f0 == 0 is valid here (chosen from the data); negative or non-finite f0 is not. */
+int tvg__fundamental_options_read(const tvg_fundamental_options *opt, tvg__fopt *out)
+{
+    tvg_fundamental_options d;
+    if (!opt) {
+        tvg_fundamental_options_init(&d);
+        opt = &d;
+    } else if (opt->struct_size < sizeof *opt)
+        return TVG_ESIZE;
+    if (opt->max_iter < 1 || !isfinite(opt->f0) || opt->f0 < 0 || !isfinite(opt->tol) ||
+        opt->tol < 0)
+        return TVG_EINVAL;
+    out->max_iter = opt->max_iter;
+    out->f0 = opt->f0;
+    out->tol = opt->tol;
+    return TVG_OK;
+}
+
+int tvg__fundamental_result_check(const tvg_fundamental_result *res)
+{
+    return (!res || res->struct_size >= sizeof *res) ? TVG_OK : TVG_ESIZE;
+}
+
+void tvg__fundamental_result_write(tvg_fundamental_result *res, int iterations, double rms,
+                                   double cost)
+{
+    if (!res)
+        return;
+    res->iterations = iterations;
+    res->residual_rms = rms;
+    res->cost = cost;
+}

@@ -41,4 +41,14 @@ int tvg__robust_options_read(const tvg_robust_options *opt, tvg__ropt *out);
 int tvg__robust_result_check(const tvg_robust_result *res);
 void tvg__robust_result_write(tvg_robust_result *res, int trials, size_t n_inliers, double rms);
 
+typedef struct tvg__fopt {
+    int max_iter;
+    double f0; /* 0: chosen from the data by the entry point (tvg__resolve_f0) */
+    double tol;
+} tvg__fopt;
+int tvg__fundamental_options_read(const tvg_fundamental_options *opt, tvg__fopt *out);
+int tvg__fundamental_result_check(const tvg_fundamental_result *res);
+void tvg__fundamental_result_write(tvg_fundamental_result *res, int iterations, double rms,
+                                   double cost);
+
 #endif /* TVG_OPTIONS_H */

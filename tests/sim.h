@@ -206,4 +206,110 @@ static inline void sim_stereo_config(int which, sim_stereo *s)
     sim_project(s->P2, c1, s->e2);
 }
 
+/* ---- the fundamental matrix: three scene types of SPEC.md section 8 -------------------------- */
+/* 800x600 images, focal length 800 px, principal point (400, 300), pixel origin at the top-left
+   corner; camera 1 at the origin looking along +Z, camera 2 P2 = K R [I | -C]. Points: a uniform
+   pixel of image 1 at a uniform depth Z in [z0, z1], kept when camera 2 sees it inside its image.
+   SIM_F_CONVERGING: C = (3, 0.3, 1), turned towards (0, 0, 10); Z in [6, 14]; both epipoles far
+   outside the images.
+   SIM_F_FORWARD: C = (0.3, 0.2, 2), turned 2 degrees about Y; Z in [6, 14]; both epipoles inside.
+   SIM_F_SHALLOW: the forward motion with Z in [9.5, 10.5] (a narrow depth range, close to one
+   plane). */
+enum { SIM_F_CONVERGING = 0, SIM_F_FORWARD = 1, SIM_F_SHALLOW = 2 };
+#define SIM_F_W 800.0
+#define SIM_F_H 600.0
+
+typedef struct sim_fscene {
+    double K[9], R[9], C[3], z0, z1;
+    double P1[12], P2[12];
+    double F[9]; /* the true F, unit Frobenius norm, entry of largest magnitude positive */
+} sim_fscene;
+
+static inline void sim_fscene_config(int which, sim_fscene *s)
+{
+    const double K[9] = {800, 0, 400, 0, 800, 300, 0, 0, 1};
+    const double Ki[9] = {1.0 / 800, 0, -0.5, 0, 1.0 / 800, -0.375, 0, 0, 1};
+    const double sn = which == SIM_F_CONVERGING ? 3 / sqrt(90.0) : sin(2 * 3.141592653589793 / 180);
+    const double cs = sqrt(1 - sn * sn);
+    const double R[9] = {cs, 0, -sn, 0, 1, 0, sn, 0, cs};
+    double t[3], E[9], tx[9], A[9], nrm = 0, big = 0;
+    int i, j, k;
+    s->C[0] = which == SIM_F_CONVERGING ? 3.0 : 0.3;
+    s->C[1] = which == SIM_F_CONVERGING ? 0.3 : 0.2;
+    s->C[2] = which == SIM_F_CONVERGING ? 1.0 : 2.0;
+    s->z0 = which == SIM_F_SHALLOW ? 9.5 : 6.0;
+    s->z1 = which == SIM_F_SHALLOW ? 10.5 : 14.0;
+    for (i = 0; i < 9; i++) {
+        s->K[i] = K[i];
+        s->R[i] = R[i];
+    }
+    for (i = 0; i < 3; i++) { /* t = -R C; P1 = K [I | 0], P2 = K [R | t] */
+        t[i] = -(R[3 * i] * s->C[0] + R[3 * i + 1] * s->C[1] + R[3 * i + 2] * s->C[2]);
+        for (j = 0; j < 3; j++) {
+            double kr = 0;
+            for (k = 0; k < 3; k++)
+                kr += K[3 * i + k] * R[3 * k + j];
+            s->P1[4 * i + j] = K[3 * i + j];
+            s->P2[4 * i + j] = kr;
+        }
+        s->P1[4 * i + 3] = 0;
+    }
+    for (i = 0; i < 3; i++)
+        s->P2[4 * i + 3] = K[3 * i] * t[0] + K[3 * i + 1] * t[1] + K[3 * i + 2] * t[2];
+    tx[0] = 0, tx[1] = -t[2], tx[2] = t[1], tx[3] = t[2], tx[4] = 0, tx[5] = -t[0];
+    tx[6] = -t[1], tx[7] = t[0], tx[8] = 0;
+    for (i = 0; i < 3; i++) /* E = [t]x R, F = K^-T E K^-1 */
+        for (j = 0; j < 3; j++) {
+            E[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                E[3 * i + j] += tx[3 * i + k] * R[3 * k + j];
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            A[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                A[3 * i + j] += E[3 * i + k] * Ki[3 * k + j];
+        }
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            s->F[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                s->F[3 * i + j] += Ki[3 * k + i] * A[3 * k + j];
+            nrm += s->F[3 * i + j] * s->F[3 * i + j];
+        }
+    nrm = sqrt(nrm);
+    for (i = 0; i < 9; i++) {
+        s->F[i] /= nrm;
+        if (fabs(s->F[i]) > fabs(big))
+            big = s->F[i];
+    }
+    if (big < 0)
+        for (i = 0; i < 9; i++)
+            s->F[i] = -s->F[i];
+}
+
+/* n true correspondences of the scene (pixels). */
+static inline void sim_fscene_points(const sim_fscene *s, sim_rng *r, size_t n, double *p1,
+                                     double *p2)
+{
+    size_t a = 0;
+    while (a < n) {
+        const double x = SIM_F_W * sim_uniform(r), y = SIM_F_H * sim_uniform(r);
+        const double z = s->z0 + (s->z1 - s->z0) * sim_uniform(r);
+        const double X[4] = {(x - s->K[2]) / s->K[0] * z, (y - s->K[5]) / s->K[4] * z, z, 1};
+        const double w = s->P2[8] * X[0] + s->P2[9] * X[1] + s->P2[10] * X[2] + s->P2[11];
+        double q[2];
+        if (!(w > 0))
+            continue;
+        sim_project(s->P2, X, q);
+        if (q[0] < 0 || q[0] > SIM_F_W || q[1] < 0 || q[1] > SIM_F_H)
+            continue;
+        p1[2 * a] = x;
+        p1[2 * a + 1] = y;
+        p2[2 * a] = q[0];
+        p2[2 * a + 1] = q[1];
+        a++;
+    }
+}
+
 #endif /* TVG_SIM_H */

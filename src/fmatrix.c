@@ -1,0 +1,526 @@
+/* SPDX-License-Identifier: MIT */
+/* The fundamental matrix: Hartley's normalised 8-point algorithm, LS, Taubin and HyperLS for the
+   one constraint (xi, theta) = 0 (Kanatani and Rangarajan's single-constraint HyperLS; its
+   second-order bias vector is zero for F because the two images' noise is independent), the
+   optimal a-posteriori rank-2 correction, and the choice of method. */
+#include <math.h>
+#include <string.h>
+
+#include "fmatrix.h"
+#include "fml.h"
+#include "linalg.h"
+#include "small.h"
+#include "tvg.h"
+#include "validate.h"
+
+/* The rank-2 correction converges quadratically; it stops once det theta is at rounding. */
+#define RANK2_MAX_STEPS 20
+#define RANK2_DET_TOL 1e-15
+
+int tvg__fundamental_method_ok(int m)
+{
+    return m >= TVG_FUNDAMENTAL_8POINT && m <= TVG_FUNDAMENTAL_ML;
+}
+
+void tvg__fundamental_canonical(double F[9])
+{
+    int i, k = 0;
+    if (tvg__unit_norm(F, 9) == 0)
+        return;
+    for (i = 1; i < 9; i++)
+        if (fabs(F[i]) > fabs(F[k]))
+            k = i;
+    if (F[k] < 0)
+        for (i = 0; i < 9; i++)
+            F[i] = -F[i];
+}
+
+double tvg__fundamental_sampson2(const double F[9], const double *a, const double *b)
+{
+    const double fa0 = F[0] * a[0] + F[1] * a[1] + F[2], fa1 = F[3] * a[0] + F[4] * a[1] + F[5];
+    const double fa2 = F[6] * a[0] + F[7] * a[1] + F[8];
+    const double fb0 = F[0] * b[0] + F[3] * b[1] + F[6], fb1 = F[1] * b[0] + F[4] * b[1] + F[7];
+    const double e = b[0] * fa0 + b[1] * fa1 + fa2;
+    const double g = fa0 * fa0 + fa1 * fa1 + fb0 * fb0 + fb1 * fb1;
+    return g > 0 ? e * e / g : 0;
+}
+
+/* out_ij = in_ij d_i d_j with d = (s, s, 1), canonically scaled. */
+static int scale_diag(const double in[9], double s, double out[9])
+{
+    const double d[3] = {s, s, 1};
+    double tmp[9];
+    int i, j;
+    memcpy(tmp, in, sizeof tmp);
+    if (tvg__scale_by_max(tmp, 9) == 0)
+        return 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            out[3 * i + j] = tmp[3 * i + j] * d[i] * d[j];
+    if (tvg__scale_by_max(out, 9) == 0)
+        return 0;
+    tvg__fundamental_canonical(out);
+    return 1;
+}
+
+int tvg__f_to_normalised(const double F[9], double f0, double theta[9])
+{
+    return scale_diag(F, f0, theta);
+}
+
+int tvg__f_to_pixels(const double theta[9], double f0, double F[9])
+{
+    return scale_diag(theta, 1.0 / f0, F);
+}
+
+/* ---- the 8-point algorithm ------------------------------------------------------------------- */
+
+/* Hartley's normalisation as OpenCV's FM_8POINT does it: the centroid c and the scale s that
+   makes the mean (not RMS) distance from it sqrt(2). */
+static void hartley(const double *p, size_t n, double c[2], double *s)
+{
+    double mx = 0, my = 0, d = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        mx += p[2 * i];
+        my += p[2 * i + 1];
+    }
+    c[0] = mx / (double)n;
+    c[1] = my / (double)n;
+    for (i = 0; i < n; i++)
+        d += hypot(p[2 * i] - c[0], p[2 * i + 1] - c[1]);
+    d /= (double)n;
+    *s = d > 0 ? sqrt(2.0) / d : 0;
+}
+
+/* A = sum r r^T (full 9x9), r = u2 (x) u1 of the normalised points. */
+static void eight_point_moments(const double *p1, const double *p2, size_t n, const double c1[2],
+                                double s1, const double c2[2], double s2, double A[81])
+{
+    size_t a;
+    int i, j;
+    memset(A, 0, 81 * sizeof *A);
+    for (a = 0; a < n; a++) {
+        const double x1 = (p1[2 * a] - c1[0]) * s1, y1 = (p1[2 * a + 1] - c1[1]) * s1;
+        const double x2 = (p2[2 * a] - c2[0]) * s2, y2 = (p2[2 * a + 1] - c2[1]) * s2;
+        const double r[9] = {x2 * x1, x2 * y1, x2, y2 * x1, y2 * y1, y2, x1, y1, 1};
+        for (i = 0; i < 9; i++)
+            for (j = i; j < 9; j++)
+                A[9 * i + j] += r[i] * r[j];
+    }
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < i; j++)
+            A[9 * i + j] = A[9 * j + i];
+}
+
+/* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
+static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                           double c2[2], double *s2, double w[9], double Z[81])
+{
+    double A[81];
+    int st;
+    hartley(p1, n, c1, s1);
+    hartley(p2, n, c2, s2);
+    if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
+        return TVG_EDEGENERATE; /* all points of an image coincide */
+    eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
+    st = tvg__sym9_eig(A, w, Z);
+    if (st != TVG_OK)
+        return st;
+    return (w[8] > 0 && w[1] > TVG__F_DETERMINED * w[8]) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+int tvg__fundamental_determined(const double *p1, const double *p2, size_t n)
+{
+    double c1[2], c2[2], s1, s2, w[9], Z[81];
+    return eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+}
+
+/* The nearest rank-2 matrix (Frobenius): t (I - v v^T) with v the right null vector. */
+static int svd_truncate(double t[9])
+{
+    double s[3], vt[9], tv[3];
+    int i, j, st = tvg__svd_small(t, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    for (i = 0; i < 3; i++)
+        tv[i] = t[3 * i] * vt[6] + t[3 * i + 1] * vt[7] + t[3 * i + 2] * vt[8];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] -= tv[i] * vt[6 + j];
+    return TVG_OK;
+}
+
+/* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
+   then F = T2^T F T1. */
+static int eight_point(const double *p1, const double *p2, size_t n, double F[9])
+{
+    double c1[2], c2[2], s1, s2, w[9], Z[81], T1[9], T2[9], tmp[9], G[9];
+    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z), i, j;
+    if (st != TVG_OK)
+        return st;
+    memcpy(G, Z, sizeof G);
+    st = svd_truncate(G);
+    if (st != TVG_OK)
+        return st;
+    memset(T1, 0, sizeof T1);
+    T1[0] = T1[4] = s1;
+    T1[2] = -s1 * c1[0];
+    T1[5] = -s1 * c1[1];
+    T1[8] = 1;
+    memset(T2, 0, sizeof T2);
+    T2[0] = T2[4] = s2;
+    T2[2] = -s2 * c2[0];
+    T2[5] = -s2 * c2[1];
+    T2[8] = 1;
+    tvg__matmul(G, T1, 3, 3, 3, tmp);
+    for (i = 0; i < 3; i++) /* F = T2^T tmp */
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] = T2[i] * tmp[j] + T2[3 + i] * tmp[3 + j] + T2[6 + i] * tmp[6 + j];
+    tvg__fundamental_canonical(F);
+    return tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
+
+static void normalised_pair(const double *p1, const double *p2, size_t a, double f0, double u1[3],
+                            double u2[3], double xi[9])
+{
+    int i, j;
+    u1[0] = p1[2 * a] / f0;
+    u1[1] = p1[2 * a + 1] / f0;
+    u2[0] = p2[2 * a] / f0;
+    u2[1] = p2[2 * a + 1] / f0;
+    u1[2] = u2[2] = 1;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            xi[3 * i + j] = u2[i] * u1[j];
+}
+
+static void add_outer_upper(double *A, const double *v, double w, int dim)
+{
+    int i, j;
+    for (i = 0; i < dim; i++) {
+        const double wv = w * v[i];
+        for (j = i; j < dim; j++)
+            A[dim * i + j] += wv * v[j];
+    }
+}
+
+static void symmetrise_from_upper(double *A, int dim, double scale)
+{
+    int i, j;
+    for (i = 0; i < dim; i++)
+        for (j = i; j < dim; j++)
+            A[dim * j + i] = A[dim * i + j] *= scale;
+}
+
+/* V0 = (S2 (x) P) + (P (x) S1), P = diag(1, 1, 0): the normalised covariance of xi for the
+   second moments S1, S2 of u1, u2 (or their sums). */
+static void v0_kron(const double S2[9], const double S1[9], double V[81])
+{
+    int i, j, k, l;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                for (l = 0; l < 3; l++)
+                    V[9 * (3 * i + j) + 3 * k + l] = (j == l && j < 2 ? S2[3 * i + k] : 0) +
+                                                     (i == k && i < 2 ? S1[3 * j + l] : 0);
+}
+
+/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2. */
+static void first_moments(const double *p1, const double *p2, size_t n, double f0, double M[81],
+                          double S1[9], double S2[9])
+{
+    size_t a;
+    memset(M, 0, 81 * sizeof *M);
+    memset(S1, 0, 9 * sizeof *S1);
+    memset(S2, 0, 9 * sizeof *S2);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3], xi[9];
+        normalised_pair(p1, p2, a, f0, u1, u2, xi);
+        add_outer_upper(M, xi, 1, 9);
+        add_outer_upper(S1, u1, 1, 3);
+        add_outer_upper(S2, u2, 1, 3);
+    }
+    symmetrise_from_upper(M, 9, 1.0 / (double)n);
+    symmetrise_from_upper(S1, 3, 1.0 / (double)n);
+    symmetrise_from_upper(S2, 3, 1.0 / (double)n);
+}
+
+/* The 3x3 partial traces of G over the P factor: tr(G V0[xi]) = u2^T A2 u2 + u1^T A1 u1. */
+static void partial_traces(const double G[81], double A2[9], double A1[9])
+{
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 3; k++) {
+            A2[3 * i + k] = A1[3 * i + k] = 0;
+            for (j = 0; j < 2; j++) {
+                A2[3 * i + k] += G[9 * (3 * i + j) + 3 * k + j];
+                A1[3 * i + k] += G[9 * (3 * j + i) + 3 * j + k];
+            }
+        }
+}
+
+static double quad3(const double A[9], const double u[3])
+{
+    int i, j;
+    double s = 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            s += u[i] * A[3 * i + j] * u[j];
+    return s;
+}
+
+/* C = sum_a [ tr(G V0) xi xi^T + (xi, G xi) V0 + 2 S[V0 G xi xi^T] ] (SPEC section 8), with
+   V0 y for the 3x3 Y of y: u2 (u2^T Y P) + (P Y u1) u1^T. */
+static void hyper_bracket(const double *p1, const double *p2, size_t n, double f0,
+                          const double G[81], double C[81])
+{
+    double A2[9], A1[9], D1[9] = {0}, D2[9] = {0}, V[81];
+    size_t a;
+    int i, j;
+    partial_traces(G, A2, A1);
+    memset(C, 0, 81 * sizeof *C);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3], xi[9], y[9], w[9], z[9], r[3], q[3], d = 0;
+        normalised_pair(p1, p2, a, f0, u1, u2, xi);
+        for (i = 0; i < 9; i++) {
+            double s = 0;
+            for (j = 0; j < 9; j++)
+                s += G[9 * i + j] * xi[j];
+            y[i] = s;
+            d += s * xi[i];
+        }
+        for (j = 0; j < 3; j++) /* r = Y^T u2 (then P), q = Y u1 (then P) */
+            r[j] = y[j] * u2[0] + y[3 + j] * u2[1] + y[6 + j] * u2[2];
+        for (i = 0; i < 3; i++)
+            q[i] = y[3 * i] * u1[0] + y[3 * i + 1] * u1[1] + y[3 * i + 2] * u1[2];
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                w[3 * i + j] = (j < 2 ? u2[i] * r[j] : 0) + (i < 2 ? q[i] * u1[j] : 0);
+        {
+            const double c = 0.5 * (quad3(A2, u2) + quad3(A1, u1));
+            for (i = 0; i < 9; i++)
+                z[i] = c * xi[i] + w[i];
+        }
+        for (i = 0; i < 9; i++) /* z xi^T + xi z^T = tr(G V0) xi xi^T + w xi^T + xi w^T */
+            for (j = i; j < 9; j++)
+                C[9 * i + j] += z[i] * xi[j] + xi[i] * z[j];
+        add_outer_upper(D2, u2, d, 3);
+        add_outer_upper(D1, u1, d, 3);
+    }
+    symmetrise_from_upper(C, 9, 1.0);
+    symmetrise_from_upper(D1, 3, 1.0);
+    symmetrise_from_upper(D2, 3, 1.0);
+    v0_kron(D2, D1, V);
+    for (i = 0; i < 81; i++)
+        C[i] += V[i];
+}
+
+/* N theta = mu M theta for the largest |mu|; M singular to rounding (exact data) makes dsygv
+   fail: then M theta = lambda N theta by QZ, and last the null vector of M. */
+static int generalised(const double N[81], const double M[81], double t[9])
+{
+    if (tvg__sygv9_largest(N, M, t) == TVG_OK)
+        return TVG_OK;
+    if (tvg__ggev9_smallest(M, N, t) == TVG_OK)
+        return TVG_OK;
+    return tvg__sym9_smallest(M, NULL, t);
+}
+
+/* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
+static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                     double t[9])
+{
+    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81];
+    int st, i;
+    first_moments(p1, p2, n, f0, M, S1, S2);
+    if (method == TVG_FUNDAMENTAL_LS)
+        return tvg__sym9_smallest(M, NULL, t);
+    v0_kron(S2, S1, N);
+    if (method == TVG_FUNDAMENTAL_HYPERLS) {
+        st = tvg__sym9_eig(M, w, Z);
+        if (st != TVG_OK)
+            return st;
+        if (!(w[1] > 0))
+            return tvg__sym9_smallest(M, NULL, t); /* exact data: the null vector */
+        tvg__sym9_pinv(w, Z, 1, G);
+        hyper_bracket(p1, p2, n, f0, G, C);
+        for (i = 0; i < 81; i++)
+            N[i] -= C[i] / ((double)n * (double)n);
+    }
+    return generalised(N, M, t);
+}
+
+/* ---- the optimal rank-2 correction ----------------------------------------------------------- */
+
+/* (theta, V0[xi] theta) = |P F u1|^2 + |P F^T u2|^2 for the 3x3 F of theta. */
+static double v0_form(const double t[9], const double u1[3], const double u2[3])
+{
+    const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
+    const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
+    return a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+}
+
+/* The cofactor vector: c_ij = the cofactor of entry ij, so that (c, t) = 3 det and c is the
+   gradient of det. */
+static void cofactor(const double t[9], double c[9])
+{
+    c[0] = t[4] * t[8] - t[5] * t[7];
+    c[1] = t[5] * t[6] - t[3] * t[8];
+    c[2] = t[3] * t[7] - t[4] * t[6];
+    c[3] = t[2] * t[7] - t[1] * t[8];
+    c[4] = t[0] * t[8] - t[2] * t[6];
+    c[5] = t[1] * t[6] - t[0] * t[7];
+    c[6] = t[1] * t[5] - t[2] * t[4];
+    c[7] = t[2] * t[3] - t[0] * t[5];
+    c[8] = t[0] * t[4] - t[1] * t[3];
+}
+
+/* B = P A P, P = I - t t^T (t unit). */
+static void project_both(const double A[81], const double t[9], double B[81])
+{
+    double At[9], tAt = 0;
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        double s = 0;
+        for (j = 0; j < 9; j++)
+            s += A[9 * i + j] * t[j];
+        At[i] = s;
+        tAt += s * t[i];
+    }
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            B[9 * i + j] = A[9 * i + j] - At[i] * t[j] - t[i] * At[j] + tAt * t[i] * t[j];
+}
+
+void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, double f0,
+                                 const double t[9], double Mw[81])
+{
+    size_t a;
+    memset(Mw, 0, 81 * sizeof *Mw);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3], xi[9], g;
+        normalised_pair(p1, p2, a, f0, u1, u2, xi);
+        g = v0_form(t, u1, u2);
+        if (g > 0)
+            add_outer_upper(Mw, xi, 1.0 / g, 9);
+    }
+    symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
+}
+
+/* theta <- N[theta - (theta_dag, theta) V theta_dag / (3 (theta_dag, V theta_dag))], V <- P V P,
+   with V = P (Mw)^-_8 P the first-order covariance of the unconstrained theta (up to scale), until
+   det theta vanishes to rounding; then exactly rank 2 by SVD truncation. */
+static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
+{
+    double Mw[81], w[9], Z[81], G[81], V[81], Vn[81];
+    int st, k, i, j;
+    tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
+    st = tvg__sym9_eig(Mw, w, Z);
+    if (st != TVG_OK)
+        return st;
+    if (w[1] > 0) {
+        tvg__sym9_pinv(w, Z, 1, G);
+        project_both(G, t, V);
+        for (k = 0; k < RANK2_MAX_STEPS; k++) {
+            double c[9], Vc[9], det3 = 0, cVc = 0;
+            cofactor(t, c);
+            for (i = 0; i < 9; i++) {
+                double s = 0;
+                for (j = 0; j < 9; j++)
+                    s += V[9 * i + j] * c[j];
+                Vc[i] = s;
+                det3 += c[i] * t[i];
+                cVc += c[i] * s;
+            }
+            if (fabs(det3) <= RANK2_DET_TOL || !(cVc > 0))
+                break;
+            for (i = 0; i < 9; i++)
+                t[i] -= det3 * Vc[i] / (3 * cVc);
+            if (tvg__unit_norm(t, 9) == 0)
+                return TVG_EDEGENERATE;
+            project_both(V, t, Vn);
+            memcpy(V, Vn, sizeof V);
+        }
+    }
+    st = svd_truncate(t);
+    if (st != TVG_OK)
+        return st;
+    return tvg__unit_norm(t, 9) > 0 ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* ---- the choice of method -------------------------------------------------------------------- */
+
+/* The starts of ML (unit normalised rank-2 theta): HyperLS + correction, HyperLS + SVD truncation,
+   the 8-point estimate. */
+static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
+                     double starts[9 * TVG__ML_STARTS])
+{
+    double F8[9];
+    int st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, starts);
+    if (st != TVG_OK)
+        return st;
+    memcpy(starts + 9, starts, 9 * sizeof *starts);
+    st = rank2_correct(p1, p2, n, f0, starts);
+    if (st == TVG_OK)
+        st = svd_truncate(starts + 9);
+    if (st == TVG_OK)
+        st = eight_point(p1, p2, n, F8);
+    if (st != TVG_OK)
+        return st;
+    tvg__unit_norm(starts + 9, 9);
+    return tvg__f_to_normalised(F8, f0, starts + 18) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* The sum of squared Sampson distances of the pixel F, pixels^2. */
+static double pixel_cost(const double *p1, const double *p2, size_t n, const double F[9])
+{
+    double J = 0;
+    size_t a;
+    for (a = 0; a < n; a++)
+        J += tvg__fundamental_sampson2(F, p1 + 2 * a, p2 + 2 * a);
+    return J;
+}
+
+static int estimate_normalised(const double *p1, const double *p2, size_t n, int method,
+                               const tvg__fopt *o, double t[9], int *iters)
+{
+    double starts[9 * TVG__ML_STARTS];
+    int st;
+    if (method == TVG_FUNDAMENTAL_ML) {
+        st = ml_starts(p1, p2, n, o->f0, starts);
+        if (st != TVG_OK)
+            return st;
+        return tvg__fundamental_ml(p1, p2, n, o->f0, o->max_iter, o->tol, starts, t, iters);
+    }
+    st = algebraic(p1, p2, n, o->f0, method, t);
+    if (st == TVG_OK)
+        st = rank2_correct(p1, p2, n, o->f0, t);
+    return st;
+}
+
+int tvg__fundamental_fit(const double *p1, const double *p2, size_t n, int method,
+                         const tvg__fopt *o, double F[9], int *iterations, double *cost)
+{
+    double t[9], Fp[9];
+    int st, iters = 0;
+    if (method == TVG_FUNDAMENTAL_8POINT)
+        st = eight_point(p1, p2, n, Fp);
+    else {
+        st = tvg__fundamental_determined(p1, p2, n);
+        if (st == TVG_OK)
+            st = estimate_normalised(p1, p2, n, method, o, t, &iters);
+        if ((st == TVG_OK || st == TVG_ENOCONVERGE) && !tvg__f_to_pixels(t, o->f0, Fp))
+            st = TVG_EDEGENERATE;
+    }
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    memcpy(F, Fp, sizeof Fp);
+    if (iterations)
+        *iterations = iters;
+    if (cost)
+        *cost = pixel_cost(p1, p2, n, Fp);
+    return st;
+}

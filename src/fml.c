@@ -1,0 +1,348 @@
+/* SPDX-License-Identifier: MIT */
+/* Maximum likelihood F: the minimum over rank-2 F of the Sampson cost
+   J = sum (xi, theta)^2 / (theta, V0[xi] theta), by Levenberg-Marquardt on the orthonormal
+   representation F = U diag(cos phi, sin phi, 0) V^T (Bartoli and Sturm, "Nonlinear estimation of
+   the fundamental matrix with minimal parameters", PAMI 2004): seven parameters, the rotations
+   U <- U R(a), V <- V R(b) and phi, every iterate of rank 2 and unit norm. FNS followed by a rank-2
+   correction, the classical route, fails to converge in a large fraction of forward-motion trials
+   (SPEC section 8); this does not. J has local minima in near-planar scenes, so it is run from
+   several starts and the lowest minimum is kept. */
+#include <math.h>
+#include <string.h>
+
+#include "fml.h"
+#include "linalg.h"
+#include "small.h"
+#include "tvg.h"
+
+#define NP 7
+#define LAMBDA_START 1e-3
+#define LAMBDA_MIN 1e-15
+#define LAMBDA_MAX 1e30
+
+typedef struct orth {
+    double U[9], V[9]; /* row-major, the columns are the singular vectors */
+    double phi;
+} orth;
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* The columns of A (row-major 3x3) made orthonormal again (Gram-Schmidt, third = cross product):
+   rounding would otherwise accumulate over the iterations. */
+static void reorthonormalise(double A[9])
+{
+    double c0[3] = {A[0], A[3], A[6]}, c1[3] = {A[1], A[4], A[7]}, c2[3], d = 0;
+    int i;
+    tvg__unit_norm(c0, 3);
+    for (i = 0; i < 3; i++)
+        d += c0[i] * c1[i];
+    for (i = 0; i < 3; i++)
+        c1[i] -= d * c0[i];
+    tvg__unit_norm(c1, 3);
+    cross3(c0, c1, c2);
+    for (i = 0; i < 3; i++) {
+        A[3 * i] = c0[i];
+        A[3 * i + 1] = c1[i];
+        A[3 * i + 2] = c2[i];
+    }
+}
+
+static int orth_from_theta(const double t[9], orth *o)
+{
+    double s[3], vt[9];
+    int st = tvg__svd_small(t, 3, 3, s, vt), i, k;
+    if (st != TVG_OK)
+        return st;
+    if (!(s[0] > 0))
+        return TVG_ELAPACK;
+    for (k = 0; k < 3; k++)
+        for (i = 0; i < 3; i++)
+            o->V[3 * i + k] = vt[3 * k + i];
+    for (k = 0; k < 2; k++) /* u_k = t v_k / s_k; a rank-1 start gets u_1 from Gram-Schmidt */
+        for (i = 0; i < 3; i++) {
+            const double tv = t[3 * i] * vt[3 * k] + t[3 * i + 1] * vt[3 * k + 1] +
+                              t[3 * i + 2] * vt[3 * k + 2];
+            o->U[3 * i + k] = s[k] > 0 ? tv / s[k] : (i == k + 1 ? 1.0 : 0.0);
+        }
+    reorthonormalise(o->U);
+    reorthonormalise(o->V);
+    o->phi = atan2(s[1], s[0]);
+    return TVG_OK;
+}
+
+static void orth_theta(const orth *o, double t[9])
+{
+    const double c = cos(o->phi), s = sin(o->phi);
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] = c * o->U[3 * i] * o->V[3 * j] + s * o->U[3 * i + 1] * o->V[3 * j + 1];
+}
+
+/* R = exp([w]x) (Rodrigues). */
+static void rodrigues(const double w[3], double R[9])
+{
+    const double th2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2], th = sqrt(th2);
+    const double a = th > 1e-8 ? sin(th) / th : 1 - th2 / 6;
+    const double b = th > 1e-8 ? (1 - cos(th)) / th2 : 0.5 - th2 / 24;
+    const double K[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
+    double K2[9];
+    int i;
+    tvg__matmul(K, K, 3, 3, 3, K2);
+    for (i = 0; i < 9; i++)
+        R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
+}
+
+static void orth_step(const orth *o, const double d[NP], orth *out)
+{
+    double R[9];
+    rodrigues(d, R);
+    tvg__matmul(o->U, R, 3, 3, 3, out->U);
+    rodrigues(d + 3, R);
+    tvg__matmul(o->V, R, 3, 3, 3, out->V);
+    reorthonormalise(out->U);
+    reorthonormalise(out->V);
+    out->phi = o->phi + d[6];
+}
+
+/* B[k] (9 entries) = d theta / d parameter k at the current point: U [e_k]x S V^T for the
+   rotation of U, -U S [e_k]x V^T for that of V, U diag(-sin phi, cos phi, 0) V^T for phi. */
+static void orth_basis(const orth *o, double B[NP][9])
+{
+    const double c = cos(o->phi), s = sin(o->phi);
+    const double S[9] = {c, 0, 0, 0, s, 0, 0, 0, 0}, dS[9] = {-s, 0, 0, 0, c, 0, 0, 0, 0};
+    double K[9], Mk[9], T[9];
+    int k, i;
+    for (k = 0; k < 6; k++) {
+        const int axis = k % 3;
+        memset(K, 0, sizeof K);
+        K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
+        K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
+        if (k < 3)
+            tvg__matmul(K, S, 3, 3, 3, Mk);
+        else {
+            tvg__matmul(S, K, 3, 3, 3, Mk);
+            for (i = 0; i < 9; i++)
+                Mk[i] = -Mk[i];
+        }
+        tvg__matmul(o->U, Mk, 3, 3, 3, T);
+        tvg__matmul_bt(T, o->V, 3, 3, 3, B[k]);
+    }
+    tvg__matmul(o->U, dS, 3, 3, 3, T);
+    tvg__matmul_bt(T, o->V, 3, 3, 3, B[6]);
+}
+
+/* The residual r = (xi, t) / sqrt((t, V0 t)) of one normalised pair and its gradient in theta;
+   0 (and no gradient) for a pair at both epipoles. */
+static double residual(const double t[9], const double u1[3], const double u2[3], double jr[9])
+{
+    const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
+    const double a2 = t[6] * u1[0] + t[7] * u1[1] + t[8];
+    const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
+    const double e = u2[0] * a0 + u2[1] * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    const double a[2] = {a0, a1}, b[2] = {b0, b1};
+    double is, k;
+    int i, j;
+    if (!(g > 0))
+        return 0;
+    is = 1.0 / sqrt(g);
+    k = e / g;
+    for (i = 0; i < 3; i++) {
+        const double ci = u2[i] - (i < 2 ? k * a[i] : 0);
+        for (j = 0; j < 3; j++)
+            jr[3 * i + j] = (ci * u1[j] - (j < 2 ? k * u2[i] * b[j] : 0)) * is;
+    }
+    return e * is;
+}
+
+/* J of t over the pairs, and (if H) the Gauss-Newton matrix H = sum jr jr^T (full 9x9) and
+   g = sum r jr. */
+static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
+                   double *H, double g[9])
+{
+    double J = 0;
+    size_t a;
+    int i, j;
+    if (H) {
+        memset(H, 0, 81 * sizeof *H);
+        memset(g, 0, 9 * sizeof *g);
+    }
+    for (a = 0; a < n; a++) {
+        const double u1[3] = {p1[2 * a] / f0, p1[2 * a + 1] / f0, 1};
+        const double u2[3] = {p2[2 * a] / f0, p2[2 * a + 1] / f0, 1};
+        double jr[9] = {0};
+        const double r = residual(t, u1, u2, jr);
+        J += r * r;
+        if (!H)
+            continue;
+        for (i = 0; i < 9; i++) {
+            g[i] += r * jr[i];
+            for (j = i; j < 9; j++)
+                H[9 * i + j] += jr[i] * jr[j];
+        }
+    }
+    if (H)
+        for (i = 0; i < 9; i++)
+            for (j = 0; j < i; j++)
+                H[9 * i + j] = H[9 * j + i];
+    return J;
+}
+
+/* A = B H B^T and b = B g in the seven parameters. */
+static void project_normal(double B[NP][9], const double H[81], const double g[9],
+                           double A[NP * NP], double b[NP])
+{
+    double HB[NP][9];
+    int k, l, i, j;
+    for (k = 0; k < NP; k++) {
+        b[k] = 0;
+        for (i = 0; i < 9; i++) {
+            double s = 0;
+            for (j = 0; j < 9; j++)
+                s += H[9 * i + j] * B[k][j];
+            HB[k][i] = s;
+            b[k] += B[k][i] * g[i];
+        }
+    }
+    for (k = 0; k < NP; k++)
+        for (l = 0; l < NP; l++) {
+            double s = 0;
+            for (i = 0; i < 9; i++)
+                s += B[k][i] * HB[l][i];
+            A[NP * k + l] = s;
+        }
+}
+
+/* x = -(A + lambda diag(A))^-1 b by Cholesky; 0 when the damped matrix is not positive definite. */
+static int damped_step(const double A[NP * NP], const double b[NP], double lambda, double x[NP])
+{
+    double L[NP * NP], dmax = 0;
+    int i, j, k;
+    for (i = 0; i < NP; i++)
+        dmax = fmax(dmax, A[NP * i + i]);
+    memcpy(L, A, sizeof L);
+    for (i = 0; i < NP; i++)
+        L[NP * i + i] += lambda * fmax(A[NP * i + i], 1e-12 * dmax);
+    for (j = 0; j < NP; j++) {
+        double d = L[NP * j + j];
+        for (k = 0; k < j; k++)
+            d -= L[NP * j + k] * L[NP * j + k];
+        if (!(d > 0))
+            return 0;
+        L[NP * j + j] = sqrt(d);
+        for (i = j + 1; i < NP; i++) {
+            double s = L[NP * i + j];
+            for (k = 0; k < j; k++)
+                s -= L[NP * i + k] * L[NP * j + k];
+            L[NP * i + j] = s / L[NP * j + j];
+        }
+    }
+    for (i = 0; i < NP; i++) { /* L y = -b, then L^T x = y */
+        double s = -b[i];
+        for (k = 0; k < i; k++)
+            s -= L[NP * i + k] * x[k];
+        x[i] = s / L[NP * i + i];
+    }
+    for (i = NP - 1; i >= 0; i--) {
+        double s = x[i];
+        for (k = i + 1; k < NP; k++)
+            s -= L[NP * k + i] * x[k];
+        x[i] = s / L[NP * i + i];
+    }
+    return 1;
+}
+
+static double norm7(const double d[NP])
+{
+    double s = 0;
+    int i;
+    for (i = 0; i < NP; i++)
+        s += d[i] * d[i];
+    return sqrt(s);
+}
+
+typedef struct lm_state {
+    orth o;
+    double J, H[81], g[9], A[NP * NP], b[NP];
+} lm_state;
+
+static void linearise(lm_state *s)
+{
+    double B[NP][9];
+    orth_basis(&s->o, B);
+    project_normal(B, s->H, s->g, s->A, s->b);
+}
+
+/* One start: TVG_OK when the relative decrease of J and the step fell below tol (or no step of
+   any damping decreases J and the step is below tol), TVG_ENOCONVERGE at max_iter. */
+static int lm_from(const double *p1, const double *p2, size_t n, double f0, int max_iter,
+                   double tol, const double start[9], double t[9], double *J, int *iters)
+{
+    lm_state s, trial;
+    double lambda = LAMBDA_START, d[NP], tt[9];
+    int st = orth_from_theta(start, &s.o), it;
+    if (st != TVG_OK)
+        return st;
+    orth_theta(&s.o, tt);
+    s.J = cost(p1, p2, n, f0, tt, s.H, s.g);
+    linearise(&s);
+    st = TVG_ENOCONVERGE;
+    for (it = 1; it <= max_iter; it++) {
+        double step;
+        if (!damped_step(s.A, s.b, lambda, d)) {
+            lambda *= 10;
+            continue;
+        }
+        step = norm7(d);
+        orth_step(&s.o, d, &trial.o);
+        orth_theta(&trial.o, tt);
+        trial.J = cost(p1, p2, n, f0, tt, trial.H, trial.g);
+        if (trial.J < s.J) {
+            const double dec = s.J - trial.J, Jold = s.J;
+            s = trial;
+            linearise(&s);
+            lambda = fmax(lambda / 10, LAMBDA_MIN);
+            if (dec <= tol * Jold && step <= tol) {
+                st = TVG_OK;
+                break;
+            }
+        } else {
+            lambda *= 10;
+            if (step <= tol || lambda > LAMBDA_MAX) {
+                st = TVG_OK; /* J is at its minimum to rounding */
+                break;
+            }
+        }
+    }
+    *iters = it > max_iter ? max_iter : it;
+    orth_theta(&s.o, t);
+    *J = s.J;
+    return st;
+}
+
+int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
+                        double tol, const double *starts, double t[9], int *iterations)
+{
+    double best = HUGE_VAL;
+    int k, total = 0, best_st = TVG_ELAPACK;
+    for (k = 0; k < TVG__ML_STARTS; k++) {
+        double tk[9], J;
+        int it = 0;
+        const int st = lm_from(p1, p2, n, f0, max_iter, tol, starts + 9 * k, tk, &J, &it);
+        total += it;
+        if (st == TVG_ELAPACK)
+            continue;
+        if (J < best) {
+            best = J;
+            best_st = st;
+            memcpy(t, tk, sizeof tk);
+        }
+    }
+    *iterations = total;
+    return best_st;
+}
