@@ -45,6 +45,10 @@ int tvg__f_to_pixels(const double theta[9], double f0, double F[9]);
 void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, double f0,
                                  const double theta[9], double Mw[81]);
 
+/* V = (S2 (x) P) + (P (x) S1), P = diag(1, 1, 0) (full 9x9): V0[xi] of one pair for the second
+   moments S1 = u1 u1^T, S2 = u2 u2^T (3x3), or any weighted sum of them for sums of V0. */
+void tvg__v0_kron(const double S2[9], const double S1[9], double V[81]);
+
 /* TVG_OK when the n points determine F (the test of TVG__F_DETERMINED), else TVG_EDEGENERATE;
    TVG_ELAPACK. */
 int tvg__fundamental_determined(const double *p1, const double *p2, size_t n);

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "fml.h"
+#include "fmatrix.h"
 #include "linalg.h"
 #include "small.h"
 #include "tvg.h"
@@ -137,59 +138,72 @@ static void orth_basis(const orth *o, double B[NP][9])
     tvg__matmul_bt(T, o->V, 3, 3, 3, B[6]);
 }
 
-/* The residual r = (xi, t) / sqrt((t, V0 t)) of one normalised pair and its gradient in theta;
-   0 (and no gradient) for a pair at both epipoles. */
-static double residual(const double t[9], const double u1[3], const double u2[3], double jr[9])
+/* One normalised pair: e = (xi, t), g = (t, V0[xi] t), xi and w = V0[xi] t (as 3x3 matrices,
+   w = u2 (u2^T T P) + P T u1 u1^T for T the 3x3 of t). */
+static void pair_terms(const double t[9], const double u1[3], const double u2[3], double *e,
+                       double *g, double xi[9], double w[9])
 {
     const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
     const double a2 = t[6] * u1[0] + t[7] * u1[1] + t[8];
     const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
-    const double e = u2[0] * a0 + u2[1] * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-    const double a[2] = {a0, a1}, b[2] = {b0, b1};
-    double is, k;
+    const double a[3] = {a0, a1, 0}, b[3] = {b0, b1, 0};
     int i, j;
-    if (!(g > 0))
-        return 0;
-    is = 1.0 / sqrt(g);
-    k = e / g;
-    for (i = 0; i < 3; i++) {
-        const double ci = u2[i] - (i < 2 ? k * a[i] : 0);
-        for (j = 0; j < 3; j++)
-            jr[3 * i + j] = (ci * u1[j] - (j < 2 ? k * u2[i] * b[j] : 0)) * is;
-    }
-    return e * is;
+    *e = u2[0] * a0 + u2[1] * a1 + a2;
+    *g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            xi[3 * i + j] = u2[i] * u1[j];
+            w[3 * i + j] = u2[i] * b[j] + a[i] * u1[j];
+        }
 }
 
-/* J of t over the pairs, and (if H) the Gauss-Newton matrix H = sum jr jr^T (full 9x9) and
-   g = sum r jr. */
+/* J = sum r^2, r = e / sqrt(g), and (if H) g9 = sum r grad r and the exact Hessian of J / 2 in
+   theta: with k = e / g, grad r = (xi - k w) / sqrt(g) and, since grad g = 2 w and the Hessian of
+   g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0. The Gauss-Newton
+   part alone converges only linearly (rate 0.9 seen in the shallow scene), where the residual term
+   matters. Pairs at both epipoles (g = 0) contribute nothing. */
 static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
-                   double *H, double g[9])
+                   double *H, double g9[9])
 {
-    double J = 0;
+    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81];
     size_t a;
     int i, j;
     if (H) {
         memset(H, 0, 81 * sizeof *H);
-        memset(g, 0, 9 * sizeof *g);
+        memset(g9, 0, 9 * sizeof *g9);
     }
     for (a = 0; a < n; a++) {
         const double u1[3] = {p1[2 * a] / f0, p1[2 * a + 1] / f0, 1};
         const double u2[3] = {p2[2 * a] / f0, p2[2 * a + 1] / f0, 1};
-        double jr[9] = {0};
-        const double r = residual(t, u1, u2, jr);
+        double e, g, xi[9], w[9], z[9], k, is, r;
+        pair_terms(t, u1, u2, &e, &g, xi, w);
+        if (!(g > 0))
+            continue;
+        is = 1.0 / sqrt(g);
+        k = e / g;
+        r = e * is;
         J += r * r;
         if (!H)
             continue;
         for (i = 0; i < 9; i++) {
-            g[i] += r * jr[i];
-            for (j = i; j < 9; j++)
-                H[9 * i + j] += jr[i] * jr[j];
+            g9[i] += r * (xi[i] - k * w[i]) * is;
+            z[i] = (xi[i] - 2 * k * w[i]) * is;
         }
-    }
-    if (H)
         for (i = 0; i < 9; i++)
-            for (j = 0; j < i; j++)
-                H[9 * i + j] = H[9 * j + i];
+            for (j = i; j < 9; j++)
+                H[9 * i + j] += z[i] * z[j];
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++) {
+                D1[3 * i + j] += k * k * u1[i] * u1[j];
+                D2[3 * i + j] += k * k * u2[i] * u2[j];
+            }
+    }
+    if (!H)
+        return J;
+    tvg__v0_kron(D2, D1, V);
+    for (i = 0; i < 9; i++)
+        for (j = i; j < 9; j++)
+            H[9 * j + i] = H[9 * i + j] -= V[9 * i + j];
     return J;
 }
 
@@ -224,10 +238,10 @@ static int damped_step(const double A[NP * NP], const double b[NP], double lambd
     double L[NP * NP], dmax = 0;
     int i, j, k;
     for (i = 0; i < NP; i++)
-        dmax = fmax(dmax, A[NP * i + i]);
+        dmax = fmax(dmax, fabs(A[NP * i + i]));
     memcpy(L, A, sizeof L);
     for (i = 0; i < NP; i++)
-        L[NP * i + i] += lambda * fmax(A[NP * i + i], 1e-12 * dmax);
+        L[NP * i + i] += lambda * fmax(fabs(A[NP * i + i]), 1e-12 * dmax);
     for (j = 0; j < NP; j++) {
         double d = L[NP * j + j];
         for (k = 0; k < j; k++)
@@ -257,29 +271,106 @@ static int damped_step(const double A[NP * NP], const double b[NP], double lambd
     return 1;
 }
 
-static double norm7(const double d[NP])
-{
-    double s = 0;
-    int i;
-    for (i = 0; i < NP; i++)
-        s += d[i] * d[i];
-    return sqrt(s);
-}
-
 typedef struct lm_state {
     orth o;
     double J, H[81], g[9], A[NP * NP], b[NP];
 } lm_state;
 
-static void linearise(lm_state *s)
+static void cross_matrix(int axis, double K[9])
 {
-    double B[NP][9];
-    orth_basis(&s->o, B);
-    project_normal(B, s->H, s->g, s->A, s->b);
+    memset(K, 0, 9 * sizeof *K);
+    K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
+    K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
 }
 
-/* One start: TVG_OK when the relative decrease of J and the step fell below tol (or no step of
-   any damping decreases J and the step is below tol), TVG_ENOCONVERGE at max_iter. */
+/* X = the second derivative of theta in the parameters k <= l at the current point, in the frame
+   of U and V (theta'' = U X V^T): R(a) = I + [a]x + [a]x^2 / 2 + ..., so that two rotations of
+   one side give the symmetrised product of their generators. */
+static void second_derivative(int k, int l, const double S[9], const double dS[9], double X[9])
+{
+    double Kk[9], Kl[9], P[9], Q[9];
+    int i;
+    cross_matrix(k % 3, Kk);
+    cross_matrix(l % 3, Kl);
+    if (l == 6) {
+        if (k == 6)
+            for (i = 0; i < 9; i++)
+                X[i] = -S[i];
+        else if (k < 3)
+            tvg__matmul(Kk, dS, 3, 3, 3, X);
+        else {
+            tvg__matmul(dS, Kk, 3, 3, 3, X);
+            for (i = 0; i < 9; i++)
+                X[i] = -X[i];
+        }
+        return;
+    }
+    if (k < 3 && l >= 3) { /* -K_k S K_l */
+        tvg__matmul(Kk, S, 3, 3, 3, P);
+        tvg__matmul(P, Kl, 3, 3, 3, X);
+        for (i = 0; i < 9; i++)
+            X[i] = -X[i];
+        return;
+    }
+    tvg__matmul(Kk, Kl, 3, 3, 3, P);
+    tvg__matmul(Kl, Kk, 3, 3, 3, Q);
+    for (i = 0; i < 9; i++)
+        P[i] = 0.5 * (P[i] + Q[i]);
+    if (k < 3)
+        tvg__matmul(P, S, 3, 3, 3, X);
+    else
+        tvg__matmul(S, P, 3, 3, 3, X);
+}
+
+/* C_kl = (g9, d^2 theta / dp_k dp_l): the curvature of the representation against the gradient,
+   the part of the Hessian of J / 2 in the parameters that the theta Hessian does not give. */
+static void manifold_term(const orth *o, const double g9[9], double C[NP * NP])
+{
+    const double c = cos(o->phi), s = sin(o->phi);
+    const double S[9] = {c, 0, 0, 0, s, 0, 0, 0, 0}, dS[9] = {-s, 0, 0, 0, c, 0, 0, 0, 0};
+    double T[9], Gr[9], X[9];
+    int k, l, i;
+    for (i = 0; i < 9; i++) /* T = U^T G */
+        T[i] = o->U[i / 3] * g9[i % 3] + o->U[3 + i / 3] * g9[3 + i % 3] +
+               o->U[6 + i / 3] * g9[6 + i % 3];
+    tvg__matmul(T, o->V, 3, 3, 3, Gr);
+    for (k = 0; k < NP; k++)
+        for (l = k; l < NP; l++) {
+            double v = 0;
+            second_derivative(k, l, S, dS, X);
+            for (i = 0; i < 9; i++)
+                v += Gr[i] * X[i];
+            C[NP * k + l] = C[NP * l + k] = v;
+        }
+}
+
+static void linearise(lm_state *s)
+{
+    double B[NP][9], C[NP * NP];
+    int i;
+    orth_basis(&s->o, B);
+    project_normal(B, s->H, s->g, s->A, s->b);
+    manifold_term(&s->o, s->g, C);
+    for (i = 0; i < NP * NP; i++)
+        s->A[i] += C[i];
+}
+
+/* The decrease of J / 2 a Newton step promises, b^T A^-1 b / 2, when A is positive definite;
+   -1 when it is not (no promise). */
+static double newton_decrement(const lm_state *s)
+{
+    double d[NP], v = 0;
+    int i;
+    if (!damped_step(s->A, s->b, 0.0, d))
+        return -1;
+    for (i = 0; i < NP; i++)
+        v -= 0.5 * s->b[i] * d[i];
+    return v;
+}
+
+/* One start: TVG_OK once the Newton step promises a decrease of J below tol J (near a
+   nondegenerate minimum Newton's method converges quadratically and the promise is the remaining
+   gap), or no step of any damping decreases J; TVG_ENOCONVERGE at max_iter. */
 static int lm_from(const double *p1, const double *p2, size_t n, double f0, int max_iter,
                    double tol, const double start[9], double t[9], double *J, int *iters)
 {
@@ -292,45 +383,40 @@ static int lm_from(const double *p1, const double *p2, size_t n, double f0, int 
     s.J = cost(p1, p2, n, f0, tt, s.H, s.g);
     linearise(&s);
     st = TVG_ENOCONVERGE;
-    for (it = 1; it <= max_iter; it++) {
-        double step;
-        if (!damped_step(s.A, s.b, lambda, d)) {
-            lambda *= 10;
-            continue;
+    for (it = 0; it < max_iter; it++) {
+        const double promise = newton_decrement(&s);
+        if (promise >= 0 && 2 * promise <= tol * s.J) {
+            st = TVG_OK;
+            break;
         }
-        step = norm7(d);
+        while (!damped_step(s.A, s.b, lambda, d) && lambda <= LAMBDA_MAX)
+            lambda *= 10; /* A indefinite: damp until positive definite, at no pass's cost */
+        if (lambda > LAMBDA_MAX)
+            break;
         orth_step(&s.o, d, &trial.o);
         orth_theta(&trial.o, tt);
         trial.J = cost(p1, p2, n, f0, tt, trial.H, trial.g);
         if (trial.J < s.J) {
-            const double dec = s.J - trial.J, Jold = s.J;
             s = trial;
             linearise(&s);
             lambda = fmax(lambda / 10, LAMBDA_MIN);
-            if (dec <= tol * Jold && step <= tol) {
-                st = TVG_OK;
-                break;
-            }
-        } else {
-            lambda *= 10;
-            if (step <= tol || lambda > LAMBDA_MAX) {
-                st = TVG_OK; /* J is at its minimum to rounding */
-                break;
-            }
+        } else if ((lambda *= 10) > LAMBDA_MAX) {
+            st = TVG_OK; /* J is at its minimum to rounding */
+            break;
         }
     }
-    *iters = it > max_iter ? max_iter : it;
+    *iters = it;
     orth_theta(&s.o, t);
     *J = s.J;
     return st;
 }
 
 int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                        double tol, const double *starts, double t[9], int *iterations)
+                        double tol, const double *starts, int count, double t[9], int *iterations)
 {
     double best = HUGE_VAL;
     int k, total = 0, best_st = TVG_ELAPACK;
-    for (k = 0; k < TVG__ML_STARTS; k++) {
+    for (k = 0; k < count; k++) {
         double tk[9], J;
         int it = 0;
         const int st = lm_from(p1, p2, n, f0, max_iter, tol, starts + 9 * k, tk, &J, &it);
