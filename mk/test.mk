@@ -2,7 +2,8 @@
 .PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind
 
 # The Check suites link the static library, so that they can test internal formulas directly.
-TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
+TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/ref_fundamental.c \
+            tests/threads.c
 TEST_BIN := $(B)/tests/check_tvg
 TEST_CFLAGS = -std=c99 -Iinclude -Isrc -Itests $(WARN) -Wno-conversion $(CPPFLAGS) $(CFLAGS)
 TEST_OBJ := $(patsubst tests/%.c,$(B)/tests/obj/%.o,$(TEST_SRC))

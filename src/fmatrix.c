@@ -3,6 +3,7 @@
    one constraint (xi, theta) = 0 (Kanatani and Rangarajan's single-constraint HyperLS; its
    second-order bias vector is zero for F because the two images' noise is independent), the
    optimal a-posteriori rank-2 correction, and the choice of method. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -16,6 +17,11 @@
 /* The rank-2 correction converges quadratically; it stops once det theta is at rounding. */
 #define RANK2_MAX_STEPS 20
 #define RANK2_DET_TOL 1e-15
+/* The refinement of the generalised eigenvector (cubic convergence); M counts as singular (exact
+   data) below this fraction of its largest eigenvalue. */
+#define M_SINGULAR 1e-24
+#define GEN_MAX_STEPS 4
+#define GEN_TOL 1e-15
 
 int tvg__fundamental_method_ok(int m)
 {
@@ -316,15 +322,93 @@ static void hyper_bracket(const double *p1, const double *p2, size_t n, double f
         C[i] += V[i];
 }
 
-/* N theta = mu M theta for the largest |mu|; M singular to rounding (exact data) makes dsygv
-   fail: then M theta = lambda N theta by QZ, and last the null vector of M. */
-static int generalised(const double N[81], const double M[81], double t[9])
+/* x = A^-1 b by Gaussian elimination with partial pivoting (A 9x9, destroyed). A pivot that
+   vanishes to rounding is replaced by a tiny one: in inverse iteration the solution then points
+   along the (wanted) near-null direction, which is what rounding perturbs least. */
+static void solve9(double A[81], double b[9], double x[9])
 {
-    if (tvg__sygv9_largest(N, M, t) == TVG_OK)
-        return TVG_OK;
-    if (tvg__ggev9_smallest(M, N, t) == TVG_OK)
-        return TVG_OK;
-    return tvg__sym9_smallest(M, NULL, t);
+    double amax = 0;
+    int i, j, k;
+    for (i = 0; i < 81; i++)
+        amax = fmax(amax, fabs(A[i]));
+    for (k = 0; k < 9; k++) {
+        int p = k;
+        for (i = k + 1; i < 9; i++)
+            if (fabs(A[9 * i + k]) > fabs(A[9 * p + k]))
+                p = i;
+        if (p != k) {
+            for (j = 0; j < 9; j++) {
+                const double tmp = A[9 * k + j];
+                A[9 * k + j] = A[9 * p + j];
+                A[9 * p + j] = tmp;
+            }
+            {
+                const double tmp = b[k];
+                b[k] = b[p];
+                b[p] = tmp;
+            }
+        }
+        if (fabs(A[9 * k + k]) <= DBL_EPSILON * amax)
+            A[9 * k + k] = A[9 * k + k] < 0 ? -DBL_EPSILON * amax : DBL_EPSILON * amax;
+        for (i = k + 1; i < 9; i++) {
+            const double f = A[9 * i + k] / A[9 * k + k];
+            for (j = k; j < 9; j++)
+                A[9 * i + j] -= f * A[9 * k + j];
+            b[i] -= f * b[k];
+        }
+    }
+    for (i = 8; i >= 0; i--) {
+        double v = b[i];
+        for (j = i + 1; j < 9; j++)
+            v -= A[9 * i + j] * x[j];
+        x[i] = v / A[9 * i + i];
+    }
+}
+
+static double quad9(const double A[81], const double t[9])
+{
+    double s = 0;
+    int i, j;
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            s += t[i] * A[9 * i + j] * t[j];
+    return s;
+}
+
+/* The eigenvector t of M theta = lambda N theta (in place) refined by inverse iteration with the
+   Rayleigh-quotient shift. dsygv works through the Cholesky factor of M, which is nearly singular
+   for nearly exact data: its eigenvector then carries errors of up to 1e-7 (seen at sigma = 0),
+   which the refinement (cubically convergent) removes. */
+static void polish_generalised(const double M[81], const double N[81], double t[9])
+{
+    double lambda = 0;
+    int it, i;
+    for (it = 0; it < GEN_MAX_STEPS; it++) {
+        double A[81], Nt[9], y[9], dot = 0, d2 = 0, tNt;
+        for (i = 0; i < 81; i++)
+            A[i] = M[i] - lambda * N[i];
+        for (i = 0; i < 9; i++) {
+            int j;
+            Nt[i] = 0;
+            for (j = 0; j < 9; j++)
+                Nt[i] += N[9 * i + j] * t[j];
+        }
+        solve9(A, Nt, y);
+        if (tvg__unit_norm(y, 9) == 0)
+            return;
+        for (i = 0; i < 9; i++)
+            dot += y[i] * t[i];
+        for (i = 0; i < 9; i++) {
+            const double d = (dot < 0 ? -y[i] : y[i]) - t[i];
+            t[i] = dot < 0 ? -y[i] : y[i];
+            d2 += d * d;
+        }
+        tNt = quad9(N, t);
+        if (fabs(tNt) > 0)
+            lambda = quad9(M, t) / tNt;
+        if (d2 <= GEN_TOL * GEN_TOL)
+            return;
+    }
 }
 
 /* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
@@ -334,21 +418,23 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
     double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81];
     int st, i;
     first_moments(p1, p2, n, f0, M, S1, S2);
-    if (method == TVG_FUNDAMENTAL_LS)
-        return tvg__sym9_smallest(M, NULL, t);
+    st = tvg__sym9_eig(M, w, Z);
+    if (st != TVG_OK)
+        return st;
+    memcpy(t, Z, 9 * sizeof *t); /* LS */
+    if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
+        return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
     tvg__v0_kron(S2, S1, N);
     if (method == TVG_FUNDAMENTAL_HYPERLS) {
-        st = tvg__sym9_eig(M, w, Z);
-        if (st != TVG_OK)
-            return st;
-        if (!(w[1] > 0))
-            return tvg__sym9_smallest(M, NULL, t); /* exact data: the null vector */
         tvg__sym9_pinv(w, Z, 1, G);
         hyper_bracket(p1, p2, n, f0, G, C);
         for (i = 0; i < 81; i++)
             N[i] -= C[i] / ((double)n * (double)n);
     }
-    return generalised(N, M, t);
+    if (tvg__sygv9_largest(N, M, t) != TVG_OK && tvg__ggev9_smallest(M, N, t) != TVG_OK)
+        memcpy(t, Z, 9 * sizeof *t);
+    polish_generalised(M, N, t);
+    return TVG_OK;
 }
 
 /* ---- the optimal rank-2 correction ----------------------------------------------------------- */

@@ -14,6 +14,8 @@ Suite *homography_stats_suite(void);
 Suite *correct_suite(void);
 Suite *edges_suite(void);
 Suite *robust_suite(void);
+Suite *fundamental_suite(void);
+Suite *fundamental_stats_suite(void);
 
 /* ---- ref_homography.c: the literal 9x9 formulas of SPEC.md section 1, in pixels with f0 ----- */
 void ref_xi(const double p[4], double f0, double xi[3][9]);
@@ -40,6 +42,23 @@ void ref_pinv9(const double A[81], int r, double P[81]);
    returns the passes made. */
 int ref_correct(const double F[9], double f0, const double p1[2], const double p2[2], int passes,
                 double q1[2], double q2[2]);
+
+/* ---- ref_fundamental.c: SPEC.md section 8, literally (pixel xi with f0, 9x9 V0 per point) ---- */
+void reff_xi(const double a[2], const double b[2], double f0, double xi[9]);
+void reff_v0(const double a[2], const double b[2], double f0, double V[81]);
+/* J = sum (xi, t)^2 / (t, V0 t), pixels^2, for the unit f0-normalised t. */
+double reff_j(const double *p1, const double *p2, size_t n, double f0, const double t[9]);
+/* Unconstrained unit t by TVG_FUNDAMENTAL_LS, _TAUBIN or _HYPERLS. */
+void reff_algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                    double t[9]);
+/* The optimal rank-2 correction of t in place (then exactly rank 2 by SVD). */
+void reff_rank2(const double *p1, const double *p2, size_t n, double f0, double t[9]);
+/* Hartley's normalised 8-point algorithm by the SVD of the stacked system: pixel F. */
+void reff_8point(const double *p1, const double *p2, size_t n, double F[9]);
+/* Levenberg-Marquardt with numerical derivatives on F = [c_i, c_j, a c_i + b c_j] from the
+   rank-2 unit start; t gets the minimum, and its J (pixels^2) is returned. */
+double reff_ml(const double *p1, const double *p2, size_t n, double f0, const double start[9],
+               double t[9]);
 
 double max_abs_diff(const double *a, const double *b, size_t n);
 double max_abs(const double *a, size_t n);
