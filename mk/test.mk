@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind
+.PHONY: ceres-check fundamental-check python-test install-check sanitize asan ubsan tsan valgrind
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/ref_fundamental.c \
@@ -24,6 +24,12 @@ $(eval $(call program,$(CERES_BIN),tests/ceres_check.cpp,-I/usr/include/eigen3,-
 
 ceres-check: $(CERES_BIN) ## the triangulation checked against Ceres (needs libceres-dev)
 	$(RUN) $(CERES_BIN)
+
+FCHECK_BIN := $(B)/tests/fundamental_check
+$(eval $(call program,$(FCHECK_BIN),tests/fundamental_check.cpp,-I/usr/include/eigen3 $$(OPENCV_CFLAGS),-lceres -lglog -lgflags $$(OPENCV_LIBS)))
+
+fundamental-check: $(FCHECK_BIN) ## F: 8POINT against OpenCV's FM_8POINT, ML a minimum of J by Ceres
+	$(RUN) $(FCHECK_BIN)
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), run against the freshly built library.
