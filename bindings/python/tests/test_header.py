@@ -40,7 +40,10 @@ def header_enums():
 # C enum -> (Python enum, the prefix of its C member names)
 MIRRORS = {"tvg_status": (tvg.Status, "TVG_"),
            "tvg_homography_method": (tvg.HomographyMethod, "TVG_HOMOGRAPHY_"),
-           "tvg_correct_method": (tvg.CorrectMethod, "TVG_CORRECT_")}
+           "tvg_correct_method": (tvg.CorrectMethod, "TVG_CORRECT_"),
+           "tvg_fundamental_method": (tvg.FundamentalMethod, "TVG_FUNDAMENTAL_")}
+# Python names that cannot be the C suffix (an identifier cannot start with a digit).
+RENAMED = {"EIGHTPOINT": "8POINT"}
 
 
 def test_every_header_enum_is_mirrored():
@@ -50,7 +53,7 @@ def test_every_header_enum_is_mirrored():
 @pytest.mark.parametrize("c_name", sorted(MIRRORS))
 def test_enum_names_and_values_are_the_headers(c_name):
     kind, prefix = MIRRORS[c_name]
-    assert {prefix + m.name: m.value for m in kind} == header_enums()[c_name]
+    assert {prefix + RENAMED.get(m.name, m.name): m.value for m in kind} == header_enums()[c_name]
 
 
 def test_version_is_the_headers():

@@ -44,6 +44,16 @@ class CorrectMethod(enum.IntEnum):
     HARTLEY_STURM = 2
 
 
+class FundamentalMethod(enum.IntEnum):
+    """enum tvg_fundamental_method: TVG_FUNDAMENTAL_8POINT (EIGHTPOINT here: a Python name cannot
+    start with a digit), TVG_FUNDAMENTAL_LS, ..."""
+    EIGHTPOINT = 0
+    LS = 1
+    TAUBIN = 2
+    HYPERLS = 3
+    ML = 4
+
+
 class HomographyOptions(ctypes.Structure):
     _fields_ = [("struct_size", ctypes.c_uint32), ("max_iter", ctypes.c_int32),
                 ("f0", ctypes.c_double), ("tol", ctypes.c_double),
@@ -75,6 +85,16 @@ class RobustOptions(ctypes.Structure):
 class RobustResult(ctypes.Structure):
     _fields_ = [("struct_size", ctypes.c_uint32), ("trials", ctypes.c_int32),
                 ("n_inliers", ctypes.c_uint64), ("inlier_rms", ctypes.c_double)]
+
+
+class FundamentalOptions(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_iter", ctypes.c_int32),
+                ("f0", ctypes.c_double), ("tol", ctypes.c_double)]
+
+
+class FundamentalResult(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("iterations", ctypes.c_int32),
+                ("residual_rms", ctypes.c_double), ("cost", ctypes.c_double)]
 
 
 def _candidates():
@@ -153,6 +173,14 @@ PROTOTYPES = {
                                                ctypes.c_int, ctypes.POINTER(CorrectOptions),
                                                _out(2), _d, _i]),
     "tvg_fundamental_from_cameras": (ctypes.c_int, [_arr(2), _arr(2), _out(2)]),
+    "tvg_fundamental_options_init": (None, [ctypes.POINTER(FundamentalOptions)]),
+    "tvg_fundamental_result_init": (None, [ctypes.POINTER(FundamentalResult)]),
+    "tvg_fundamental_estimate": (ctypes.c_int, [_arr(2), _arr(2), _sz, ctypes.c_int,
+                                                ctypes.POINTER(FundamentalOptions), _out(2),
+                                                ctypes.POINTER(FundamentalResult)]),
+    "tvg_fundamental_kcr": (ctypes.c_int, [_arr(2), _arr(2), _sz, _arr(2), ctypes.c_double,
+                                           _d, _d]),
+    "tvg_fundamental_error": (ctypes.c_int, [_arr(2), _arr(2), ctypes.c_double, _d]),
 }
 
 for _name, (_res, _args) in PROTOTYPES.items():
@@ -192,3 +220,11 @@ def robust_options():
 
 def robust_result():
     return _checked(RobustResult, lib.tvg_robust_result_init)
+
+
+def fundamental_options():
+    return _checked(FundamentalOptions, lib.tvg_fundamental_options_init)
+
+
+def fundamental_result():
+    return _checked(FundamentalResult, lib.tvg_fundamental_result_init)

@@ -5,7 +5,7 @@ import ctypes
 import numpy as np
 
 from . import _lib
-from ._lib import CorrectMethod, HomographyMethod, Status
+from ._lib import CorrectMethod, FundamentalMethod, HomographyMethod, Status
 
 # The module-level names of the statuses, kept for code written before Status.
 OK, EINVAL, ESIZE = Status.OK, Status.EINVAL, Status.ESIZE
@@ -20,6 +20,8 @@ def _names(kind):
 
 HOMOGRAPHY_METHODS = _names(HomographyMethod)
 CORRECT_METHODS = _names(CorrectMethod)
+# "8point" is the lower-case suffix of TVG_FUNDAMENTAL_8POINT; "eightpoint" is accepted too.
+FUNDAMENTAL_METHODS = dict(_names(FundamentalMethod), **{"8point": FundamentalMethod.EIGHTPOINT})
 
 
 class TvgError(Exception):
@@ -58,7 +60,7 @@ def _method(kind, method):
     member of the other method enum would be: an IntEnum compares equal to any int."""
     if isinstance(method, kind):
         return method
-    table = _names(kind)
+    table = FUNDAMENTAL_METHODS if kind is FundamentalMethod else _names(kind)
     if isinstance(method, str) and method in table:
         return table[method]
     raise ValueError("unknown method %r; a %s or one of %s"
@@ -207,3 +209,39 @@ def triangulate(P1, P2, p1, p2, method="optimal", f0=None):
     _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CorrectMethod, method),
                                             ctypes.byref(opt), X, None, None))
     return X
+
+
+def fundamental(p1, p2, method="ml", f0=None, max_iter=None, tol=None, full_output=False):
+    """F (3, 3) with (x2, y2, 1) F (x1, y1, 1)^T = 0 from (n, 2) point arrays, n >= 8: rank 2,
+    unit norm, entry of largest magnitude positive. method: "8point", "ls", "taubin", "hyperls"
+    or "ml" (or a FundamentalMethod). f0 None: chosen from the data; other options left None take
+    the library's defaults. With full_output, returns (F, iterations, residual_rms, cost)."""
+    a, b = _pair(p1, p2)
+    opt = _options(_lib.fundamental_options, f0=f0, max_iter=max_iter, tol=tol)
+    res = _lib.fundamental_result()
+    F = np.empty((3, 3))
+    _check(_lib.lib.tvg_fundamental_estimate(a, b, a.shape[0], _method(FundamentalMethod, method),
+                                             ctypes.byref(opt), F, ctypes.byref(res)))
+    return (F, res.iterations, res.residual_rms, res.cost) if full_output else F
+
+
+def fundamental_kcr(p1, p2, F, f0, cov=False):
+    """KCR bound of F with the rank constraint per unit pixel sigma, for TRUE points and TRUE F
+    (float); with cov, also the 9x9 bound covariance per unit sigma^2. f0 (pixels, > 0) defines
+    the error measure and must be given."""
+    a, b = _pair(p1, p2)
+    Fm = _matrix(F, (3, 3), "F")
+    rms = ctypes.c_double()
+    c = np.empty((9, 9)) if cov else None
+    _check(_lib.lib.tvg_fundamental_kcr(a, b, a.shape[0], Fm, float(f0), ctypes.byref(rms),
+                                        c.ctypes.data_as(_lib._d) if cov else None))
+    return (rms.value, c) if cov else rms.value
+
+
+def fundamental_error(F, F_true, f0):
+    """||(I - tb tb^T) t|| for the unit f0-normalised F (t) and F_true (tb)."""
+    err = ctypes.c_double()
+    _check(_lib.lib.tvg_fundamental_error(_matrix(F, (3, 3), "F"),
+                                          _matrix(F_true, (3, 3), "F_true"), float(f0),
+                                          ctypes.byref(err)))
+    return err.value
