@@ -378,8 +378,8 @@ enum tvg_fundamental_method {
     TVG_FUNDAMENTAL_HYPERLS = 3, /* HyperLS for one constraint, then the optimal rank-2
                                     correction: no iterations */
     TVG_FUNDAMENTAL_ML = 4       /* maximum likelihood: the minimum of the Sampson cost J over all
-                                    rank-2 F (Levenberg-Marquardt on the orthonormal
-                                    representation, from several starts) */
+                                    rank-2 F (Newton / Levenberg-Marquardt on the orthonormal
+                                    representation; several starts for near-planar pairs) */
 };
 
 /** Options of tvg_fundamental_estimate. Fill with tvg_fundamental_options_init(). */
@@ -389,8 +389,9 @@ typedef struct tvg_fundamental_options {
     double f0;            /* scale constant in pixels, finite and >= 0; 0 (the default) = chosen
                              from the data: currently twice the larger of the two images' RMS
                              coordinate, so that x / f0 is of order 1/2 */
-    double tol;           /* ML stops when the relative decrease of J and the step (radians of
-                             the orthonormal representation) are below tol, >= 0; default 1e-10 */
+    double tol;           /* ML stops when the decrease of J that a Newton step still promises
+                             is below tol J (near the minimum: the remaining gap), >= 0; default
+                             1e-10 */
 } tvg_fundamental_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Thread-safe. Since 0.2. */
@@ -399,8 +400,8 @@ TVG_API void tvg_fundamental_options_init(tvg_fundamental_options *opt);
 /** Optional details of a tvg_fundamental_estimate call. */
 typedef struct tvg_fundamental_result {
     uint32_t struct_size; /* sizeof(tvg_fundamental_result), set by the init function */
-    int32_t iterations;   /* ML: Levenberg-Marquardt iterations summed over the starts; 0 for the
-                             non-iterative methods */
+    int32_t iterations;   /* ML: iterations summed over the starts; 0 for the non-iterative
+                             methods */
     double residual_rms;  /* RMS Sampson distance of the correspondences from F, pixels */
     double cost;          /* J = the sum of the squared Sampson distances, pixels^2 (the Sampson
                              distance of a pair: |x2^T F x1| / sqrt((F x1)_1^2 + (F x1)_2^2 +
@@ -434,8 +435,13 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       covariance of its first-order error until det F = 0. ML minimises
  *       J = sum (xi, theta)^2 / (theta, V0[xi] theta) over F = U diag(cos phi, sin phi, 0) V^T
  *       (Bartoli and Sturm, "Nonlinear estimation of the fundamental matrix with minimal
- *       parameters", PAMI 2004) from HyperLS + the correction, HyperLS + SVD truncation and the
- *       8-point estimate, and returns the lowest minimum. Thread-safe. Since 0.2.
+ *       parameters", PAMI 2004) with the exact Hessian, from HyperLS + the correction. J has
+ *       several minima when the pairs are nearly explained by one homography (the third
+ *       smallest eigenvalue of the 8-point matrix below 25x the smallest): then it also starts
+ *       from HyperLS + SVD truncation, the 8-point estimate and the two best F of a grid of
+ *       epipoles, and returns the lowest minimum found. That search is not exhaustive: in a
+ *       nearly planar scene at sigma >= 1 px a lower minimum of J can exist. Thread-safe.
+ *       Since 0.2.
  */
 TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
                                      const tvg_fundamental_options *opt, double *TVG_RESTRICT F,

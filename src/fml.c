@@ -165,9 +165,9 @@ static void pair_terms(const double t[9], const double u1[3], const double u2[3]
 static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
                    double *H, double g9[9])
 {
-    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81];
+    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9];
     size_t a;
-    int i, j;
+    int i, j, nb = 0;
     if (H) {
         memset(H, 0, 81 * sizeof *H);
         memset(g9, 0, 9 * sizeof *g9);
@@ -175,7 +175,7 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
     for (a = 0; a < n; a++) {
         const double u1[3] = {p1[2 * a] / f0, p1[2 * a + 1] / f0, 1};
         const double u2[3] = {p2[2 * a] / f0, p2[2 * a + 1] / f0, 1};
-        double e, g, xi[9], w[9], z[9], k, is, r;
+        double e, g, xi[9], w[9], k, is, r, k2;
         pair_terms(t, u1, u2, &e, &g, xi, w);
         if (!(g > 0))
             continue;
@@ -187,19 +187,28 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
             continue;
         for (i = 0; i < 9; i++) {
             g9[i] += r * (xi[i] - k * w[i]) * is;
-            z[i] = (xi[i] - 2 * k * w[i]) * is;
+            z[9 * nb + i] = (xi[i] - 2 * k * w[i]) * is;
         }
-        for (i = 0; i < 9; i++)
-            for (j = i; j < 9; j++)
-                H[9 * i + j] += z[i] * z[j];
+        if (++nb == TVG__BLOCK) {
+            tvg__add_products9(H, z, z, nb);
+            nb = 0;
+        }
+        k2 = k * k;
         for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) {
-                D1[3 * i + j] += k * k * u1[i] * u1[j];
-                D2[3 * i + j] += k * k * u2[i] * u2[j];
+            for (j = i; j < 3; j++) {
+                D1[3 * i + j] += k2 * u1[i] * u1[j];
+                D2[3 * i + j] += k2 * u2[i] * u2[j];
             }
     }
     if (!H)
         return J;
+    if (nb > 0)
+        tvg__add_products9(H, z, z, nb);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < i; j++) {
+            D1[3 * i + j] = D1[3 * j + i];
+            D2[3 * i + j] = D2[3 * j + i];
+        }
     tvg__v0_kron(D2, D1, V);
     for (i = 0; i < 9; i++)
         for (j = i; j < 9; j++)

@@ -231,3 +231,22 @@ double tvg__unit_norm(double *v, int count)
         v[i] /= s;
     return s;
 }
+
+void tvg__add_products9(double A[81], const double *a, const double *b, int count)
+{
+    int i, j, k;
+    if (count == TVG__BLOCK) { /* the common case, with a constant trip count */
+        for (i = 0; i < 9; i++)
+            for (j = i; j < 9; j++)
+                A[9 * i + j] += a[i] * b[j] + a[9 + i] * b[9 + j] + a[18 + i] * b[18 + j] +
+                                a[27 + i] * b[27 + j];
+        return;
+    }
+    for (i = 0; i < 9; i++)
+        for (j = i; j < 9; j++) {
+            double v = A[9 * i + j];
+            for (k = 0; k < count; k++)
+                v += a[9 * k + i] * b[9 * k + j];
+            A[9 * i + j] = v;
+        }
+}

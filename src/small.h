@@ -27,6 +27,12 @@ void tvg__null_vector4(const double A[16], double X[4]);
    dropped. */
 void tvg__sym9_pinv(const double w[9], const double Z[81], int drop, double G[81]);
 
+/* A += sum_k a_k b_k^T on the upper triangle of the 9x9 A, for count <= TVG__BLOCK vectors a_k,
+   b_k (rows of the count x 9 a and b): each entry of A is loaded and stored once per block rather
+   than once per vector, which is what bounds a pass over the points otherwise. */
+#define TVG__BLOCK 4
+void tvg__add_products9(double A[81], const double *a, const double *b, int count);
+
 /* v divided by its largest magnitude, which is returned; 0 (v untouched) when v is zero or not
    finite. Keeps products of entries near the overflow or underflow threshold representable. */
 double tvg__scale_by_max(double *v, int count);
