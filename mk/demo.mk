@@ -4,20 +4,23 @@
 
 $(eval $(call program,$(B)/demo/fig3,demo/fig3.c))
 $(eval $(call program,$(B)/demo/triangulation,demo/triangulation.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
+$(eval $(call program,$(B)/demo/fig_fundamental,demo/fig_fundamental.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 $(eval $(call program,$(B)/demo/panorama,examples/panorama.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 BENCH := bench_homography bench_triangulation bench_robust bench_fundamental
 $(foreach b,$(BENCH),$(eval $(call program,$(B)/bench/$(b),bench/$(b).cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS))))
 
 demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in build/demo/)
-	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation $(B)/demo/panorama
+	$(MAKE) $(B)/demo/fig3 $(B)/demo/triangulation $(B)/demo/panorama $(B)/demo/fig_fundamental
 	$(RUN) $(B)/demo/fig3 $(B)/demo
 	cd $(B)/demo && gnuplot ../../demo/fig3.gp
 	cd $(B)/demo && $(RUN) ./triangulation
 	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
 	$(RUN) $(B)/demo/panorama $(OPENCV_DATA) $(B)/demo --seeds 10
+	$(RUN) $(B)/demo/fig_fundamental $(B)/demo
+	cd $(B)/demo && gnuplot ../../demo/fig_fundamental.gp
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
 	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png $(B)/demo/panorama_graf.png" \
-	  "$(B)/demo/box_in_scene.png"
+	  "$(B)/demo/box_in_scene.png $(B)/demo/ffig_converging.png $(B)/demo/ffig_forward.png"
 
 bench: deps ## time tvg against OpenCV on the same data
 	$(MAKE) $(addprefix $(B)/bench/,$(BENCH))

@@ -3,7 +3,6 @@
    one constraint (xi, theta) = 0 (Kanatani and Rangarajan's single-constraint HyperLS; its
    second-order bias vector is zero for F because the two images' noise is independent), the
    optimal a-posteriori rank-2 correction, and the choice of method. */
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -17,10 +16,10 @@
 /* The rank-2 correction converges quadratically; it stops once det theta is at rounding. */
 #define RANK2_MAX_STEPS 20
 #define RANK2_DET_TOL 1e-15
-/* The refinement of the generalised eigenvector (cubic convergence); M counts as singular (exact
-   data) below this fraction of its largest eigenvalue. */
+/* The power iteration of Taubin and HyperLS; M counts as singular (exact data) below this
+   fraction of its largest eigenvalue. */
 #define M_SINGULAR 1e-24
-#define GEN_MAX_STEPS 4
+#define GEN_MAX_STEPS 100
 #define GEN_TOL 1e-15
 
 int tvg__fundamental_method_ok(int m)
@@ -345,93 +344,46 @@ static void hyper_bracket(const double *p1, const double *p2, size_t n, double f
         C[i] += V[i];
 }
 
-/* x = A^-1 b by Gaussian elimination with partial pivoting (A 9x9, destroyed). A pivot that
-   vanishes to rounding is replaced by a tiny one: in inverse iteration the solution then points
-   along the (wanted) near-null direction, which is what rounding perturbs least. */
-static void solve9(double A[81], double b[9], double x[9])
+/* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
+   smallest |lambda|) by power iteration on M^-1 N, with M^-1 from its eigenpairs w, Z: the wanted
+   |mu| is of order 1 / sigma^2 and the next of order 1, so the iteration converges in a few
+   steps from the LS solution t (in place), and with no Cholesky factor of the nearly singular M
+   (dsygv's loses up to half the digits on nearly exact data). Returns 1 once converged, 0 when
+   it did not within GEN_MAX_STEPS. */
+static int power_generalised(const double N[81], const double w[9], const double Z[81], double t[9])
 {
-    double amax = 0;
-    int i, j, k;
-    for (i = 0; i < 81; i++)
-        amax = fmax(amax, fabs(A[i]));
-    for (k = 0; k < 9; k++) {
-        int p = k;
-        for (i = k + 1; i < 9; i++)
-            if (fabs(A[9 * i + k]) > fabs(A[9 * p + k]))
-                p = i;
-        if (p != k) {
-            for (j = 0; j < 9; j++) {
-                const double tmp = A[9 * k + j];
-                A[9 * k + j] = A[9 * p + j];
-                A[9 * p + j] = tmp;
-            }
-            {
-                const double tmp = b[k];
-                b[k] = b[p];
-                b[p] = tmp;
-            }
-        }
-        if (fabs(A[9 * k + k]) <= DBL_EPSILON * amax)
-            A[9 * k + k] = A[9 * k + k] < 0 ? -DBL_EPSILON * amax : DBL_EPSILON * amax;
-        for (i = k + 1; i < 9; i++) {
-            const double f = A[9 * i + k] / A[9 * k + k];
-            for (j = k; j < 9; j++)
-                A[9 * i + j] -= f * A[9 * k + j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (i = 8; i >= 0; i--) {
-        double v = b[i];
-        for (j = i + 1; j < 9; j++)
-            v -= A[9 * i + j] * x[j];
-        x[i] = v / A[9 * i + i];
-    }
-}
-
-static double quad9(const double A[81], const double t[9])
-{
-    double s = 0;
-    int i, j;
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < 9; j++)
-            s += t[i] * A[9 * i + j] * t[j];
-    return s;
-}
-
-/* The eigenvector t of M theta = lambda N theta (in place) refined by inverse iteration with the
-   Rayleigh-quotient shift. dsygv works through the Cholesky factor of M, which is nearly singular
-   for nearly exact data: its eigenvector then carries errors of up to 1e-7 (seen at sigma = 0),
-   which the refinement (cubically convergent) removes. */
-static void polish_generalised(const double M[81], const double N[81], double t[9])
-{
-    double lambda = 0;
-    int it, i;
+    int it, i, j;
     for (it = 0; it < GEN_MAX_STEPS; it++) {
-        double A[81], Nt[9], y[9], dot = 0, d2 = 0, tNt;
-        for (i = 0; i < 81; i++)
-            A[i] = M[i] - lambda * N[i];
+        double Nt[9], c[9], y[9], dot = 0, d2 = 0;
         for (i = 0; i < 9; i++) {
-            int j;
             Nt[i] = 0;
             for (j = 0; j < 9; j++)
                 Nt[i] += N[9 * i + j] * t[j];
         }
-        solve9(A, Nt, y);
+        for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
+            c[i] = 0;
+            for (j = 0; j < 9; j++)
+                c[i] += Z[9 * i + j] * Nt[j];
+            c[i] /= w[i];
+        }
+        for (j = 0; j < 9; j++) {
+            y[j] = 0;
+            for (i = 0; i < 9; i++)
+                y[j] += Z[9 * i + j] * c[i];
+        }
         if (tvg__unit_norm(y, 9) == 0)
-            return;
+            return 0;
         for (i = 0; i < 9; i++)
             dot += y[i] * t[i];
         for (i = 0; i < 9; i++) {
-            const double d = (dot < 0 ? -y[i] : y[i]) - t[i];
-            t[i] = dot < 0 ? -y[i] : y[i];
-            d2 += d * d;
+            const double v = dot < 0 ? -y[i] : y[i];
+            d2 += (v - t[i]) * (v - t[i]);
+            t[i] = v;
         }
-        tNt = quad9(N, t);
-        if (fabs(tNt) > 0)
-            lambda = quad9(M, t) / tNt;
         if (d2 <= GEN_TOL * GEN_TOL)
-            return;
+            return 1;
     }
+    return 0;
 }
 
 /* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
@@ -454,9 +406,10 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
         for (i = 0; i < 81; i++)
             N[i] -= C[i] / ((double)n * (double)n);
     }
+    if (power_generalised(N, w, Z, t))
+        return TVG_OK;
     if (tvg__sygv9_largest(N, M, t) != TVG_OK && tvg__ggev9_smallest(M, N, t) != TVG_OK)
         memcpy(t, Z, 9 * sizeof *t);
-    polish_generalised(M, N, t);
     return TVG_OK;
 }
 
