@@ -26,7 +26,7 @@
 
 #define TVG__HYPERLS_M_LEN 63
 #define TVG__HYPERLS_NT_LEN 36
-#define TVG__HYPERLS_NPOLY 554     /* distinct polynomials of the correction */
+#define TVG__HYPERLS_NPOLY 554 /* distinct polynomials of the correction */
 #define TVG__HYPERLS_POLY_LEN 1698 /* their terms */
 #define TVG__HYPERLS_CORRECTION_LEN 1941
 
