@@ -77,6 +77,27 @@ static void work(job *jb)
     *s++ = tvg_triangulate_optimal(st.P1, st.P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, &co, o, NULL,
                                    NULL);
     o += 4 * SIM_N;
+    {
+        double g1[2 * SIM_N], g2[2 * SIM_N], e1[2 * SIM_N], e2[2 * SIM_N];
+        tvg_fundamental_options fo;
+        tvg_fundamental_result fr;
+        sim_fscene fs;
+        sim_fscene_config((int)(jb->seed % 3), &fs);
+        sim_fscene_points(&fs, &r, SIM_N, g1, g2);
+        sim_noise(&r, g1, e1, SIM_N, 1.0);
+        sim_noise(&r, g2, e2, SIM_N, 1.0);
+        tvg_fundamental_options_init(&fo);
+        tvg_fundamental_result_init(&fr);
+        for (m = TVG_FUNDAMENTAL_8POINT; m <= TVG_FUNDAMENTAL_ML; m++) {
+            *s++ = tvg_fundamental_estimate(e1, e2, SIM_N, m, &fo, H, &fr);
+            memcpy(o, H, sizeof H);
+            o += 9;
+            *o++ = fr.cost + fr.residual_rms + fr.iterations;
+            *s++ = tvg_fundamental_error(H, fs.F, SIM_F0, o++);
+        }
+        *s++ = tvg_fundamental_kcr(g1, g2, SIM_N, fs.F, SIM_F0, o, o + 1);
+        o += 82;
+    }
     *s++ = (int)strlen(tvg_strerror((int)(jb->seed % 8))) + (int)tvg_version_number();
     *o++ = (double)strlen(tvg_version_string());
 }
