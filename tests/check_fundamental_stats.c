@@ -12,12 +12,14 @@
 
 #define TRIALS 400
 #define NPTS 100
-#define NM 4 /* 8POINT, HYPERLS, ML, and the reference HyperLS + correction */
+#define NM 4          /* 8POINT, HYPERLS, ML, and the reference HyperLS + correction */
+#define REF_TRIALS 50 /* the (slow, literal) reference runs on the first trials only */
 
 static const char *const SCENE_NAME[3] = {"converging", "forward", "shallow forward"};
 
 typedef struct cell {
     double E[NM], kcr;
+    double E_hyper_ref_trials; /* HYPERLS over the trials of the reference */
     int fail[NM];
 } cell;
 
@@ -26,7 +28,7 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
     static const int methods[3] = {TVG_FUNDAMENTAL_8POINT, TVG_FUNDAMENTAL_HYPERLS,
                                    TVG_FUNDAMENTAL_ML};
     double p1[2 * NPTS], p2[2 * NPTS], q1[2 * NPTS], q2[2 * NPTS], F[9], t[9], err;
-    double sum[NM] = {0};
+    double sum[NM] = {0}, sum_h = 0;
     const double d[3] = {600.0, 600.0, 1};
     tvg_fundamental_options o;
     sim_fscene s;
@@ -50,7 +52,11 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
             }
             tvg_fundamental_error(F, s.F, 600.0, &err);
             sum[m] += err * err;
+            if (m == 1 && k < REF_TRIALS)
+                sum_h += err * err;
         }
+        if (k >= REF_TRIALS)
+            continue;
         reff_algebraic(q1, q2, NPTS, 600.0, TVG_FUNDAMENTAL_HYPERLS, t);
         reff_rank2(q1, q2, NPTS, 600.0, t);
         for (i = 0; i < 9; i++)
@@ -58,14 +64,16 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
         tvg_fundamental_error(F, s.F, 600.0, &err);
         sum[3] += err * err;
     }
-    for (m = 0; m < NM; m++)
+    for (m = 0; m < 3; m++)
         c->E[m] = sqrt(sum[m] / (TRIALS - c->fail[m])) / c->kcr;
+    c->E[3] = sqrt(sum[3] / REF_TRIALS) / c->kcr;
+    c->E_hyper_ref_trials = sqrt(sum_h / REF_TRIALS) / c->kcr;
 }
 
 /* The table of SPEC section 8 for this project's scenes, and what must hold in it:
    - ML converges in every trial of every scene (FNS + correction fails in 5-92 % of such trials);
    - HYPERLS is the reference HyperLS + correction (the same estimator: within 3 %, in fact to
-     rounding);
+     rounding), compared on the first REF_TRIALS trials;
    - converging scene (nearly uniform noise weights): every method within 15 % of the bound at
      sigma <= 1 px (measured 1.01-1.11; the estimate's spread is larger than the 3 % above, since
      the seven variances of the bound are unequal: about 5 % at 100 trials, 2.5 % at 400);
@@ -77,8 +85,9 @@ START_TEST(test_accuracy_table)
 {
     static const double sigmas[3] = {0.5, 1.0, 2.0};
     int scene, k, m;
-    printf("fundamental E/KCR (n = %d, %d trials): 8POINT HYPERLS ML refHyperLS+corr\n", NPTS,
-           TRIALS);
+    printf("fundamental E/KCR (n = %d, %d trials; the reference on the first %d): 8POINT HYPERLS "
+           "ML refHyperLS+corr\n",
+           NPTS, TRIALS, REF_TRIALS);
     for (scene = 0; scene < 3; scene++)
         for (k = 0; k < 3; k++) {
             cell c;
@@ -88,8 +97,8 @@ START_TEST(test_accuracy_table)
             for (m = 0; m < 3; m++)
                 ck_assert_msg(c.fail[m] == 0, "%s sigma %g: method %d failed %d times",
                               SCENE_NAME[scene], sigmas[k], m, c.fail[m]);
-            ck_assert_msg(fabs(c.E[1] / c.E[3] - 1) <= 0.03, "HYPERLS %g, reference %g", c.E[1],
-                          c.E[3]);
+            ck_assert_msg(fabs(c.E_hyper_ref_trials / c.E[3] - 1) <= 0.03,
+                          "HYPERLS %g, reference %g", c.E_hyper_ref_trials, c.E[3]);
             if (scene == SIM_F_CONVERGING && sigmas[k] <= 1)
                 for (m = 0; m < 3; m++)
                     ck_assert_msg(c.E[m] <= 1.15, "converging sigma %g method %d: E/KCR %g",
