@@ -1,0 +1,753 @@
+/* SPDX-License-Identifier: MIT */
+/* The fundamental matrix: Hartley's normalised 8-point algorithm, LS, Taubin and HyperLS for the
+   one constraint (xi, theta) = 0 (Kanatani and Rangarajan's single-constraint HyperLS; its
+   second-order bias vector is zero for F because the two images' noise is independent), the
+   optimal a-posteriori rank-2 correction, and the choice of method. */
+#include <math.h>
+#include <string.h>
+
+#include "fmatrix.h"
+#include "fml.h"
+#include "linalg.h"
+#include "small.h"
+#include "tvg.h"
+#include "validate.h"
+
+/* The rank-2 correction converges quadratically; it stops once det theta is at rounding. */
+#define RANK2_MAX_STEPS 20
+#define RANK2_DET_TOL 1e-15
+/* The power iteration of Taubin and HyperLS; M counts as singular (exact data) below this
+   fraction of its largest eigenvalue. */
+#define M_SINGULAR 1e-24
+#define GEN_MAX_STEPS 100
+#define GEN_TOL 1e-15
+
+int tvg__fundamental_method_ok(int m)
+{
+    return m >= TVG_FUNDAMENTAL_8POINT && m <= TVG_FUNDAMENTAL_ML;
+}
+
+void tvg__fundamental_canonical(double F[9])
+{
+    int i, k = 0;
+    if (tvg__unit_norm(F, 9) == 0)
+        return;
+    for (i = 1; i < 9; i++)
+        if (fabs(F[i]) > fabs(F[k]))
+            k = i;
+    if (F[k] < 0)
+        for (i = 0; i < 9; i++)
+            F[i] = -F[i];
+}
+
+double tvg__fundamental_sampson2(const double F[9], const double *a, const double *b)
+{
+    const double fa0 = F[0] * a[0] + F[1] * a[1] + F[2], fa1 = F[3] * a[0] + F[4] * a[1] + F[5];
+    const double fa2 = F[6] * a[0] + F[7] * a[1] + F[8];
+    const double fb0 = F[0] * b[0] + F[3] * b[1] + F[6], fb1 = F[1] * b[0] + F[4] * b[1] + F[7];
+    const double e = b[0] * fa0 + b[1] * fa1 + fa2;
+    const double g = fa0 * fa0 + fa1 * fa1 + fb0 * fb0 + fb1 * fb1;
+    return g > 0 ? e * e / g : 0;
+}
+
+/* out_ij = in_ij d_i d_j with d = (s, s, 1), canonically scaled. */
+static int scale_diag(const double in[9], double s, double out[9])
+{
+    const double d[3] = {s, s, 1};
+    double tmp[9];
+    int i, j;
+    memcpy(tmp, in, sizeof tmp);
+    if (tvg__scale_by_max(tmp, 9) == 0)
+        return 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            out[3 * i + j] = tmp[3 * i + j] * d[i] * d[j];
+    if (tvg__scale_by_max(out, 9) == 0)
+        return 0;
+    tvg__fundamental_canonical(out);
+    return 1;
+}
+
+int tvg__f_to_normalised(const double F[9], double f0, double theta[9])
+{
+    return scale_diag(F, f0, theta);
+}
+
+int tvg__f_to_pixels(const double theta[9], double f0, double F[9])
+{
+    return scale_diag(theta, 1.0 / f0, F);
+}
+
+/* ---- the 8-point algorithm ------------------------------------------------------------------- */
+
+static void symmetrise_from_upper(double *A, int dim, double scale);
+
+/* Hartley's normalisation as OpenCV's FM_8POINT does it: the centroid c and the scale s that
+   makes the mean (not RMS) distance from it sqrt(2). */
+static void hartley(const double *p, size_t n, double c[2], double *s)
+{
+    double mx = 0, my = 0, d = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        mx += p[2 * i];
+        my += p[2 * i + 1];
+    }
+    c[0] = mx / (double)n;
+    c[1] = my / (double)n;
+    for (i = 0; i < n; i++) {
+        const double dx = p[2 * i] - c[0], dy = p[2 * i + 1] - c[1];
+        d += sqrt(dx * dx + dy * dy); /* not hypot: OpenCV's rounding, and 5x faster */
+    }
+    d /= (double)n;
+    *s = d > 0 ? sqrt(2.0) / d : 0;
+}
+
+/* A = sum r r^T (full 9x9), r = u2 (x) u1 of the normalised points. */
+static void eight_point_moments(const double *p1, const double *p2, size_t n, const double c1[2],
+                                double s1, const double c2[2], double s2, double A[81])
+{
+    double r[TVG__BLOCK * 9];
+    size_t a;
+    int nb = 0;
+    memset(A, 0, 81 * sizeof *A);
+    for (a = 0; a < n; a++) {
+        const double x1 = (p1[2 * a] - c1[0]) * s1, y1 = (p1[2 * a + 1] - c1[1]) * s1;
+        const double x2 = (p2[2 * a] - c2[0]) * s2, y2 = (p2[2 * a + 1] - c2[1]) * s2;
+        double *q = r + 9 * nb;
+        q[0] = x2 * x1, q[1] = x2 * y1, q[2] = x2, q[3] = y2 * x1, q[4] = y2 * y1, q[5] = y2;
+        q[6] = x1, q[7] = y1, q[8] = 1;
+        if (++nb == TVG__BLOCK) {
+            tvg__add_products9(A, r, r, nb);
+            nb = 0;
+        }
+    }
+    if (nb > 0)
+        tvg__add_products9(A, r, r, nb);
+    symmetrise_from_upper(A, 9, 1.0);
+}
+
+/* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
+static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                           double c2[2], double *s2, double w[9], double Z[81])
+{
+    double A[81];
+    int st;
+    hartley(p1, n, c1, s1);
+    hartley(p2, n, c2, s2);
+    if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
+        return TVG_EDEGENERATE; /* all points of an image coincide */
+    eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
+    st = tvg__sym9_eig(A, w, Z);
+    if (st != TVG_OK)
+        return st;
+    return (w[8] > 0 && w[1] > TVG__F_DETERMINED * w[8]) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+int tvg__fundamental_determined(const double *p1, const double *p2, size_t n)
+{
+    double c1[2], c2[2], s1, s2, w[9], Z[81];
+    return eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+}
+
+/* The nearest rank-2 matrix (Frobenius): t (I - v v^T) with v the right null vector. */
+static int svd_truncate(double t[9])
+{
+    double s[3], vt[9], tv[3];
+    int i, j, st = tvg__svd_small(t, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    for (i = 0; i < 3; i++)
+        tv[i] = t[3 * i] * vt[6] + t[3 * i + 1] * vt[7] + t[3 * i + 2] * vt[8];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] -= tv[i] * vt[6 + j];
+    return TVG_OK;
+}
+
+/* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
+   then F = T2^T F T1; w gets the eigenvalues of A (ascending). */
+static int eight_point(const double *p1, const double *p2, size_t n, double F[9], double w[9])
+{
+    double c1[2], c2[2], s1, s2, Z[81], T1[9], T2[9], tmp[9], G[9];
+    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z), i, j;
+    if (st != TVG_OK)
+        return st;
+    memcpy(G, Z, sizeof G);
+    st = svd_truncate(G);
+    if (st != TVG_OK)
+        return st;
+    memset(T1, 0, sizeof T1);
+    T1[0] = T1[4] = s1;
+    T1[2] = -s1 * c1[0];
+    T1[5] = -s1 * c1[1];
+    T1[8] = 1;
+    memset(T2, 0, sizeof T2);
+    T2[0] = T2[4] = s2;
+    T2[2] = -s2 * c2[0];
+    T2[5] = -s2 * c2[1];
+    T2[8] = 1;
+    tvg__matmul(G, T1, 3, 3, 3, tmp);
+    for (i = 0; i < 3; i++) /* F = T2^T tmp */
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] = T2[i] * tmp[j] + T2[3 + i] * tmp[3 + j] + T2[6 + i] * tmp[6 + j];
+    tvg__fundamental_canonical(F);
+    return tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
+
+static void normalised_pair(const double *p1, const double *p2, size_t a, double f0, double u1[3],
+                            double u2[3], double xi[9])
+{
+    int i, j;
+    u1[0] = p1[2 * a] / f0;
+    u1[1] = p1[2 * a + 1] / f0;
+    u2[0] = p2[2 * a] / f0;
+    u2[1] = p2[2 * a + 1] / f0;
+    u1[2] = u2[2] = 1;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            xi[3 * i + j] = u2[i] * u1[j];
+}
+
+/* A += w v v^T on the upper triangle, A dim x dim: inline with a constant dim, so that the
+   compiler unrolls the accumulation of every pass over the points. */
+static inline void add_outer_upper(double *A, const double *v, double w, int dim)
+{
+    int i, j;
+    for (i = 0; i < dim; i++) {
+        const double wv = w * v[i];
+        for (j = i; j < dim; j++)
+            A[dim * i + j] += wv * v[j];
+    }
+}
+
+static void symmetrise_from_upper(double *A, int dim, double scale)
+{
+    int i, j;
+    for (i = 0; i < dim; i++)
+        for (j = i; j < dim; j++)
+            A[dim * j + i] = A[dim * i + j] *= scale;
+}
+
+void tvg__v0_kron(const double S2[9], const double S1[9], double V[81])
+{
+    int i, j, k, l;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (k = 0; k < 3; k++)
+                for (l = 0; l < 3; l++)
+                    V[9 * (3 * i + j) + 3 * k + l] = (j == l && j < 2 ? S2[3 * i + k] : 0) +
+                                                     (i == k && i < 2 ? S1[3 * j + l] : 0);
+}
+
+/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2. */
+static void first_moments(const double *p1, const double *p2, size_t n, double f0, double M[81],
+                          double S1[9], double S2[9])
+{
+    double xi[TVG__BLOCK * 9];
+    size_t a;
+    int nb = 0;
+    memset(M, 0, 81 * sizeof *M);
+    memset(S1, 0, 9 * sizeof *S1);
+    memset(S2, 0, 9 * sizeof *S2);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3];
+        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
+        add_outer_upper(S1, u1, 1, 3);
+        add_outer_upper(S2, u2, 1, 3);
+        if (++nb == TVG__BLOCK) {
+            tvg__add_products9(M, xi, xi, nb);
+            nb = 0;
+        }
+    }
+    if (nb > 0)
+        tvg__add_products9(M, xi, xi, nb);
+    symmetrise_from_upper(M, 9, 1.0 / (double)n);
+    symmetrise_from_upper(S1, 3, 1.0 / (double)n);
+    symmetrise_from_upper(S2, 3, 1.0 / (double)n);
+}
+
+/* The 3x3 partial traces of G over the P factor: tr(G V0[xi]) = u2^T A2 u2 + u1^T A1 u1. */
+static void partial_traces(const double G[81], double A2[9], double A1[9])
+{
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 3; k++) {
+            A2[3 * i + k] = A1[3 * i + k] = 0;
+            for (j = 0; j < 2; j++) {
+                A2[3 * i + k] += G[9 * (3 * i + j) + 3 * k + j];
+                A1[3 * i + k] += G[9 * (3 * j + i) + 3 * j + k];
+            }
+        }
+}
+
+static double quad3(const double A[9], const double u[3])
+{
+    int i, j;
+    double s = 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            s += u[i] * A[3 * i + j] * u[j];
+    return s;
+}
+
+/* C = sum_a [ tr(G V0) xi xi^T + (xi, G xi) V0 + 2 S[V0 G xi xi^T] ] (SPEC section 8), with
+   V0 y for the 3x3 Y of y: u2 (u2^T Y P) + (P Y u1) u1^T. */
+static void hyper_bracket(const double *p1, const double *p2, size_t n, double f0,
+                          const double G[81], double C[81])
+{
+    double A2[9], A1[9], D1[9] = {0}, D2[9] = {0}, V[81], xb[TVG__BLOCK * 9], zb[TVG__BLOCK * 9];
+    size_t a;
+    int i, j, nb = 0;
+    partial_traces(G, A2, A1);
+    memset(C, 0, 81 * sizeof *C);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3], *xi = xb + 9 * nb, *z = zb + 9 * nb, y[9], w[9], r[3], q[3], d = 0;
+        normalised_pair(p1, p2, a, f0, u1, u2, xi);
+        for (i = 0; i < 9; i++) {
+            double s = 0;
+            for (j = 0; j < 9; j++)
+                s += G[9 * i + j] * xi[j];
+            y[i] = s;
+            d += s * xi[i];
+        }
+        for (j = 0; j < 3; j++) /* r = Y^T u2 (then P), q = Y u1 (then P) */
+            r[j] = y[j] * u2[0] + y[3 + j] * u2[1] + y[6 + j] * u2[2];
+        for (i = 0; i < 3; i++)
+            q[i] = y[3 * i] * u1[0] + y[3 * i + 1] * u1[1] + y[3 * i + 2] * u1[2];
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                w[3 * i + j] = (j < 2 ? u2[i] * r[j] : 0) + (i < 2 ? q[i] * u1[j] : 0);
+        {
+            const double c = 0.5 * (quad3(A2, u2) + quad3(A1, u1));
+            for (i = 0; i < 9; i++)
+                z[i] = c * xi[i] + w[i];
+        }
+        if (++nb == TVG__BLOCK) { /* z xi^T + xi z^T = tr(G V0) xi xi^T + w xi^T + xi w^T */
+            tvg__add_products9(C, zb, xb, nb);
+            tvg__add_products9(C, xb, zb, nb);
+            nb = 0;
+        }
+        add_outer_upper(D2, u2, d, 3);
+        add_outer_upper(D1, u1, d, 3);
+    }
+    if (nb > 0) {
+        tvg__add_products9(C, zb, xb, nb);
+        tvg__add_products9(C, xb, zb, nb);
+    }
+    symmetrise_from_upper(C, 9, 1.0);
+    symmetrise_from_upper(D1, 3, 1.0);
+    symmetrise_from_upper(D2, 3, 1.0);
+    tvg__v0_kron(D2, D1, V);
+    for (i = 0; i < 81; i++)
+        C[i] += V[i];
+}
+
+/* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
+   smallest |lambda|) by power iteration on M^-1 N, with M^-1 from its eigenpairs w, Z: the wanted
+   |mu| is of order 1 / sigma^2 and the next of order 1, so the iteration converges in a few
+   steps from the LS solution t (in place), and with no Cholesky factor of the nearly singular M
+   (dsygv's loses up to half the digits on nearly exact data). Returns 1 once converged, 0 when
+   it did not within GEN_MAX_STEPS. */
+static int power_generalised(const double N[81], const double w[9], const double Z[81], double t[9])
+{
+    int it, i, j;
+    for (it = 0; it < GEN_MAX_STEPS; it++) {
+        double Nt[9], c[9], y[9], dot = 0, d2 = 0;
+        for (i = 0; i < 9; i++) {
+            Nt[i] = 0;
+            for (j = 0; j < 9; j++)
+                Nt[i] += N[9 * i + j] * t[j];
+        }
+        for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
+            c[i] = 0;
+            for (j = 0; j < 9; j++)
+                c[i] += Z[9 * i + j] * Nt[j];
+            c[i] /= w[i];
+        }
+        for (j = 0; j < 9; j++) {
+            y[j] = 0;
+            for (i = 0; i < 9; i++)
+                y[j] += Z[9 * i + j] * c[i];
+        }
+        if (tvg__unit_norm(y, 9) == 0)
+            return 0;
+        for (i = 0; i < 9; i++)
+            dot += y[i] * t[i];
+        for (i = 0; i < 9; i++) {
+            const double v = dot < 0 ? -y[i] : y[i];
+            d2 += (v - t[i]) * (v - t[i]);
+            t[i] = v;
+        }
+        if (d2 <= GEN_TOL * GEN_TOL)
+            return 1;
+    }
+    return 0;
+}
+
+/* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
+static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                     double t[9])
+{
+    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81];
+    int st, i;
+    first_moments(p1, p2, n, f0, M, S1, S2);
+    st = tvg__sym9_eig(M, w, Z);
+    if (st != TVG_OK)
+        return st;
+    memcpy(t, Z, 9 * sizeof *t); /* LS */
+    if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
+        return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
+    tvg__v0_kron(S2, S1, N);
+    if (method == TVG_FUNDAMENTAL_HYPERLS) {
+        tvg__sym9_pinv(w, Z, 1, G);
+        hyper_bracket(p1, p2, n, f0, G, C);
+        for (i = 0; i < 81; i++)
+            N[i] -= C[i] / ((double)n * (double)n);
+    }
+    if (power_generalised(N, w, Z, t))
+        return TVG_OK;
+    if (tvg__sygv9_largest(N, M, t) != TVG_OK && tvg__ggev9_smallest(M, N, t) != TVG_OK)
+        memcpy(t, Z, 9 * sizeof *t);
+    return TVG_OK;
+}
+
+/* ---- the optimal rank-2 correction ----------------------------------------------------------- */
+
+/* (theta, V0[xi] theta) = |P F u1|^2 + |P F^T u2|^2 for the 3x3 F of theta. */
+static double v0_form(const double t[9], const double u1[3], const double u2[3])
+{
+    const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
+    const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
+    return a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+}
+
+/* The cofactor vector: c_ij = the cofactor of entry ij, so that (c, t) = 3 det and c is the
+   gradient of det. */
+static void cofactor(const double t[9], double c[9])
+{
+    c[0] = t[4] * t[8] - t[5] * t[7];
+    c[1] = t[5] * t[6] - t[3] * t[8];
+    c[2] = t[3] * t[7] - t[4] * t[6];
+    c[3] = t[2] * t[7] - t[1] * t[8];
+    c[4] = t[0] * t[8] - t[2] * t[6];
+    c[5] = t[1] * t[6] - t[0] * t[7];
+    c[6] = t[1] * t[5] - t[2] * t[4];
+    c[7] = t[2] * t[3] - t[0] * t[5];
+    c[8] = t[0] * t[4] - t[1] * t[3];
+}
+
+/* B = P A P, P = I - t t^T (t unit). */
+static void project_both(const double A[81], const double t[9], double B[81])
+{
+    double At[9], tAt = 0;
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        double s = 0;
+        for (j = 0; j < 9; j++)
+            s += A[9 * i + j] * t[j];
+        At[i] = s;
+        tAt += s * t[i];
+    }
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            B[9 * i + j] = A[9 * i + j] - At[i] * t[j] - t[i] * At[j] + tAt * t[i] * t[j];
+}
+
+void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, double f0,
+                                 const double t[9], double Mw[81])
+{
+    double xi[TVG__BLOCK * 9], wxi[TVG__BLOCK * 9];
+    size_t a;
+    int nb = 0, i;
+    memset(Mw, 0, 81 * sizeof *Mw);
+    for (a = 0; a < n; a++) {
+        double u1[3], u2[3], g;
+        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
+        g = v0_form(t, u1, u2);
+        if (!(g > 0))
+            continue;
+        for (i = 0; i < 9; i++)
+            wxi[9 * nb + i] = xi[9 * nb + i] / g;
+        if (++nb == TVG__BLOCK) {
+            tvg__add_products9(Mw, wxi, xi, nb);
+            nb = 0;
+        }
+    }
+    if (nb > 0)
+        tvg__add_products9(Mw, wxi, xi, nb);
+    symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
+}
+
+/* theta <- N[theta - (theta_dag, theta) V theta_dag / (3 (theta_dag, V theta_dag))], V <- P V P,
+   with V = P (Mw)^-_8 P the first-order covariance of the unconstrained theta (up to scale), until
+   det theta vanishes to rounding; then exactly rank 2 by SVD truncation. */
+static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
+{
+    double Mw[81], w[9], Z[81], G[81], V[81], Vn[81];
+    int st, k, i, j;
+    tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
+    st = tvg__sym9_eig(Mw, w, Z);
+    if (st != TVG_OK)
+        return st;
+    if (w[1] > 0) {
+        tvg__sym9_pinv(w, Z, 1, G);
+        project_both(G, t, V);
+        for (k = 0; k < RANK2_MAX_STEPS; k++) {
+            double c[9], Vc[9], det3 = 0, cVc = 0;
+            cofactor(t, c);
+            for (i = 0; i < 9; i++) {
+                double s = 0;
+                for (j = 0; j < 9; j++)
+                    s += V[9 * i + j] * c[j];
+                Vc[i] = s;
+                det3 += c[i] * t[i];
+                cVc += c[i] * s;
+            }
+            if (fabs(det3) <= RANK2_DET_TOL || !(cVc > 0))
+                break;
+            for (i = 0; i < 9; i++)
+                t[i] -= det3 * Vc[i] / (3 * cVc);
+            if (tvg__unit_norm(t, 9) == 0)
+                return TVG_EDEGENERATE;
+            project_both(V, t, Vn);
+            memcpy(V, Vn, sizeof V);
+        }
+    }
+    st = svd_truncate(t);
+    if (st != TVG_OK)
+        return st;
+    return tvg__unit_norm(t, 9) > 0 ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* ---- the choice of method -------------------------------------------------------------------- */
+
+/* Epipole starts for near-planar scenes: J then has several minima, one per valley of the
+   epipole, and the algebraic starts all fall into the same valley. For each epipole e of image 2
+   on a Fibonacci grid of the half sphere (e and -e give the same F), the F with F^T e = 0 of least
+   algebraic error (F = [b1 b2] C with b1, b2 a basis of e's orthogonal complement: the smallest
+   eigenvector of M in those six dimensions); those of lowest J, with epipoles apart, start LM. */
+#ifndef PARALLAX_GRID
+#  define PARALLAX_GRID 64
+#endif
+/* Pairs are nearly explained by one homography when the third smallest eigenvalue of the 8-point
+   matrix is below this multiple of the smallest (measured, n = 100: 2-16 in the shallow scene of
+   SPEC section 8 at sigma 0.5-2 px, 20-4000 in the forward and converging ones). */
+#define NEAR_PLANAR 25.0
+#define PARALLAX_SEPARATION                                                                        \
+  0.95 /* |cos| of the angle between the epipoles of two starts, at most */
+#define GOLDEN_ANGLE 2.399963229728653
+#define JACOBI_SWEEPS 30
+
+/* The unit eigenvector of the smallest eigenvalue of the symmetric 6x6 A (cyclic Jacobi). */
+static void smallest_eigenvector6(const double A[36], double v[6])
+{
+    double a[36], e[36];
+    int sweep, p, q, k, best = 0;
+    memcpy(a, A, sizeof a);
+    for (k = 0; k < 36; k++)
+        e[k] = k % 7 == 0 ? 1.0 : 0.0;
+    for (sweep = 0; sweep < JACOBI_SWEEPS; sweep++) {
+        double off = 0, diag = 0;
+        for (p = 0; p < 6; p++) {
+            diag += a[7 * p] * a[7 * p];
+            for (q = p + 1; q < 6; q++)
+                off += a[6 * p + q] * a[6 * p + q];
+        }
+        if (off <= 1e-30 * diag)
+            break;
+        for (p = 0; p < 5; p++)
+            for (q = p + 1; q < 6; q++) {
+                const double apq = a[6 * p + q];
+                double th, t, c, sn;
+                if (apq == 0)
+                    continue;
+                th = (a[7 * q] - a[7 * p]) / (2 * apq);
+                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1));
+                c = 1 / sqrt(t * t + 1);
+                sn = t * c;
+                for (k = 0; k < 6; k++) {
+                    const double akp = a[6 * k + p], akq = a[6 * k + q];
+                    a[6 * k + p] = c * akp - sn * akq;
+                    a[6 * k + q] = sn * akp + c * akq;
+                }
+                for (k = 0; k < 6; k++) {
+                    const double apk = a[6 * p + k], aqk = a[6 * q + k];
+                    a[6 * p + k] = c * apk - sn * aqk;
+                    a[6 * q + k] = sn * apk + c * aqk;
+                }
+                for (k = 0; k < 6; k++) {
+                    const double ekp = e[6 * k + p], ekq = e[6 * k + q];
+                    e[6 * k + p] = c * ekp - sn * ekq;
+                    e[6 * k + q] = sn * ekp + c * ekq;
+                }
+            }
+    }
+    for (k = 1; k < 6; k++)
+        if (a[7 * k] < a[7 * best])
+            best = k;
+    for (k = 0; k < 6; k++)
+        v[k] = e[6 * k + best];
+}
+
+static void grid_epipole(int k, double e[3])
+{
+    const double z = ((double)k + 0.5) / PARALLAX_GRID, r = sqrt(1 - z * z);
+    e[0] = r * cos(GOLDEN_ANGLE * k);
+    e[1] = r * sin(GOLDEN_ANGLE * k);
+    e[2] = z;
+}
+
+/* The least-algebraic-error unit theta with F^T e = 0 for the mean moment matrix M. */
+static void epipole_candidate(const double M[81], const double e[3], double t[9])
+{
+    double b[2][3], a[3] = {0, 0, 0}, M6[36], c[6];
+    int i, j, k, l, m, q;
+    a[fabs(e[0]) < fabs(e[1]) ? (fabs(e[0]) < fabs(e[2]) ? 0 : 2)
+                              : (fabs(e[1]) < fabs(e[2]) ? 1 : 2)] = 1;
+    b[0][0] = e[1] * a[2] - e[2] * a[1]; /* b1 = e x a, b2 = e x b1 */
+    b[0][1] = e[2] * a[0] - e[0] * a[2];
+    b[0][2] = e[0] * a[1] - e[1] * a[0];
+    tvg__unit_norm(b[0], 3);
+    b[1][0] = e[1] * b[0][2] - e[2] * b[0][1];
+    b[1][1] = e[2] * b[0][0] - e[0] * b[0][2];
+    b[1][2] = e[0] * b[0][1] - e[1] * b[0][0];
+    for (k = 0; k < 2; k++) /* M6[(k, j), (l, m)] = sum_{i, q} b_k[i] b_l[q] M[(i, j), (q, m)] */
+        for (j = 0; j < 3; j++)
+            for (l = 0; l < 2; l++)
+                for (m = 0; m < 3; m++) {
+                    double v = 0;
+                    for (i = 0; i < 3; i++)
+                        for (q = 0; q < 3; q++)
+                            v += b[k][i] * b[l][q] * M[9 * (3 * i + j) + 3 * q + m];
+                    M6[6 * (3 * k + j) + 3 * l + m] = v;
+                }
+    smallest_eigenvector6(M6, c);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] = b[0][i] * c[j] + b[1][i] * c[3 + j];
+    tvg__unit_norm(t, 9);
+}
+
+static double normalised_cost(const double *p1, const double *p2, size_t n, double f0,
+                              const double t[9])
+{
+    double J = 0;
+    size_t a;
+    for (a = 0; a < n; a++) {
+        const double u1[2] = {p1[2 * a] / f0, p1[2 * a + 1] / f0};
+        const double u2[2] = {p2[2 * a] / f0, p2[2 * a + 1] / f0};
+        J += tvg__fundamental_sampson2(t, u1, u2);
+    }
+    return J;
+}
+
+static int parallax_starts(const double *p1, const double *p2, size_t n, double f0,
+                           double out[9 * TVG__ML_PARALLAX])
+{
+    double M[81], S1[9], S2[9], e[PARALLAX_GRID][3], J[PARALLAX_GRID], t[PARALLAX_GRID][9];
+    int k, s, best[TVG__ML_PARALLAX];
+    first_moments(p1, p2, n, f0, M, S1, S2);
+    for (k = 0; k < PARALLAX_GRID; k++) {
+        grid_epipole(k, e[k]);
+        epipole_candidate(M, e[k], t[k]);
+        J[k] = normalised_cost(p1, p2, n, f0, t[k]);
+    }
+    for (s = 0; s < TVG__ML_PARALLAX; s++) { /* the lowest J away from the epipoles taken */
+        best[s] = -1;
+        for (k = 0; k < PARALLAX_GRID; k++) {
+            int q, far = 1;
+            for (q = 0; q < s && far; q++) {
+                const double c = e[k][0] * e[best[q]][0] + e[k][1] * e[best[q]][1] +
+                                 e[k][2] * e[best[q]][2];
+                far = fabs(c) < PARALLAX_SEPARATION;
+            }
+            if (far && (best[s] < 0 || J[k] < J[best[s]]))
+                best[s] = k;
+        }
+        memcpy(out + 9 * s, t[best[s] < 0 ? s : best[s]], 9 * sizeof *out);
+    }
+    return TVG_OK;
+}
+
+/* The starts of ML (unit normalised rank-2 theta): HyperLS + correction; when the pairs are
+   nearly explained by one homography (where J has several minima) also HyperLS + SVD truncation,
+   the 8-point estimate and the epipole starts. *count gets their number. Away from that case the
+   other starts were measured to reach the same minimum (SPEC section 8 scenes, 600 trials). The
+   8-point algorithm makes the determinacy test. */
+static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
+                     double starts[9 * TVG__ML_STARTS], int *count)
+{
+    double F8[9], w[9];
+    int st = eight_point(p1, p2, n, F8, w);
+    if (st == TVG_OK)
+        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, starts);
+    if (st != TVG_OK)
+        return st;
+    memcpy(starts + 9, starts, 9 * sizeof *starts);
+    st = rank2_correct(p1, p2, n, f0, starts);
+    *count = 1;
+    if (st != TVG_OK || !(w[2] < NEAR_PLANAR * w[0]))
+        return st;
+    st = svd_truncate(starts + 9);
+    if (st != TVG_OK)
+        return st;
+    tvg__unit_norm(starts + 9, 9);
+    if (!tvg__f_to_normalised(F8, f0, starts + 18))
+        return TVG_EDEGENERATE;
+    *count = 3 + TVG__ML_PARALLAX;
+    return parallax_starts(p1, p2, n, f0, starts + 27);
+}
+
+/* The sum of squared Sampson distances of the pixel F, pixels^2. */
+static double pixel_cost(const double *p1, const double *p2, size_t n, const double F[9])
+{
+    double J = 0;
+    size_t a;
+    for (a = 0; a < n; a++)
+        J += tvg__fundamental_sampson2(F, p1 + 2 * a, p2 + 2 * a);
+    return J;
+}
+
+static int estimate_normalised(const double *p1, const double *p2, size_t n, int method,
+                               const tvg__fopt *o, double t[9], int *iters)
+{
+    double starts[9 * TVG__ML_STARTS];
+    int st, count = 0;
+    if (method == TVG_FUNDAMENTAL_ML) {
+        st = ml_starts(p1, p2, n, o->f0, starts, &count);
+        if (st != TVG_OK)
+            return st;
+        return tvg__fundamental_ml(p1, p2, n, o->f0, o->max_iter, o->tol, starts, count, t, iters);
+    }
+    st = tvg__fundamental_determined(p1, p2, n);
+    if (st == TVG_OK)
+        st = algebraic(p1, p2, n, o->f0, method, t);
+    if (st == TVG_OK)
+        st = rank2_correct(p1, p2, n, o->f0, t);
+    return st;
+}
+
+int tvg__fundamental_fit(const double *p1, const double *p2, size_t n, int method,
+                         const tvg__fopt *o, double F[9], int *iterations, double *cost)
+{
+    double t[9], Fp[9];
+    int st, iters = 0;
+    if (method == TVG_FUNDAMENTAL_8POINT) {
+        double w[9];
+        st = eight_point(p1, p2, n, Fp, w);
+    } else {
+        st = estimate_normalised(p1, p2, n, method, o, t, &iters);
+        if ((st == TVG_OK || st == TVG_ENOCONVERGE) && !tvg__f_to_pixels(t, o->f0, Fp))
+            st = TVG_EDEGENERATE;
+    }
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    memcpy(F, Fp, sizeof Fp);
+    if (iterations)
+        *iterations = iters;
+    if (cost)
+        *cost = pixel_cost(p1, p2, n, Fp);
+    return st;
+}
