@@ -168,37 +168,6 @@ int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio)
     return TVG_OK;
 }
 
-int tvg__poly_roots(const double *a, int deg, double *re, double *im)
-{
-    double c[36] TVG__ALIGN64;
-    double wr[6] TVG__ALIGN64;
-    double wi[6] TVG__ALIGN64;
-    double scale[6] TVG__ALIGN64;
-    double work[LWORK] TVG__ALIGN64;
-    double z[1] TVG__ALIGN64;
-    lapack_int ilo = 1, ihi = deg, info;
-    int j;
-    if (deg < 1 || deg > 6 || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
-        return TVG_EINVAL;
-    memset(c, 0, sizeof c);
-    for (j = 0; j < deg; j++) /* first row: -a[deg-1-j] / a[deg] (column-major) */
-        c[deg * j] = -a[deg - 1 - j] / a[deg];
-    for (j = 1; j < deg; j++)
-        c[j + deg * (j - 1)] = 1;
-    /* Scaling only ('S'): a permutation could break the Hessenberg form dhseqr needs. Without
-       balancing, roots were off by up to 0.1 px in the forward-motion configuration (SPEC 4). */
-    info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', deg, c, deg, &ilo, &ihi, scale);
-    if (info != 0)
-        return TVG_ELAPACK;
-    info = LAPACKE_dhseqr_work(LAPACK_COL_MAJOR, 'E', 'N', deg, ilo, ihi, c, deg, wr, wi, z, 1,
-                               work, LWORK);
-    if (info != 0)
-        return TVG_ELAPACK;
-    memcpy(re, wr, (size_t)deg * sizeof *re);
-    memcpy(im, wi, (size_t)deg * sizeof *im);
-    return TVG_OK;
-}
-
 int tvg__svd_small(const double *A, int m, int k, double *s, double *vt)
 {
     double a[16] TVG__ALIGN64;

@@ -36,9 +36,6 @@ int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
 /* Unit right singular vector of the smallest singular value of the m x 9 column-major A; *ratio
    gets the second smallest singular value over the largest (how well h is determined). */
 int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio);
-/* Real parts of the roots of sum_k a[k] t^k (degree deg >= 1, a[deg] != 0): the eigenvalues of
-   the companion matrix, balanced (dgebal) and reduced by the QR algorithm (dhseqr). */
-int tvg__poly_roots(const double *a, int deg, double *re, double *im);
 /* Singular values (descending) and right singular vectors (rows of vt, row-major) of the m x k
    row-major A, m, k <= 4. */
 int tvg__svd_small(const double *A, int m, int k, double *s, double *vt);

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "epipolar.h"
-#include "linalg.h"
+#include "poly_roots.h"
 #include "small.h"
 #include "tvg.h"
 #include "validate.h"

@@ -144,16 +144,34 @@ static inline void sim_noise(sim_rng *r, const double *p, double *q, size_t n, d
    SIM_LATERAL: camera 2 at C = (2, 0.2, 0.3), turned 11 degrees about Y towards the grid: both
    epipoles far outside the images ("stable").
    SIM_FORWARD: camera 2 at C = (0.2, 0.1, 2), turned 1 degree about Y: both epipoles inside the
-   grid ("unstable"). */
-enum { SIM_LATERAL = 0, SIM_FORWARD = 1 };
+   grid ("unstable").
+   Beyond the paper, a forward scene closer to the epipoles and deeper:
+   SIM_FORWARD_NEAR: 1600x1200 images, focal length 1200 px, principal point (800, 600); camera 2 at
+   C = (0.2, 0.1, 1), turned 10 degrees about Y; epipoles e1 = (1040, 720), e2 = (1268, 726), both
+   inside the images. The points are not on a plane: an 11x11 pixel grid of step 12 px around e1
+   (offset by 6 px, so that none is at the epipole) at depths Z from 3 to 100, spread evenly in
+   inverse depth. cv::correctMatches is off the minimum on most of its points (OpenCV works in
+   pixels, without normalisation; measured by make bench). */
+enum { SIM_LATERAL = 0, SIM_FORWARD = 1, SIM_FORWARD_NEAR = 2 };
+#define SIM_N_STEREO 3
 #define SIM_STEREO_F0 600.0
+/* SIM_FORWARD_NEAR: the half width of the pixel box around e1 and the depth range. */
+#define SIM_NEAR_BOX 60.0
+#define SIM_NEAR_ZMIN 3.0
+#define SIM_NEAR_ZMAX 100.0
+
+static inline const char *sim_stereo_name(int which)
+{
+    return which == SIM_LATERAL ? "lateral" : which == SIM_FORWARD ? "forward" : "fwd-near";
+}
 
 typedef struct sim_stereo {
     double P1[12], P2[12];
-    double K[9], R[9], C[3];             /* camera 2 */
+    double K[9], R[9], C[3];             /* camera 2 (camera 1 has the same K) */
     double X[4 * SIM_N];                 /* true homogeneous points, X[4i+3] = 1 */
     double p1[2 * SIM_N], p2[2 * SIM_N]; /* their projections, pixels */
     double e1[2], e2[2];                 /* epipoles in pixels (images of the other centre) */
+    int which;
 } sim_stereo;
 
 static inline void sim_project(const double P[12], const double X[4], double x[2])
@@ -163,15 +181,50 @@ static inline void sim_project(const double P[12], const double X[4], double x[2
     x[1] = (P[4] * X[0] + P[5] * X[1] + P[6] * X[2] + P[7] * X[3]) / w;
 }
 
+/* The point of camera 1's pixel (u, v) at depth Z (camera 1 is K [I | 0]). */
+static inline void sim_backproject(const sim_stereo *s, double u, double v, double Z, double X[4])
+{
+    X[0] = (u - s->K[2]) / s->K[0] * Z;
+    X[1] = (v - s->K[5]) / s->K[4] * Z;
+    X[2] = Z;
+    X[3] = 1;
+}
+
+/* SIM_FORWARD_NEAR: depth for a fraction u in [0, 1] of the inverse-depth range. */
+static inline double sim_near_depth(double u)
+{
+    return 1.0 / (1.0 / SIM_NEAR_ZMAX + (1.0 / SIM_NEAR_ZMIN - 1.0 / SIM_NEAR_ZMAX) * u);
+}
+
+/* A random true point of the scene: on the grid's plane (SIM_LATERAL, SIM_FORWARD), or in the box
+   around e1 at a random inverse depth (SIM_FORWARD_NEAR). */
+static inline void sim_stereo_random_point(const sim_stereo *s, sim_rng *r, double X[4])
+{
+    if (s->which == SIM_FORWARD_NEAR) {
+        const double u = s->e1[0] + SIM_NEAR_BOX * (2 * sim_uniform(r) - 1);
+        const double v = s->e1[1] + SIM_NEAR_BOX * (2 * sim_uniform(r) - 1);
+        sim_backproject(s, u, v, sim_near_depth(sim_uniform(r)), X);
+    } else {
+        X[0] = -1.2 + 2.4 * sim_uniform(r);
+        X[1] = -1.2 + 2.4 * sim_uniform(r);
+        X[2] = 10 + 0.1 * X[0];
+        X[3] = 1;
+    }
+}
+
 static inline void sim_stereo_config(int which, sim_stereo *s)
 {
-    const double ang = (which == SIM_LATERAL ? -11.0 : -1.0) * 3.141592653589793 / 180.0;
+    const int near = which == SIM_FORWARD_NEAR;
+    const double deg = which == SIM_LATERAL ? -11.0 : near ? -10.0 : -1.0;
+    const double ang = deg * 3.141592653589793 / 180.0;
     const double C2[3] = {which == SIM_LATERAL ? 2.0 : 0.2, which == SIM_LATERAL ? 0.2 : 0.1,
-                          which == SIM_LATERAL ? 0.3 : 2.0};
-    const double K[9] = {1200, 0, 200, 0, 1200, 200, 0, 0, 1};
+                          which == SIM_LATERAL ? 0.3 : near ? 1.0 : 2.0};
+    const double cx = near ? 800 : 200, cy = near ? 600 : 200;
+    const double K[9] = {1200, 0, cx, 0, 1200, cy, 0, 0, 1};
     const double R[9] = {cos(ang), 0, -sin(ang), 0, 1, 0, sin(ang), 0, cos(ang)};
     const double c1[4] = {0, 0, 0, 1}, c2[4] = {C2[0], C2[1], C2[2], 1};
     int i, j, k;
+    s->which = which;
     for (i = 0; i < 9; i++) {
         s->K[i] = K[i];
         s->R[i] = R[i];
@@ -191,19 +244,26 @@ static inline void sim_stereo_config(int which, sim_stereo *s)
         s->P1[4 * i + 3] = 0;
         s->P2[4 * i + 3] = -mc; /* -K R C */
     }
+    sim_project(s->P1, c2, s->e1);
+    sim_project(s->P2, c1, s->e2);
     for (i = 0; i < SIM_GRID; i++)
         for (j = 0; j < SIM_GRID; j++) {
             const int n = SIM_GRID * i + j;
             double *X = s->X + 4 * n;
-            X[0] = -1.2 + 0.24 * j;
-            X[1] = -1.2 + 0.24 * i;
-            X[2] = 10 + 0.1 * X[0];
-            X[3] = 1;
+            if (near) {
+                /* depths in a fixed scrambled order (golden-ratio sequence), not by grid row */
+                const double u = fmod(0.5 + 0.6180339887498949 * n, 1.0);
+                sim_backproject(s, s->e1[0] + 12.0 * (j - 5) + 6, s->e1[1] + 12.0 * (i - 5) + 6,
+                                sim_near_depth(u), X);
+            } else {
+                X[0] = -1.2 + 0.24 * j;
+                X[1] = -1.2 + 0.24 * i;
+                X[2] = 10 + 0.1 * X[0];
+                X[3] = 1;
+            }
             sim_project(s->P1, X, s->p1 + 2 * n);
             sim_project(s->P2, X, s->p2 + 2 * n);
         }
-    sim_project(s->P1, c2, s->e1);
-    sim_project(s->P2, c1, s->e2);
 }
 
 #endif /* TVG_SIM_H */

@@ -1,0 +1,314 @@
+/* SPDX-License-Identifier: MIT */
+/* Polynomial roots as companion-matrix eigenvalues, by hand: per point a LAPACK call (dgebal +
+   dhseqr) cost more than the arithmetic, most of it in the backend's call overhead (dnrm2, lsame,
+   dlamch), 6x more on ATLAS than on reference LAPACK. The algorithm is the classical one for a
+   small dense Hessenberg matrix, eigenvalues only: the balancing of Parlett and Reinsch
+   ("Balancing a matrix for calculation of eigenvalues and eigenvectors", Numer. Math. 13, 1969),
+   then the Francis double-shift QR iteration with deflation on small subdiagonal entries and
+   exceptional shifts (Golub and Van Loan, "Matrix Computations", algorithms 7.5.1-7.5.2; the
+   shape of EISPACK's hqr, Martin, Peters and Wilkinson, Numer. Math. 14, 1970). */
+#include <float.h>
+#include <math.h>
+
+#include "poly_roots.h"
+#include "tvg.h"
+#include "validate.h"
+
+#define N_MAX TVG__POLY_MAX_DEG
+
+/* Iterations allowed per eigenvalue (EISPACK's budget) and the iterations after which a stalled
+   eigenvalue gets an exceptional shift, to break the cycles that fixed-point shifts can fall
+   into. */
+#define ITER_PER_ROOT 30
+#define EXCEPTIONAL_AT_1 10
+#define EXCEPTIONAL_AT_2 20
+/* Balancing sweeps: each one changes scalings by powers of 2 only, and the process converges in
+   a few sweeps; the cap only bounds pathological inputs. */
+#define BALANCE_SWEEPS 64
+/* A scaling is kept only if it reduces the row plus column norm by this factor (Parlett and
+   Reinsch's 0.95). */
+#define BALANCE_GAIN 0.95
+/* Scale factors stay within 2^-BALANCE_EXP .. 2^BALANCE_EXP, so that no entry can overflow or
+   underflow through balancing. */
+#define BALANCE_EXP 400
+
+typedef struct hessenberg {
+    double h[N_MAX][N_MAX];
+    int n;
+} hessenberg;
+
+/* The companion matrix of a, monic form: first row -a[n-1] / a[n], ..., -a[0] / a[n], ones on the
+   subdiagonal; its characteristic polynomial is a / a[n]. */
+static int companion(const double *a, int n, hessenberg *H)
+{
+    int i, j;
+    H->n = n;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++)
+            H->h[i][j] = (i == j + 1) ? 1.0 : 0.0;
+    for (j = 0; j < n; j++)
+        H->h[0][j] = -a[n - 1 - j] / a[n];
+    for (j = 0; j < n; j++)
+        if (!isfinite(H->h[0][j]))
+            return 0;
+    return 1;
+}
+
+/* Off-diagonal norms of row and column i (1-norms, as Parlett and Reinsch). */
+static void row_col_norms(const hessenberg *H, int i, double *r, double *c)
+{
+    int j;
+    *r = 0;
+    *c = 0;
+    for (j = 0; j < H->n; j++)
+        if (j != i) {
+            *r += fabs(H->h[i][j]);
+            *c += fabs(H->h[j][i]);
+        }
+}
+
+/* D^-1 H D with D diagonal of powers of 2 (exact in floating point), chosen so that each row and
+   its column have comparable norms: the eigenvalues are unchanged, and their computed values no
+   longer suffer from the companion's wildly different row and column scales. */
+static void balance(hessenberg *H)
+{
+    const double lo = ldexp(1.0, -BALANCE_EXP), hi = ldexp(1.0, BALANCE_EXP);
+    double dsc[N_MAX];
+    int sweep, i, j, changed = 1;
+    for (i = 0; i < H->n; i++)
+        dsc[i] = 1;
+    for (sweep = 0; sweep < BALANCE_SWEEPS && changed; sweep++) {
+        changed = 0;
+        for (i = 0; i < H->n; i++) {
+            double r, c, f = 1, s;
+            row_col_norms(H, i, &r, &c);
+            if (c == 0 || r == 0)
+                continue;
+            s = c + r;
+            /* f is the power of 2 nearest to sqrt(r / c): c f^2 then lies within a factor 2 of
+               r. */
+            while (c < r / 2 && dsc[i] * f < hi) {
+                f *= 2;
+                c *= 4;
+            }
+            while (c > r * 2 && dsc[i] * f > lo) {
+                f /= 2;
+                c /= 4;
+            }
+            /* after scaling the norms are c f and r / f; c now holds c f^2 */
+            if (f != 1 && (c + r) / f < BALANCE_GAIN * s) {
+                dsc[i] *= f;
+                changed = 1;
+                for (j = 0; j < H->n; j++)
+                    H->h[i][j] /= f;
+                for (j = 0; j < H->n; j++)
+                    H->h[j][i] *= f;
+            }
+        }
+    }
+}
+
+/* Sum of |h_ij| over the Hessenberg part: the scale of "negligible" when both neighbours of a
+   subdiagonal entry are zero. */
+static double hessenberg_norm(const hessenberg *H)
+{
+    double s = 0;
+    int i, j;
+    for (i = 0; i < H->n; i++)
+        for (j = (i > 0 ? i - 1 : 0); j < H->n; j++)
+            s += fabs(H->h[i][j]);
+    return s;
+}
+
+/* The largest l <= nn whose subdiagonal entry h[l][l-1] is negligible against its diagonal
+   neighbours (set to zero then), or 0: rows l..nn form the active unreduced block. */
+static int active_block_start(hessenberg *H, int nn, double norm)
+{
+    int l;
+    for (l = nn; l >= 1; l--) {
+        double s = fabs(H->h[l - 1][l - 1]) + fabs(H->h[l][l]);
+        if (s == 0)
+            s = norm;
+        if (fabs(H->h[l][l - 1]) <= DBL_EPSILON * s) {
+            H->h[l][l - 1] = 0;
+            return l;
+        }
+    }
+    return 0;
+}
+
+/* The eigenvalues of the trailing 2x2 block [[y, h01], [h10, x]], w = h01 h10, plus the
+   accumulated exceptional shift: real ones by the cancellation-free form of the quadratic
+   formula. */
+static void block2_roots(double x, double y, double w, double shift, double *re, double *im)
+{
+    const double p = 0.5 * (y - x), q = p * p + w, z = sqrt(fabs(q));
+    x += shift;
+    if (q >= 0) {
+        const double zz = p + copysign(z, p);
+        re[0] = re[1] = x + zz;
+        if (zz != 0)
+            re[1] = x - w / zz;
+        im[0] = im[1] = 0;
+    } else {
+        re[0] = re[1] = x + p;
+        im[0] = -z;
+        im[1] = z;
+    }
+}
+
+/* The first column (p, q, r) of (H - s1 I)(H - s2 I) at row m, the shifts s1, s2 being the
+   eigenvalues of the trailing 2x2 block (x + y their sum, x y - w their product), scaled to unit
+   1-norm. Starts at the lowest m >= l for which the bulge the shift creates at h[m][m-1] is
+   negligible, which spares the part of the block above it (GVL section 7.5.3). */
+static int francis_start(const hessenberg *H, int l, int nn, double x, double y, double w,
+                         double v[3])
+{
+    int m;
+    for (m = nn - 2; m >= l; m--) {
+        const double z = H->h[m][m], r = x - z, s = y - z;
+        double p = (r * s - w) / H->h[m + 1][m] + H->h[m][m + 1];
+        double q = H->h[m + 1][m + 1] - z - r - s, rr = H->h[m + 2][m + 1];
+        const double sc = fabs(p) + fabs(q) + fabs(rr);
+        p /= sc;
+        q /= sc;
+        rr /= sc;
+        v[0] = p;
+        v[1] = q;
+        v[2] = rr;
+        if (m == l)
+            break;
+        {
+            const double u = fabs(H->h[m][m - 1]) * (fabs(q) + fabs(rr));
+            const double vv = fabs(p) * (fabs(H->h[m - 1][m - 1]) + fabs(z) +
+                                         fabs(H->h[m + 1][m + 1]));
+            if (u <= DBL_EPSILON * vv)
+                break;
+        }
+    }
+    return m;
+}
+
+/* One implicit double-shift QR step on rows and columns l..nn, started at row m with the first
+   column v: Householder reflections of order 3 (order 2 for the last) chase the bulge down the
+   subdiagonal (GVL algorithm 7.5.1). Eigenvalues only: the reflections are applied to the active
+   block, not to the rest of the matrix. */
+static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3])
+{
+    double p = v[0], q = v[1], r = v[2];
+    int i, j, k;
+    /* entries below the subdiagonal left by the previous sweep's bulge */
+    for (i = m + 2; i <= nn; i++) {
+        H->h[i][i - 2] = 0;
+        if (i != m + 2)
+            H->h[i][i - 3] = 0;
+    }
+    for (k = m; k <= nn - 1; k++) {
+        const int three = (k != nn - 1);
+        double scale = 1, s, x, y, z;
+        if (k != m) {
+            p = H->h[k][k - 1];
+            q = H->h[k + 1][k - 1];
+            r = three ? H->h[k + 2][k - 1] : 0;
+            scale = fabs(p) + fabs(q) + fabs(r);
+            if (scale == 0)
+                continue;
+            p /= scale;
+            q /= scale;
+            r /= scale;
+        }
+        s = copysign(sqrt(p * p + q * q + r * r), p);
+        if (s == 0)
+            continue;
+        if (k == m) {
+            /* the reflection flips the sign of a negligible, not zeroed, entry above the block */
+            if (l != m)
+                H->h[k][k - 1] = -H->h[k][k - 1];
+        } else {
+            H->h[k][k - 1] = -s * scale;
+        }
+        /* The reflector I - u u^T / (u1 s), u = (p + s, q, r), in the factored form of EISPACK:
+           x, y, z = u / s and q, r = u2 / u1, u3 / u1. */
+        p += s;
+        x = p / s;
+        y = q / s;
+        z = r / s;
+        q /= p;
+        r /= p;
+        for (j = k; j <= nn; j++) {
+            double t = H->h[k][j] + q * H->h[k + 1][j];
+            if (three) {
+                t += r * H->h[k + 2][j];
+                H->h[k + 2][j] -= t * z;
+            }
+            H->h[k + 1][j] -= t * y;
+            H->h[k][j] -= t * x;
+        }
+        for (i = l; i <= (nn < k + 3 ? nn : k + 3); i++) {
+            double t = x * H->h[i][k] + y * H->h[i][k + 1];
+            if (three) {
+                t += z * H->h[i][k + 2];
+                H->h[i][k + 2] -= t * r;
+            }
+            H->h[i][k + 1] -= t * q;
+            H->h[i][k] -= t;
+        }
+    }
+}
+
+/* All eigenvalues of the upper Hessenberg H (destroyed), from the bottom up: deflate one real
+   eigenvalue or a 2x2 block whenever a subdiagonal entry becomes negligible, and otherwise apply
+   a Francis step to the active block. */
+static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
+{
+    const double norm = hessenberg_norm(H);
+    double shift = 0; /* accumulated exceptional shifts, subtracted from the whole diagonal */
+    int nn = H->n - 1, budget = ITER_PER_ROOT * H->n;
+    while (nn >= 0) {
+        int its = 0;
+        for (;;) {
+            const int l = active_block_start(H, nn, norm);
+            double x = H->h[nn][nn], y, w, v[3];
+            int i;
+            if (l == nn) {
+                re[nn] = x + shift;
+                im[nn] = 0;
+                nn -= 1;
+                break;
+            }
+            y = H->h[nn - 1][nn - 1];
+            w = H->h[nn][nn - 1] * H->h[nn - 1][nn];
+            if (l == nn - 1) {
+                block2_roots(x, y, w, shift, re + nn - 1, im + nn - 1);
+                nn -= 2;
+                break;
+            }
+            if (budget-- == 0)
+                return TVG_ENOCONVERGE;
+            if (its == EXCEPTIONAL_AT_1 || its == EXCEPTIONAL_AT_2) {
+                /* Wilkinson's ad-hoc shift, from the size of the last two subdiagonal entries
+                   (EISPACK hqr) */
+                const double s = fabs(H->h[nn][nn - 1]) + fabs(H->h[nn - 1][nn - 2]);
+                shift += x;
+                for (i = 0; i <= nn; i++)
+                    H->h[i][i] -= x;
+                x = y = 0.75 * s;
+                w = -0.4375 * s * s;
+            }
+            its++;
+            francis_sweep(H, l, francis_start(H, l, nn, x, y, w, v), nn, v);
+        }
+    }
+    return TVG_OK;
+}
+
+int tvg__poly_roots(const double *a, int deg, double *re, double *im)
+{
+    hessenberg H;
+    if (deg < 1 || deg > N_MAX || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
+        return TVG_EINVAL;
+    if (!companion(a, deg, &H))
+        return TVG_EINVAL;
+    balance(&H);
+    return hessenberg_eigenvalues(&H, re, im);
+}

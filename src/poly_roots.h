@@ -1,0 +1,16 @@
+/* SPDX-License-Identifier: MIT */
+/* The roots of a real polynomial of degree at most 6 as the eigenvalues of its companion matrix,
+   without LAPACK (src/poly_roots.c): balancing, then the Francis double-shift QR algorithm on the
+   upper Hessenberg companion. Hartley-Sturm calls it once per point. */
+#ifndef TVG_POLY_ROOTS_H
+#define TVG_POLY_ROOTS_H
+
+#define TVG__POLY_MAX_DEG 6
+
+/* The roots re[k] + i im[k], k < deg, of sum_k a[k] t^k (lowest degree first, 1 <= deg <= 6,
+   a[deg] != 0), a complex pair as two consecutive entries. Returns TVG_OK, TVG_EINVAL (deg out
+   of range, a[deg] == 0, a coefficient or a ratio a[k] / a[deg] not finite) or TVG_ENOCONVERGE
+   (the QR iteration limit was reached: re, im are then undefined). */
+int tvg__poly_roots(const double *a, int deg, double *re, double *im);
+
+#endif /* TVG_POLY_ROOTS_H */
