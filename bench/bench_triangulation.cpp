@@ -108,11 +108,11 @@ int main()
                 off8 += !(ec <= e[i] * (1 + 1e-8) + 1e-12);
                 off6 += !(ec <= e[i] * (1 + 1e-6) + 1e-12);
             }
-            std::printf("%-9s %5.1f %9.1f %9.1f %9.1f %11.1f %11.1f %9.1f | %8.0f %8.2f | %5.1f%% / "
-                        "%5.1f%%\n",
-                        sim_stereo_name(cfg), sigma, t[0], t[1], t[2], t[3], t[4], t[5], t[3] / t[0],
-                        t[3] / t[2], 100.0 * (double)off8 / (double)n,
-                        100.0 * (double)off6 / (double)n);
+            std::printf(
+                "%-9s %5.1f %9.1f %9.1f %9.1f %11.1f %11.1f %9.1f | %8.0f %8.2f | %5.1f%% / "
+                "%5.1f%%\n",
+                sim_stereo_name(cfg), sigma, t[0], t[1], t[2], t[3], t[4], t[5], t[3] / t[0],
+                t[3] / t[2], 100.0 * (double)off8 / (double)n, 100.0 * (double)off6 / (double)n);
         }
     }
     std::printf(

@@ -37,8 +37,9 @@
  *  - Per-point functions (tvg_correct_matches, tvg_triangulate_optimal) process every point once
  *    the call is accepted. A point that cannot be done gets its own status in point_status and
  *    q = p; the call then writes every output and returns the first point's status (TVG_OK if
- *    none failed). Point statuses are TVG_EDEGENERATE (HARTLEY_STURM: a point at its epipole),
- *    TVG_ENOCONVERGE and TVG_ELAPACK. The same value can also be a call-level failure; to tell
+ *    none failed). Point statuses are TVG_EDEGENERATE (HARTLEY_STURM: a point at its epipole) and
+ *    TVG_ENOCONVERGE (an iteration limit); no per-point work calls LAPACK, so TVG_ELAPACK is only
+ *    ever call-level. The same value can also be a call-level failure; to tell
  *    them apart, pass a result struct (tvg_correct_result_init sets n_failed = 0): it is written
  *    exactly when the points were processed, so a failed call leaves n_failed == 0 and failed
  *    points make it > 0. point_status is likewise written only when the points were processed.
@@ -310,7 +311,8 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  * @return TVG_OK when every point was corrected. A point that cannot be corrected keeps q = p
  *         (sq_err 0) and its status says why: TVG_EDEGENERATE (HARTLEY_STURM: a point at its
  *         epipole, where the method's rotation is undefined; OPTIMAL has no such singularity),
- *         TVG_ENOCONVERGE, TVG_ELAPACK; the call then returns the first such status, having still
+ *         TVG_ENOCONVERGE (the sextic's root finder, a companion-matrix QR iteration, reached its
+ *         limit: not seen in tests); the call then returns the first such status, having still
  *         processed every point. Before any point is processed: TVG_EINVAL for NULL F/p1/p2/q1/q2,
  *         NaN/Inf in F or the points, an F that is zero, of rank 1 or of rank 3 (its smallest
  *         singular value above 1e-10 of its largest, taken on the f0-normalised F

@@ -20,7 +20,8 @@ typedef struct tvg__epipolar {
 int tvg__epipolar_init(const double F[9], double f0, tvg__epipolar *ep);
 
 /* Hartley-Sturm for one pair x1, x2: the corrected q1, q2. TVG_EDEGENERATE when a point is at its
-   epipole (or F and the pair have no finite cost); TVG_ELAPACK. */
+   epipole (or F and the pair have no finite cost); TVG_ENOCONVERGE when the root finder reached
+   its iteration limit. No LAPACK call. */
 int tvg__hartley_sturm(const tvg__epipolar *ep, const double x1[2], const double x2[2],
                        double q1[2], double q2[2]);
 /* The sextic g(t) of the appendix (eq. 53-54, a4 corrected) for the rotated F's a, b, c, d and

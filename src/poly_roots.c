@@ -108,32 +108,46 @@ static void balance(hessenberg *H)
     }
 }
 
-/* Sum of |h_ij| over the Hessenberg part: the scale of "negligible" when both neighbours of a
-   subdiagonal entry are zero. */
-static double hessenberg_norm(const hessenberg *H)
+/* Whether the subdiagonal entry h[k][k-1] of the block ending at row nn is negligible. The usual
+   test compares it with its diagonal neighbours (or, where both are zero, as on a companion
+   matrix, with the next entries along the subdiagonal: a comparison with the whole matrix's norm
+   would deflate a graded matrix at once and lose its small eigenvalues). The second test, of Ahues
+   and Tisseur (LAPACK Working Note 122, 1997; LAPACK's dlahqr), deflates only when the product of
+   the two off-diagonal entries is also negligible against the diagonal gap: that keeps small
+   eigenvalues of graded matrices accurate relative to their size. */
+static int negligible(const hessenberg *H, int k, int nn)
 {
-    double s = 0;
-    int i, j;
-    for (i = 0; i < H->n; i++)
-        for (j = (i > 0 ? i - 1 : 0); j < H->n; j++)
-            s += fabs(H->h[i][j]);
-    return s;
+    const double smallnum = DBL_MIN * ((double)H->n / DBL_EPSILON);
+    const double sub = fabs(H->h[k][k - 1]);
+    double tst = fabs(H->h[k - 1][k - 1]) + fabs(H->h[k][k]), ab, ba, aa, bb, s;
+    if (sub <= smallnum)
+        return 1;
+    if (tst == 0) {
+        if (k >= 2)
+            tst += fabs(H->h[k - 1][k - 2]);
+        if (k + 1 <= nn)
+            tst += fabs(H->h[k + 1][k]);
+    }
+    if (!(sub <= DBL_EPSILON * tst))
+        return 0;
+    ab = fmax(sub, fabs(H->h[k - 1][k]));
+    ba = fmin(sub, fabs(H->h[k - 1][k]));
+    aa = fmax(fabs(H->h[k][k]), fabs(H->h[k - 1][k - 1] - H->h[k][k]));
+    bb = fmin(fabs(H->h[k][k]), fabs(H->h[k - 1][k - 1] - H->h[k][k]));
+    s = aa + ab;
+    return ba * (ab / s) <= fmax(smallnum, DBL_EPSILON * (bb * (aa / s)));
 }
 
-/* The largest l <= nn whose subdiagonal entry h[l][l-1] is negligible against its diagonal
-   neighbours (set to zero then), or 0: rows l..nn form the active unreduced block. */
-static int active_block_start(hessenberg *H, int nn, double norm)
+/* The largest l <= nn whose subdiagonal entry h[l][l-1] is negligible (set to zero then), or 0:
+   rows l..nn form the active unreduced block. */
+static int active_block_start(hessenberg *H, int nn)
 {
     int l;
-    for (l = nn; l >= 1; l--) {
-        double s = fabs(H->h[l - 1][l - 1]) + fabs(H->h[l][l]);
-        if (s == 0)
-            s = norm;
-        if (fabs(H->h[l][l - 1]) <= DBL_EPSILON * s) {
+    for (l = nn; l >= 1; l--)
+        if (negligible(H, l, nn)) {
             H->h[l][l - 1] = 0;
             return l;
         }
-    }
     return 0;
 }
 
@@ -165,6 +179,7 @@ static int francis_start(const hessenberg *H, int l, int nn, double x, double y,
                          double v[3])
 {
     int m;
+    v[0] = v[1] = v[2] = 0;
     for (m = nn - 2; m >= l; m--) {
         const double z = H->h[m][m], r = x - z, s = y - z;
         double p = (r * s - w) / H->h[m + 1][m] + H->h[m][m + 1];
@@ -180,8 +195,8 @@ static int francis_start(const hessenberg *H, int l, int nn, double x, double y,
             break;
         {
             const double u = fabs(H->h[m][m - 1]) * (fabs(q) + fabs(rr));
-            const double vv = fabs(p) * (fabs(H->h[m - 1][m - 1]) + fabs(z) +
-                                         fabs(H->h[m + 1][m + 1]));
+            const double vv = fabs(p) *
+                              (fabs(H->h[m - 1][m - 1]) + fabs(z) + fabs(H->h[m + 1][m + 1]));
             if (u <= DBL_EPSILON * vv)
                 break;
         }
@@ -213,9 +228,12 @@ static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3]
             scale = fabs(p) + fabs(q) + fabs(r);
             if (scale == 0)
                 continue;
-            p /= scale;
-            q /= scale;
-            r /= scale;
+            {
+                const double inv = 1 / scale;
+                p *= inv;
+                q *= inv;
+                r *= inv;
+            }
         }
         s = copysign(sqrt(p * p + q * q + r * r), p);
         if (s == 0)
@@ -230,11 +248,14 @@ static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3]
         /* The reflector I - u u^T / (u1 s), u = (p + s, q, r), in the factored form of EISPACK:
            x, y, z = u / s and q, r = u2 / u1, u3 / u1. */
         p += s;
-        x = p / s;
-        y = q / s;
-        z = r / s;
-        q /= p;
-        r /= p;
+        {
+            const double is = 1 / s, ip = 1 / p;
+            x = p * is;
+            y = q * is;
+            z = r * is;
+            q *= ip;
+            r *= ip;
+        }
         for (j = k; j <= nn; j++) {
             double t = H->h[k][j] + q * H->h[k + 1][j];
             if (three) {
@@ -261,13 +282,12 @@ static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3]
    a Francis step to the active block. */
 static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
 {
-    const double norm = hessenberg_norm(H);
     double shift = 0; /* accumulated exceptional shifts, subtracted from the whole diagonal */
     int nn = H->n - 1, budget = ITER_PER_ROOT * H->n;
     while (nn >= 0) {
         int its = 0;
         for (;;) {
-            const int l = active_block_start(H, nn, norm);
+            const int l = active_block_start(H, nn);
             double x = H->h[nn][nn], y, w, v[3];
             int i;
             if (l == nn) {

@@ -147,7 +147,7 @@ START_TEST(test_optimal_equals_hartley_sturm_noisy)
     int cfg, k, rep;
     char what[64];
     sim_seed(&r, 31);
-    for (cfg = 0; cfg < 2; cfg++) {
+    for (cfg = 0; cfg < SIM_N_STEREO; cfg++) {
         setup(cfg, &s, F);
         for (k = 0; k < 5; k++) {
             for (rep = 0; rep < 8; rep++) {
@@ -169,13 +169,20 @@ START_TEST(test_optimal_equals_hartley_sturm_mismatched)
     sim_rng r;
     int cfg, i;
     sim_seed(&r, 77);
-    for (cfg = 0; cfg < 2; cfg++) {
+    for (cfg = 0; cfg < SIM_N_STEREO; cfg++) {
+        /* anywhere in the images: 400x400, or 1600x1200 for SIM_FORWARD_NEAR */
+        const double w = cfg == SIM_FORWARD_NEAR ? 1600 : 400,
+                     h = cfg == SIM_FORWARD_NEAR ? 1200 : 400;
+        char what[64];
         setup(cfg, &s, F);
-        for (i = 0; i < 2 * 4000; i++) {
-            p1[i] = 400 * sim_uniform(&r);
-            p2[i] = 400 * sim_uniform(&r);
+        for (i = 0; i < 4000; i++) {
+            p1[2 * i] = w * sim_uniform(&r);
+            p1[2 * i + 1] = h * sim_uniform(&r);
+            p2[2 * i] = w * sim_uniform(&r);
+            p2[2 * i + 1] = h * sim_uniform(&r);
         }
-        check_agreement(F, p1, p2, 4000, cfg == 0 ? "mismatched lateral" : "mismatched forward");
+        snprintf(what, sizeof what, "mismatched %s", sim_stereo_name(cfg));
+        check_agreement(F, p1, p2, 4000, what);
     }
 }
 END_TEST

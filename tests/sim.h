@@ -218,7 +218,9 @@ static inline void sim_stereo_config(int which, sim_stereo *s)
     const double deg = which == SIM_LATERAL ? -11.0 : near ? -10.0 : -1.0;
     const double ang = deg * 3.141592653589793 / 180.0;
     const double C2[3] = {which == SIM_LATERAL ? 2.0 : 0.2, which == SIM_LATERAL ? 0.2 : 0.1,
-                          which == SIM_LATERAL ? 0.3 : near ? 1.0 : 2.0};
+                          which == SIM_LATERAL ? 0.3
+                          : near               ? 1.0
+                                               : 2.0};
     const double cx = near ? 800 : 200, cy = near ? 600 : 200;
     const double K[9] = {1200, 0, cx, 0, 1200, cy, 0, 0, 1};
     const double R[9] = {cos(ang), 0, -sin(ang), 0, 1, 0, sin(ang), 0, cos(ang)};
