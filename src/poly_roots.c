@@ -277,13 +277,39 @@ static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3]
     }
 }
 
+/* Rows 0..l-1 above the active block that are 1x1 blocks already split off by exact zeros on the
+   subdiagonal: real eigenvalues, not yet reported. */
+static int isolated_rows_above(const hessenberg *H, int l)
+{
+    int i, count = 0;
+    for (i = 0; i < l; i++)
+        count += (i == 0 || H->h[i][i - 1] == 0) && H->h[i + 1][i] == 0;
+    return count;
+}
+
+/* Reports the eigenvalues of the isolated rows above l and marks everything else unresolved
+   (NaN): the early end once all `want_real` real eigenvalues are known. */
+static void report_isolated_rows(const hessenberg *H, int l, int nn, double shift, double *re,
+                                 double *im)
+{
+    int i;
+    for (i = 0; i <= nn; i++) {
+        const int isolated = i < l && (i == 0 || H->h[i][i - 1] == 0) && H->h[i + 1][i] == 0;
+        re[i] = isolated ? H->h[i][i] + shift : (double)NAN;
+        im[i] = isolated ? 0 : (double)NAN;
+    }
+}
+
 /* All eigenvalues of the upper Hessenberg H (destroyed), from the bottom up: deflate one real
    eigenvalue or a 2x2 block whenever a subdiagonal entry becomes negligible, and otherwise apply
-   a Francis step to the active block. */
-static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
+   a Francis step to the active block. With want_real >= 0 (the number of real eigenvalues, known
+   from a Sturm sequence) it stops as soon as that many real ones are known: what is left is
+   complex, and in forward motion it is two close complex pairs, the slowest part of the
+   iteration. Their entries are then NaN. */
+static int hessenberg_eigenvalues(hessenberg *H, int want_real, double *re, double *im)
 {
     double shift = 0; /* accumulated exceptional shifts, subtracted from the whole diagonal */
-    int nn = H->n - 1, budget = ITER_PER_ROOT * H->n;
+    int nn = H->n - 1, budget = ITER_PER_ROOT * H->n, found = 0;
     while (nn >= 0) {
         int its = 0;
         for (;;) {
@@ -293,6 +319,7 @@ static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
             if (l == nn) {
                 re[nn] = x + shift;
                 im[nn] = 0;
+                found += 1;
                 nn -= 1;
                 break;
             }
@@ -300,8 +327,13 @@ static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
             w = H->h[nn][nn - 1] * H->h[nn - 1][nn];
             if (l == nn - 1) {
                 block2_roots(x, y, w, shift, re + nn - 1, im + nn - 1);
+                found += 2 * (im[nn] == 0);
                 nn -= 2;
                 break;
+            }
+            if (want_real >= 0 && found + isolated_rows_above(H, l) == want_real) {
+                report_isolated_rows(H, l, nn, shift, re, im);
+                return TVG_OK;
             }
             if (budget-- == 0)
                 return TVG_ENOCONVERGE;
@@ -322,6 +354,93 @@ static int hessenberg_eigenvalues(hessenberg *H, double *re, double *im)
     return TVG_OK;
 }
 
+/* ---- the number of real roots, by a Sturm sequence ------------------------------------------ */
+/* A chain member's leading coefficient (and each remainder's largest coefficient) must exceed its
+   running rounding-error bound by this factor for the count to be trusted. The bound adds the
+   worst case at every operation and overestimates the error by orders of magnitude; with 1e3 the
+   forward-motion sextics, whose close complex pairs make the last remainders small, were
+   certified half as often (47 % against 82 % with 10). */
+#define STURM_MARGIN 10
+
+/* p divided by its largest magnitude; err (an absolute error bound of p) likewise. */
+static void sturm_normalise(double *p, int d, double *err)
+{
+    double m = 0;
+    int j;
+    for (j = 0; j <= d; j++)
+        m = fmax(m, fabs(p[j]));
+    for (j = 0; j <= d; j++)
+        p[j] /= m;
+    *err /= m;
+}
+
+/* Sign changes of the chain's leading coefficients at +inf and -inf. */
+static void count_signs(double lead, int d, int *last_pos, int *last_neg, int *vpos, int *vneg)
+{
+    const int sp = lead > 0 ? 1 : -1, sn = (d % 2) ? -sp : sp;
+    *vpos += (*last_pos != 0 && sp != *last_pos);
+    *vneg += (*last_neg != 0 && sn != *last_neg);
+    *last_pos = sp;
+    *last_neg = sn;
+}
+
+/* The number of distinct real roots of a (degree deg, a[deg] != 0) by Sturm's theorem: the sign
+   changes of the chain p0 = a, p1 = a', p_{k+1} = -rem(p_{k-1}, p_k) at -inf minus those at
+   +inf. Returns 1 with *count, or 0 when rounding could have decided a sign or a degree of the
+   chain (close or multiple roots): the running error bound of each member must stay well below
+   its leading coefficient. */
+static int sturm_real_count(const double *a, int deg, int *count)
+{
+    double p[N_MAX + 1], q[N_MAX + 1], ep = 0, eq = 0;
+    int dp = deg, dq = deg - 1, j, k, last_pos = 0, last_neg = 0, vpos = 0, vneg = 0;
+    for (j = 0; j <= deg; j++)
+        p[j] = a[j];
+    for (j = 0; j < deg; j++)
+        q[j] = (j + 1) * a[j + 1];
+    sturm_normalise(p, dp, &ep);
+    sturm_normalise(q, dq, &eq);
+    ep = DBL_EPSILON; /* relative to the largest coefficient, now 1 */
+    eq = deg * DBL_EPSILON;
+    count_signs(p[dp], dp, &last_pos, &last_neg, &vpos, &vneg);
+    for (;;) {
+        double csum = 0, er;
+        if (!(fabs(q[dq]) > STURM_MARGIN * (eq + DBL_EPSILON)))
+            return 0;
+        count_signs(q[dq], dq, &last_pos, &last_neg, &vpos, &vneg);
+        if (dq == 0)
+            break;
+        /* p mod q by long division; q's quotient coefficients amplify q's error */
+        for (k = dp - dq; k >= 0; k--) {
+            const double c = p[k + dq] / q[dq];
+            csum += fabs(c);
+            for (j = 0; j <= dq; j++)
+                p[k + j] -= c * q[j];
+        }
+        er = ep + csum * eq + 4 * DBL_EPSILON * (1 + csum) * (dq + 1);
+        /* the remainder, degree dq - 1, negated, becomes q; q becomes p */
+        for (j = 0; j < dq; j++) {
+            const double t = q[j];
+            q[j] = -p[j];
+            p[j] = t;
+        }
+        p[dq] = q[dq]; /* not overwritten above: the old leading coefficient of q */
+        {
+            double m = 0;
+            for (j = 0; j < dq; j++)
+                m = fmax(m, fabs(q[j]));
+            if (!(m > STURM_MARGIN * er))
+                return 0; /* the remainder is rounding: a (nearly) common root of p and p' */
+        }
+        dp = dq;
+        ep = eq;
+        dq -= 1;
+        eq = er;
+        sturm_normalise(q, dq, &eq);
+    }
+    *count = vneg - vpos;
+    return 1;
+}
+
 int tvg__poly_roots(const double *a, int deg, double *re, double *im)
 {
     hessenberg H;
@@ -330,5 +449,29 @@ int tvg__poly_roots(const double *a, int deg, double *re, double *im)
     if (!companion(a, deg, &H))
         return TVG_EINVAL;
     balance(&H);
-    return hessenberg_eigenvalues(&H, re, im);
+    return hessenberg_eigenvalues(&H, -1, re, im);
+}
+
+int tvg__poly_real_roots(const double *a, int deg, double *t, int *count)
+{
+    hessenberg H;
+    double re[N_MAX], im[N_MAX];
+    int want = -1, st, k, stopped = 0;
+    *count = 0;
+    if (deg < 1 || deg > N_MAX || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
+        return TVG_EINVAL;
+    if (!companion(a, deg, &H))
+        return TVG_EINVAL;
+    if (!sturm_real_count(a, deg, &want))
+        want = -1;
+    balance(&H);
+    st = hessenberg_eigenvalues(&H, want, re, im);
+    if (st != TVG_OK)
+        return st;
+    for (k = 0; k < deg; k++)
+        stopped |= isnan(re[k]);
+    for (k = 0; k < deg; k++)
+        if (stopped ? im[k] == 0 : 1)
+            t[(*count)++] = re[k];
+    return TVG_OK;
 }

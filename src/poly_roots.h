@@ -13,4 +13,10 @@
    (the QR iteration limit was reached: re, im are then undefined). */
 int tvg__poly_roots(const double *a, int deg, double *re, double *im);
 
+/* Starting points for the real roots of the same polynomial, in t[0 .. *count - 1]: the real
+   roots, when a Sturm sequence certifies how many there are (the iteration then stops once it has
+   them), and otherwise the real parts of every root (a real pair split by rounding into a complex
+   one must not be lost). Same statuses as tvg__poly_roots. */
+int tvg__poly_real_roots(const double *a, int deg, double *t, int *count);
+
 #endif /* TVG_POLY_ROOTS_H */

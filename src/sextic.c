@@ -142,7 +142,8 @@ static double polish_root(const pencil *p, double t)
 /* The real root of the sextic with the least cost s(t): *best = +inf when there is none. */
 static int best_root(const pencil *p, double *best_t, double *best)
 {
-    double g[7], re[6], im[6], gmax = 0;
+    double g[7], t0[6], gmax = 0;
+    int count;
     int i, deg;
     *best = HUGE_VAL;
     *best_t = 0;
@@ -156,11 +157,11 @@ static int best_root(const pencil *p, double *best_t, double *best)
     for (deg = 6; deg > 0 && !(fabs(g[deg]) > 1e-13 * gmax); deg--)
         ;
     if (deg >= 1) {
-        const int st = tvg__poly_roots(g, deg, re, im);
+        const int st = tvg__poly_real_roots(g, deg, t0, &count);
         if (st != TVG_OK)
             return st;
-        for (i = 0; i < deg; i++) {
-            const double t = polish_root(p, re[i]);
+        for (i = 0; i < count; i++) {
+            const double t = polish_root(p, t0[i]);
             const double s = cost(t, p->a, p->b, p->c, p->d, p->f, p->fp);
             if (s < *best) {
                 *best = s;

@@ -74,7 +74,8 @@ static void check_known(const root *r, int count, double tol, const char *what)
         for (i = 0; i < count; i++)
             occurs += (r[i].re == r[k].re && fabs(r[i].im) == fabs(r[k].im));
         for (hits = 0, i = 0; i < deg; i++)
-            hits += hypot(re[i] - r[k].re, im[i] - r[k].im) <= tol * fmax(1, hypot(r[k].re, r[k].im));
+            hits += hypot(re[i] - r[k].re, im[i] - r[k].im) <=
+                    tol * fmax(1, hypot(r[k].re, r[k].im));
         ck_assert_msg(hits == occurs, "%s: root %g%+gi found %d times, occurs %d", what, r[k].re,
                       r[k].im, hits, occurs);
     }
@@ -216,8 +217,8 @@ START_TEST(test_roots_wide_range)
                 mine = fmin(mine, hypot(re[i] - r[k].re, im[i]) / fabs(r[k].re));
                 theirs = fmin(theirs, hypot(lre[i] - r[k].re, lim[i]) / fabs(r[k].re));
             }
-            ck_assert_msg(mine <= fmax(64 * theirs, 1024 * EPS), "case %d root 2^%d: %g vs LAPACK %g", c,
-                          ex[c][k], mine, theirs);
+            ck_assert_msg(mine <= fmax(64 * theirs, 1024 * EPS),
+                          "case %d root 2^%d: %g vs LAPACK %g", c, ex[c][k], mine, theirs);
         }
     }
 }
@@ -321,6 +322,79 @@ START_TEST(test_roots_wide_coefficients_no_worse_than_lapack)
 }
 END_TEST
 
+/* tvg__poly_real_roots: every real root is among the starting points it returns. */
+static void check_real_candidates(const root *r, int count, double tol, int exact, const char *what)
+{
+    double a[7], t[6];
+    const int deg = poly_from_roots(r, count, a);
+    int n = -1, k, i, real = 0;
+    ck_assert_int_eq(tvg__poly_real_roots(a, deg, t, &n), TVG_OK);
+    ck_assert(n >= 0 && n <= deg);
+    for (k = 0; k < count; k++) {
+        double best = HUGE_VAL;
+        if (r[k].im != 0)
+            continue;
+        real++;
+        for (i = 0; i < n; i++)
+            best = fmin(best, fabs(t[i] - r[k].re) / fmax(1, fabs(r[k].re)));
+        ck_assert_msg(best <= tol, "%s: real root %g missed (nearest %g away)", what, r[k].re,
+                      best);
+    }
+    if (exact) /* the Sturm count certified, the iteration stopped with the real roots only */
+        ck_assert_msg(n == real, "%s: %d starting points for %d real roots", what, n, real);
+}
+
+START_TEST(test_real_roots_are_all_found)
+{
+    /* the forward-motion shape: two close complex pairs near +-i/f, a large and a small root */
+    static const root fwd[4] = {{125.4, 0}, {-0.00225, 0}, {0.00025, 0.495}, {-0.000635, 0.4945}};
+    static const root lat[4] = {{-101.8, 0}, {-0.003, 0}, {5.4, 16.8}, {-5.6, 13.9}};
+    static const root six[6] = {{-3, 0}, {-1, 0}, {0.5, 0}, {2, 0}, {4, 0}, {7, 0}};
+    /* a double root: the Sturm chain is degenerate, so all real parts come back */
+    static const root dbl[5] = {{1, 0}, {1, 0}, {-2, 0}, {3, 0}, {0, 1}};
+    static const root none[3] = {{0.5, 1}, {0.5, 1.01}, {-2, 0.25}};
+    double a[7], t[6];
+    int n = -1;
+    check_real_candidates(fwd, 4, 1e-10, 1, "forward shape");
+    check_real_candidates(lat, 4, 1e-10, 0, "lateral shape"); /* its real roots converge last */
+    check_real_candidates(six, 6, 1e-10, 1, "six real roots");
+    check_real_candidates(dbl, 5, 1e-6, 0, "double root");
+    check_real_candidates(none, 3, 1e-10, 1, "no real root");
+    ck_assert_int_eq(tvg__poly_real_roots(a, poly_from_roots(none, 3, a), t, &n), TVG_OK);
+    ck_assert_int_eq(n, 0);
+}
+END_TEST
+
+/* Random Gaussian polynomials: each real root that LAPACK finds, well conditioned, is among
+   tvg__poly_real_roots' starting points. */
+START_TEST(test_real_roots_random)
+{
+    sim_rng g;
+    int trial;
+    sim_seed(&g, 2026);
+    for (trial = 0; trial < 20000; trial++) {
+        const int deg = 1 + trial % 6;
+        double a[7], t[6], lre[6], lim[6];
+        int i, k, n;
+        for (k = 0; k <= deg; k++)
+            a[k] = sim_gauss(&g);
+        ck_assert_int_eq(tvg__poly_real_roots(a, deg, t, &n), TVG_OK);
+        ck_assert_int_eq(lapack_roots(a, deg, lre, lim), 0);
+        for (k = 0; k < deg; k++) {
+            const double kappa = condition(a, deg, lre[k], lim[k]);
+            double best = HUGE_VAL;
+            if (lim[k] != 0 || !(kappa * EPS < 1e-8 * fmax(1, fabs(lre[k]))))
+                continue;
+            for (i = 0; i < n; i++)
+                best = fmin(best, fabs(t[i] - lre[k]));
+            ck_assert_msg(best <= 100 * EPS * (kappa + fmax(1, fabs(lre[k]))),
+                          "trial %d: real root %.17g missed (nearest %g away)", trial, lre[k],
+                          best);
+        }
+    }
+}
+END_TEST
+
 START_TEST(test_roots_bad_input)
 {
     const double a[7] = {1, 2, 3, 4, 5, 6, 7}, z[3] = {1, 2, 0};
@@ -333,6 +407,13 @@ START_TEST(test_roots_bad_input)
     n[1] = 1e300;
     n[2] = 1e-300; /* a[1] / a[2] overflows */
     ck_assert_int_eq(tvg__poly_roots(n, 2, re, im), TVG_EINVAL);
+    {
+        double t[6];
+        int count = 7;
+        ck_assert_int_eq(tvg__poly_real_roots(n, 2, t, &count), TVG_EINVAL);
+        ck_assert_int_eq(count, 0);
+        ck_assert_int_eq(tvg__poly_real_roots(a, 0, t, &count), TVG_EINVAL);
+    }
 }
 END_TEST
 
@@ -347,6 +428,8 @@ Suite *roots_suite(void)
     tcase_add_test(tc, test_roots_wide_range);
     tcase_add_test(tc, test_roots_match_lapack_random);
     tcase_add_test(tc, test_roots_wide_coefficients_no_worse_than_lapack);
+    tcase_add_test(tc, test_real_roots_are_all_found);
+    tcase_add_test(tc, test_real_roots_random);
     tcase_add_test(tc, test_roots_bad_input);
     suite_add_tcase(s, tc);
     return s;
