@@ -456,7 +456,7 @@ int tvg__poly_real_roots(const double *a, int deg, double *t, int *count)
 {
     hessenberg H;
     double re[N_MAX], im[N_MAX];
-    int want = -1, st, k, stopped = 0;
+    int want = -1, st, k, real = 0;
     *count = 0;
     if (deg < 1 || deg > N_MAX || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
         return TVG_EINVAL;
@@ -468,10 +468,12 @@ int tvg__poly_real_roots(const double *a, int deg, double *t, int *count)
     st = hessenberg_eigenvalues(&H, want, re, im);
     if (st != TVG_OK)
         return st;
+    /* With a certified count that the real eigenvalues match, the complex ones are not needed;
+       otherwise every real part is a starting point. */
     for (k = 0; k < deg; k++)
-        stopped |= isnan(re[k]);
+        real += im[k] == 0;
     for (k = 0; k < deg; k++)
-        if (stopped ? im[k] == 0 : 1)
+        if (want < 0 || real != want || im[k] == 0)
             t[(*count)++] = re[k];
     return TVG_OK;
 }
