@@ -6,7 +6,9 @@
    ("Balancing a matrix for calculation of eigenvalues and eigenvectors", Numer. Math. 13, 1969),
    then the Francis double-shift QR iteration with deflation on small subdiagonal entries and
    exceptional shifts (Golub and Van Loan, "Matrix Computations", algorithms 7.5.1-7.5.2; the
-   shape of EISPACK's hqr, Martin, Peters and Wilkinson, Numer. Math. 14, 1970). */
+   shape of EISPACK's hqr, Martin, Peters and Wilkinson, Numer. Math. 14, 1970). For
+   Hartley-Sturm, which needs the real roots only, a Sturm sequence counts them first and the
+   iteration stops once it has that many (tvg__poly_real_roots). */
 #include <float.h>
 #include <math.h>
 
