@@ -102,7 +102,7 @@ static void balance(hessenberg *H)
                 dsc[i] *= f;
                 changed = 1;
                 for (j = 0; j < H->n; j++)
-                    H->h[i][j] /= f;
+                    H->h[i][j] *= 1 / f; /* exact: f is a power of 2 */
                 for (j = 0; j < H->n; j++)
                     H->h[j][i] *= f;
             }
@@ -132,12 +132,18 @@ static int negligible(const hessenberg *H, int k, int nn)
     }
     if (!(sub <= DBL_EPSILON * tst))
         return 0;
-    ab = fmax(sub, fabs(H->h[k - 1][k]));
-    ba = fmin(sub, fabs(H->h[k - 1][k]));
-    aa = fmax(fabs(H->h[k][k]), fabs(H->h[k - 1][k - 1] - H->h[k][k]));
-    bb = fmin(fabs(H->h[k][k]), fabs(H->h[k - 1][k - 1] - H->h[k][k]));
-    s = aa + ab;
-    return ba * (ab / s) <= fmax(smallnum, DBL_EPSILON * (bb * (aa / s)));
+    {
+        const double sup = fabs(H->h[k - 1][k]), dk = fabs(H->h[k][k]);
+        const double gap = fabs(H->h[k - 1][k - 1] - H->h[k][k]);
+        double lim;
+        ab = sub > sup ? sub : sup;
+        ba = sub > sup ? sup : sub;
+        aa = dk > gap ? dk : gap;
+        bb = dk > gap ? gap : dk;
+        s = aa + ab;
+        lim = DBL_EPSILON * (bb * (aa / s));
+        return ba * (ab / s) <= (lim > smallnum ? lim : smallnum);
+    }
 }
 
 /* The largest l <= nn whose subdiagonal entry h[l][l-1] is negligible (set to zero then), or 0:
@@ -186,10 +192,10 @@ static int francis_start(const hessenberg *H, int l, int nn, double x, double y,
         const double z = H->h[m][m], r = x - z, s = y - z;
         double p = (r * s - w) / H->h[m + 1][m] + H->h[m][m + 1];
         double q = H->h[m + 1][m + 1] - z - r - s, rr = H->h[m + 2][m + 1];
-        const double sc = fabs(p) + fabs(q) + fabs(rr);
-        p /= sc;
-        q /= sc;
-        rr /= sc;
+        const double isc = 1 / (fabs(p) + fabs(q) + fabs(rr));
+        p *= isc;
+        q *= isc;
+        rr *= isc;
         v[0] = p;
         v[1] = q;
         v[2] = rr;
@@ -230,11 +236,15 @@ static void francis_sweep(hessenberg *H, int l, int m, int nn, const double v[3]
             scale = fabs(p) + fabs(q) + fabs(r);
             if (scale == 0)
                 continue;
-            {
+            /* scaled only where p^2 + q^2 + r^2 could overflow or underflow (EISPACK always
+               scales): a division less per reflector, and the same reflector */
+            if (!(scale > 0x1p-450 && scale < 0x1p450)) {
                 const double inv = 1 / scale;
                 p *= inv;
                 q *= inv;
                 r *= inv;
+            } else {
+                scale = 1;
             }
         }
         s = copysign(sqrt(p * p + q * q + r * r), p);
@@ -371,9 +381,10 @@ static void sturm_normalise(double *p, int d, double *err)
     int j;
     for (j = 0; j <= d; j++)
         m = fmax(m, fabs(p[j]));
+    m = 1 / m;
     for (j = 0; j <= d; j++)
-        p[j] /= m;
-    *err /= m;
+        p[j] *= m;
+    *err *= m;
 }
 
 /* Sign changes of the chain's leading coefficients at +inf and -inf. */
@@ -405,15 +416,16 @@ static int sturm_real_count(const double *a, int deg, int *count)
     eq = deg * DBL_EPSILON;
     count_signs(p[dp], dp, &last_pos, &last_neg, &vpos, &vneg);
     for (;;) {
-        double csum = 0, er;
+        double csum = 0, er, ilead;
         if (!(fabs(q[dq]) > STURM_MARGIN * (eq + DBL_EPSILON)))
             return 0;
         count_signs(q[dq], dq, &last_pos, &last_neg, &vpos, &vneg);
         if (dq == 0)
             break;
         /* p mod q by long division; q's quotient coefficients amplify q's error */
+        ilead = 1 / q[dq];
         for (k = dp - dq; k >= 0; k--) {
-            const double c = p[k + dq] / q[dq];
+            const double c = p[k + dq] * ilead;
             csum += fabs(c);
             for (j = 0; j <= dq; j++)
                 p[k + j] -= c * q[j];
