@@ -2,10 +2,17 @@
 // make bench: microseconds per call of tvg's fundamental-matrix estimators and of OpenCV's
 // cv::findFundamentalMat(FM_8POINT) on the same data in the same run, n = 100 and n = 1000.
 // Data: the forward scene of tests/sim.h (both epipoles inside the images), sigma = 1 px. Each
-// figure is the median of 21 rounds; every round times a batch of each candidate in turn.
+// figure is the median of 21 rounds; every round times a batch of each candidate in turn. Time
+// is the CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID; every candidate runs
+// single-threaded), so that time the thread spends descheduled on a loaded machine is not counted.
+//   bench_fundamental [--only METHOD N [--calls K]]
+// --only runs one tvg method (8POINT, LS, HYPERLS, ML, or CV for OpenCV's FM_8POINT) K times
+// (default 1000) at n = N, for a profiler (perf record -g, valgrind --tool=callgrind).
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
 #include <functional>
 #include <vector>
 
@@ -16,7 +23,12 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+double cpu_seconds()
+{
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 // Interleaved timing: every round times one batch of each candidate in turn, so that a slow
 // phase of the machine hits all of them alike; the figure is the median over the rounds.
@@ -29,10 +41,10 @@ struct Timer {
     {
         int r = 1;
         for (;;) { // a batch of ~5 ms
-            const auto t0 = Clock::now();
+            const double t0 = cpu_seconds();
             for (int i = 0; i < r; i++)
                 f();
-            if (std::chrono::duration<double>(Clock::now() - t0).count() > 0.005)
+            if (cpu_seconds() - t0 > 0.005)
                 break;
             r *= 2;
         }
@@ -46,11 +58,10 @@ struct Timer {
     {
         for (int k = 0; k < rounds; k++)
             for (size_t j = 0; j < fns.size(); j++) {
-                const auto t0 = Clock::now();
+                const double t0 = cpu_seconds();
                 for (int i = 0; i < reps[j]; i++)
                     fns[j]();
-                samples[j].push_back(std::chrono::duration<double>(Clock::now() - t0).count() *
-                                     1e6 / reps[j]);
+                samples[j].push_back((cpu_seconds() - t0) * 1e6 / reps[j]);
             }
     }
 
@@ -67,17 +78,64 @@ struct Method {
     int id;
 };
 
+const Method methods[] = {{"8POINT", TVG_FUNDAMENTAL_8POINT},
+                          {"LS", TVG_FUNDAMENTAL_LS},
+                          {"HYPERLS", TVG_FUNDAMENTAL_HYPERLS},
+                          {"ML", TVG_FUNDAMENTAL_ML}};
+const size_t nm = sizeof methods / sizeof *methods;
+
+// The bench's data: the forward scene, sigma = 1 px, seed 42 + s.
+void scene(size_t n, int s, std::vector<double> &p1, std::vector<double> &p2)
+{
+    sim_fscene sc;
+    sim_fscene_config(SIM_F_FORWARD, &sc);
+    sim_rng r;
+    sim_seed(&r, 42 + (uint64_t)s);
+    std::vector<double> t1(2 * n), t2(2 * n);
+    p1.resize(2 * n);
+    p2.resize(2 * n);
+    sim_fscene_points(&sc, &r, n, t1.data(), t2.data());
+    sim_noise(&r, t1.data(), p1.data(), n, 1.0);
+    sim_noise(&r, t2.data(), p2.data(), n, 1.0);
+}
+
+// --only: one candidate, many calls, nothing else (for a profiler).
+int only(const char *name, size_t n, long calls)
+{
+    std::vector<double> p1, p2;
+    double F[9];
+    scene(n, n == 100 ? 0 : 1, p1, p2);
+    if (std::strcmp(name, "CV") == 0) {
+        std::vector<cv::Point2d> c1(n), c2(n);
+        for (size_t i = 0; i < n; i++) {
+            c1[i] = cv::Point2d(p1[2 * i], p1[2 * i + 1]);
+            c2[i] = cv::Point2d(p2[2 * i], p2[2 * i + 1]);
+        }
+        for (long k = 0; k < calls; k++)
+            cv::Mat f = cv::findFundamentalMat(c1, c2, cv::FM_8POINT);
+        return 0;
+    }
+    for (size_t k = 0; k < nm; k++)
+        if (std::strcmp(name, methods[k].name) == 0) {
+            for (long c = 0; c < calls; c++)
+                if (tvg_fundamental_estimate(p1.data(), p2.data(), n, methods[k].id, nullptr, F,
+                                             nullptr) != TVG_OK)
+                    return 1;
+            return 0;
+        }
+    std::fprintf(stderr, "bench_fundamental: no method %s\n", name);
+    return 2;
+}
+
 } // namespace
 
-int main()
+int main(int argc, char **argv)
 {
-    const Method methods[] = {{"8POINT", TVG_FUNDAMENTAL_8POINT},
-                              {"LS", TVG_FUNDAMENTAL_LS},
-                              {"HYPERLS", TVG_FUNDAMENTAL_HYPERLS},
-                              {"ML", TVG_FUNDAMENTAL_ML}};
-    const size_t nm = sizeof methods / sizeof *methods;
-    std::printf("tvg %s fundamental-matrix benchmark: us per call (median of 21 interleaved "
-                "rounds), forward scene, sigma = 1 px\n",
+    if (argc >= 4 && std::strcmp(argv[1], "--only") == 0)
+        return only(argv[2], (size_t)std::atol(argv[3]),
+                    argc >= 6 && std::strcmp(argv[4], "--calls") == 0 ? std::atol(argv[5]) : 1000);
+    std::printf("tvg %s fundamental-matrix benchmark: us of thread CPU time per call (median of "
+                "21 interleaved rounds), forward scene, sigma = 1 px\n",
                 tvg_version_string());
     std::printf("%-26s %12s %12s\n", "method", "n = 100", "n = 1000");
     const size_t sizes[2] = {100, 1000};
@@ -87,14 +145,8 @@ int main()
     static double F[9];
     for (int s = 0; s < 2; s++) {
         const size_t n = sizes[s];
-        sim_fscene sc;
-        sim_fscene_config(SIM_F_FORWARD, &sc);
-        sim_rng r;
-        sim_seed(&r, 42 + (uint64_t)s);
-        std::vector<double> t1(2 * n), t2(2 * n), p1(2 * n), p2(2 * n);
-        sim_fscene_points(&sc, &r, n, t1.data(), t2.data());
-        sim_noise(&r, t1.data(), p1.data(), n, 1.0);
-        sim_noise(&r, t2.data(), p2.data(), n, 1.0);
+        std::vector<double> p1, p2;
+        scene(n, s, p1, p2);
         Timer timer;
         for (size_t k = 0; k < nm; k++) {
             tvg_fundamental_result res;

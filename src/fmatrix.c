@@ -10,6 +10,7 @@
 #include "fml.h"
 #include "linalg.h"
 #include "small.h"
+#include "spd9.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -480,19 +481,41 @@ void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, d
     symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
 }
 
+/* G = (Mw)^-_8, *has_g = 0 when Mw's second smallest eigenvalue is not positive. The smallest
+   eigenvector of Mw is close to t, so that inverse iteration from t finds it in a few steps and
+   the deflated inverse gives G without an eigen-decomposition; the LAPACK one where Mw is not
+   positive definite or the iteration does not settle. */
+static int weighted_pinv(const double Mw[81], const double t[9], double G[81], int *has_g)
+{
+    double L[81], z[9], lambda, w[9], Z[81];
+    int st;
+    memcpy(z, t, sizeof z);
+    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, z, &lambda) &&
+        tvg__spd9_pinv_deflated(Mw, z, lambda, G)) {
+        *has_g = 1;
+        return TVG_OK;
+    }
+    st = tvg__sym9_eig(Mw, w, Z);
+    if (st != TVG_OK)
+        return st;
+    *has_g = w[1] > 0;
+    if (*has_g)
+        tvg__sym9_pinv(w, Z, 1, G);
+    return TVG_OK;
+}
+
 /* theta <- N[theta - (theta_dag, theta) V theta_dag / (3 (theta_dag, V theta_dag))], V <- P V P,
    with V = P (Mw)^-_8 P the first-order covariance of the unconstrained theta (up to scale), until
    det theta vanishes to rounding; then exactly rank 2 by SVD truncation. */
 static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
 {
-    double Mw[81], w[9], Z[81], G[81], V[81], Vn[81];
-    int st, k, i, j;
+    double Mw[81], G[81], V[81], Vn[81];
+    int st, k, i, j, has_g;
     tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
-    st = tvg__sym9_eig(Mw, w, Z);
+    st = weighted_pinv(Mw, t, G, &has_g);
     if (st != TVG_OK)
         return st;
-    if (w[1] > 0) {
-        tvg__sym9_pinv(w, Z, 1, G);
+    if (has_g) {
         project_both(G, t, V);
         for (k = 0; k < RANK2_MAX_STEPS; k++) {
             double c[9], Vc[9], det3 = 0, cVc = 0;
