@@ -167,16 +167,12 @@ static int svd_truncate(double t[9])
 
 /* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
    then F = T2^T F T1; w gets the eigenvalues of A (ascending). */
-static int eight_point(const double *p1, const double *p2, size_t n, double F[9], double w[9])
+/* F = T2^T G T1: the pixel F of G for the Hartley-normalised points. */
+static void hartley_to_pixels(const double G[9], const double c1[2], double s1, const double c2[2],
+                              double s2, double F[9])
 {
-    double c1[2], c2[2], s1, s2, Z[81], T1[9], T2[9], tmp[9], G[9];
-    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z), i, j;
-    if (st != TVG_OK)
-        return st;
-    memcpy(G, Z, sizeof G);
-    st = svd_truncate(G);
-    if (st != TVG_OK)
-        return st;
+    double T1[9], T2[9], tmp[9];
+    int i, j;
     memset(T1, 0, sizeof T1);
     T1[0] = T1[4] = s1;
     T1[2] = -s1 * c1[0];
@@ -191,8 +187,37 @@ static int eight_point(const double *p1, const double *p2, size_t n, double F[9]
     for (i = 0; i < 3; i++) /* F = T2^T tmp */
         for (j = 0; j < 3; j++)
             F[3 * i + j] = T2[i] * tmp[j] + T2[3 + i] * tmp[3 + j] + T2[6 + i] * tmp[6 + j];
+}
+
+static int eight_point(const double *p1, const double *p2, size_t n, double F[9], double w[9])
+{
+    double c1[2], c2[2], s1, s2, Z[81], G[9];
+    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+    if (st != TVG_OK)
+        return st;
+    memcpy(G, Z, sizeof G);
+    st = svd_truncate(G);
+    if (st != TVG_OK)
+        return st;
+    hartley_to_pixels(G, c1, s1, c2, s2, F);
     tvg__fundamental_canonical(F);
     return tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* The determinacy test of the 8-point algorithm and its unconstrained estimate as a unit
+   normalised theta (start), near the LS solution. */
+static int eight_point_start(const double *p1, const double *p2, size_t n, double f0,
+                             double start[9])
+{
+    double c1[2], c2[2], s1, s2, w[9], Z[81], F[9];
+    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+    if (st != TVG_OK)
+        return st;
+    hartley_to_pixels(Z, c1, s1, c2, s2, F);
+    if (!tvg__f_to_normalised(F, f0, start))
+        memset(start, 0, 9 * sizeof *start); /* no start: M's eigen-decomposition then */
+    tvg__unit_norm(start, 9);
+    return TVG_OK;
 }
 
 /* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
@@ -351,7 +376,8 @@ static void hyper_bracket(const double *p1, const double *p2, size_t n, double f
    steps from the LS solution t (in place), and with no Cholesky factor of the nearly singular M
    (dsygv's loses up to half the digits on nearly exact data). Returns 1 once converged, 0 when
    it did not within GEN_MAX_STEPS. */
-static int power_generalised(const double N[81], const double w[9], const double Z[81], double t[9])
+static int power_generalised(const double N[81], const double w[9], const double Z[81],
+                             const double *L, double t[9])
 {
     int it, i, j;
     for (it = 0; it < GEN_MAX_STEPS; it++) {
@@ -361,16 +387,20 @@ static int power_generalised(const double N[81], const double w[9], const double
             for (j = 0; j < 9; j++)
                 Nt[i] += N[9 * i + j] * t[j];
         }
-        for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
-            c[i] = 0;
-            for (j = 0; j < 9; j++)
-                c[i] += Z[9 * i + j] * Nt[j];
-            c[i] /= w[i];
-        }
-        for (j = 0; j < 9; j++) {
-            y[j] = 0;
-            for (i = 0; i < 9; i++)
-                y[j] += Z[9 * i + j] * c[i];
+        if (L)
+            tvg__spd9_solve(L, Nt, y);
+        else {
+            for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
+                c[i] = 0;
+                for (j = 0; j < 9; j++)
+                    c[i] += Z[9 * i + j] * Nt[j];
+                c[i] /= w[i];
+            }
+            for (j = 0; j < 9; j++) {
+                y[j] = 0;
+                for (i = 0; i < 9; i++)
+                    y[j] += Z[9 * i + j] * c[i];
+            }
         }
         if (tvg__unit_norm(y, 9) == 0)
             return 0;
@@ -387,30 +417,61 @@ static int power_generalised(const double N[81], const double w[9], const double
     return 0;
 }
 
-/* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
-static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
-                     double t[9])
+/* M's smallest eigenpair (lambda, z) and, for HYPERLS, G = M^-_8, without an eigen-decomposition:
+   inverse iteration from start (the 8-point estimate, near z) on M's Cholesky factor L. 0 where
+   that does not apply (M not numerically positive definite, the iteration unsettled, or lambda
+   small enough for the exact-data test below, which the eigenvalues then decide). */
+static int moments_by_cholesky(const double M[81], const double start[9], int method, double L[81],
+                               double z[9], double G[81])
 {
-    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81];
+    double lambda, trace = 0;
+    int i;
+    if (!tvg__spd9_cholesky(M, L))
+        return 0;
+    memcpy(z, start, 9 * sizeof *z);
+    if (!tvg__spd9_smallest(M, L, z, &lambda))
+        return 0;
+    for (i = 0; i < 9; i++)
+        trace += M[10 * i];
+    if (!(lambda > M_SINGULAR * trace)) /* tr M >= the largest eigenvalue */
+        return 0;
+    return method != TVG_FUNDAMENTAL_HYPERLS || tvg__spd9_pinv_deflated(M, z, lambda, G);
+}
+
+/* Unconstrained unit theta by LS, TAUBIN or HYPERLS; start (unit normalised theta near the LS
+   solution; zero for none) lets it do without an eigen-decomposition of M. */
+static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                     const double *start, double t[9])
+{
+    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81], L[81];
+    const double *chol = L;
     int st, i;
     first_moments(p1, p2, n, f0, M, S1, S2);
-    st = tvg__sym9_eig(M, w, Z);
-    if (st != TVG_OK)
-        return st;
-    memcpy(t, Z, 9 * sizeof *t); /* LS */
-    if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
-        return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
+    if (n > 8 && moments_by_cholesky(M, start, method, L, t, G)) {
+        if (method == TVG_FUNDAMENTAL_LS)
+            return TVG_OK;
+    } else {
+        chol = NULL;
+        st = tvg__sym9_eig(M, w, Z);
+        if (st != TVG_OK)
+            return st;
+        memcpy(t, Z, 9 * sizeof *t); /* LS */
+        if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
+            return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
+        if (method == TVG_FUNDAMENTAL_HYPERLS)
+            tvg__sym9_pinv(w, Z, 1, G);
+    }
     tvg__v0_kron(S2, S1, N);
     if (method == TVG_FUNDAMENTAL_HYPERLS) {
-        tvg__sym9_pinv(w, Z, 1, G);
         hyper_bracket(p1, p2, n, f0, G, C);
         for (i = 0; i < 81; i++)
             N[i] -= C[i] / ((double)n * (double)n);
     }
-    if (power_generalised(N, w, Z, t))
+    memcpy(C, t, 9 * sizeof *t); /* the LS solution, should the iteration fail */
+    if (power_generalised(N, w, Z, chol, t))
         return TVG_OK;
     if (tvg__sygv9_largest(N, M, t) != TVG_OK && tvg__ggev9_smallest(M, N, t) != TVG_OK)
-        memcpy(t, Z, 9 * sizeof *t);
+        memcpy(t, C, 9 * sizeof *t);
     return TVG_OK;
 }
 
@@ -702,10 +763,14 @@ static int parallax_starts(const double *p1, const double *p2, size_t n, double 
 static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
                      double starts[9 * TVG__ML_STARTS], int *count)
 {
-    double F8[9], w[9];
+    double F8[9], w[9], t8[9];
     int st = eight_point(p1, p2, n, F8, w);
-    if (st == TVG_OK)
-        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, starts);
+    if (st == TVG_OK) {
+        if (!tvg__f_to_normalised(F8, f0, t8))
+            memset(t8, 0, sizeof t8); /* no start: M's eigen-decomposition then */
+        tvg__unit_norm(t8, 9);
+        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, t8, starts);
+    }
     if (st != TVG_OK)
         return st;
     memcpy(starts + 9, starts, 9 * sizeof *starts);
@@ -744,9 +809,9 @@ static int estimate_normalised(const double *p1, const double *p2, size_t n, int
             return st;
         return tvg__fundamental_ml(p1, p2, n, o->f0, o->max_iter, o->tol, starts, count, t, iters);
     }
-    st = tvg__fundamental_determined(p1, p2, n);
+    st = eight_point_start(p1, p2, n, o->f0, starts);
     if (st == TVG_OK)
-        st = algebraic(p1, p2, n, o->f0, method, t);
+        st = algebraic(p1, p2, n, o->f0, method, starts, t);
     if (st == TVG_OK)
         st = rank2_correct(p1, p2, n, o->f0, t);
     return st;
