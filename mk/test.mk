@@ -70,6 +70,7 @@ install-check: all ## stage an install, build and run examples/ against it throu
 # The whole Check suite under AddressSanitizer + UndefinedBehaviorSanitizer (a report fails the run),
 # the concurrency check under ThreadSanitizer, and the suite once under valgrind memcheck. The
 # library and the tests are compiled once per variant, in build/san/ and build/tsan/.
+# TVG_TEST_MEMCHECK=1: suites of many statistical trials run a few there (make check runs them all).
 SAN_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 TSAN_FLAGS := -O1 -g -fsanitize=thread
 SAN_LIB_CFLAGS = $(PROJ_CFLAGS) $(CPPFLAGS) $(SAN_FLAGS)
@@ -95,14 +96,14 @@ $(B)/tsan/threads: $(TSAN_TEST_OBJ) $(TSAN_OBJ)
 	$(CC) $(TSAN_FLAGS) $(TSAN_TEST_OBJ) $(TSAN_OBJ) -o $@ $(LAPACK_LIBS) -pthread $(LDFLAGS)
 
 sanitize asan ubsan: $(B)/san/check_tvg ## the Check suites under ASan + UBSan
-	$(RUN) CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	$(RUN) CK_FORK=no TVG_TEST_MEMCHECK=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  $(B)/san/check_tvg
 
 tsan: $(B)/tsan/threads ## the concurrency check under ThreadSanitizer
 	$(RUN) TSAN_OPTIONS=halt_on_error=1 $(B)/tsan/threads
 
 valgrind: $(TEST_BIN) ## the Check suites once under valgrind memcheck
-	$(RUN) CK_FORK=no valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
+	$(RUN) CK_FORK=no TVG_TEST_MEMCHECK=1 valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite \
 	  $(TEST_BIN) > $(B)/valgrind.log 2>&1 || { cat $(B)/valgrind.log; exit 1; }
 	@tail -1 $(B)/valgrind.log
 	@echo "valgrind: memcheck clean"

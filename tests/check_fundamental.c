@@ -180,7 +180,9 @@ END_TEST
 /* ML's J never above the lowest minimum an independent minimiser finds from three other starts
    (the true F, the reference HyperLS + correction, the reference 8-point estimate), and never
    above the J of any other method's estimate. The shallow scene has several minima of J: there
-   only sigma = 0.5 px, where the starts of the library were measured to reach the lowest one. */
+   only sigma = 0.5 px, where the starts of the library were measured to reach the lowest one.
+   Under make sanitize / make valgrind (memcheck_run) the first trial of each case only: the
+   literal reference minimiser makes this the slowest test there. */
 START_TEST(test_ml_at_reference_minimum)
 {
     static const double sigmas[] = {0.5, 1.0, 2.0};
@@ -188,7 +190,7 @@ START_TEST(test_ml_at_reference_minimum)
     int scene, k, trial, m;
     for (scene = 0; scene < 3; scene++)
         for (k = 0; k < (scene == SIM_F_SHALLOW ? 1 : 3); k++)
-            for (trial = 0; trial < 4; trial++) {
+            for (trial = 0; trial < (memcheck_run() ? 1 : 4); trial++) {
                 const double f0 = 600.0;
                 tvg_fundamental_options o;
                 tvg_fundamental_result res;

@@ -3,9 +3,11 @@
    section 8 (n = 100): E = sqrt(mean err^2) over Monte-Carlo trials against the KCR bound with
    the rank constraint. With 7 degrees of freedom and TRIALS trials, E is estimated to about
    1 / sqrt(2 * 7 * TRIALS) = 3 % (one standard deviation); each bound below says what it rests
-   on. */
+   on. Under make sanitize and make valgrind (memcheck_run) each cell runs MEMCHECK_TRIALS trials
+   and only the bounds that hold trial by trial are asserted. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "testutil.h"
@@ -14,6 +16,14 @@
 #define NPTS 100
 #define NM 4          /* 8POINT, HYPERLS, ML, and the reference HyperLS + correction */
 #define REF_TRIALS 50 /* the (slow, literal) reference runs on the first trials only */
+#define MEMCHECK_TRIALS 6
+#define MEMCHECK_REF_TRIALS 2
+
+int memcheck_run(void)
+{
+    const char *v = getenv("TVG_TEST_MEMCHECK");
+    return v != NULL && *v != '\0' && strcmp(v, "0") != 0;
+}
 
 static const char *const SCENE_NAME[3] = {"converging", "forward", "shallow forward"};
 
@@ -33,6 +43,8 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
     tvg_fundamental_options o;
     sim_fscene s;
     sim_rng r;
+    const int trials = memcheck_run() ? MEMCHECK_TRIALS : TRIALS;
+    const int ref_trials = memcheck_run() ? MEMCHECK_REF_TRIALS : REF_TRIALS;
     int k, m, i;
     sim_fscene_config(scene, &s);
     sim_seed(&r, seed);
@@ -42,7 +54,7 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
     tvg_fundamental_options_init(&o);
     o.f0 = 600.0;
     memset(c->fail, 0, sizeof c->fail);
-    for (k = 0; k < TRIALS; k++) {
+    for (k = 0; k < trials; k++) {
         sim_noise(&r, p1, q1, NPTS, sigma);
         sim_noise(&r, p2, q2, NPTS, sigma);
         for (m = 0; m < 3; m++) {
@@ -52,10 +64,10 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
             }
             tvg_fundamental_error(F, s.F, 600.0, &err);
             sum[m] += err * err;
-            if (m == 1 && k < REF_TRIALS)
+            if (m == 1 && k < ref_trials)
                 sum_h += err * err;
         }
-        if (k >= REF_TRIALS)
+        if (k >= ref_trials)
             continue;
         reff_algebraic(q1, q2, NPTS, 600.0, TVG_FUNDAMENTAL_HYPERLS, t);
         reff_rank2(q1, q2, NPTS, 600.0, t);
@@ -65,9 +77,9 @@ static void run_cell(int scene, double sigma, uint64_t seed, cell *c)
         sum[3] += err * err;
     }
     for (m = 0; m < 3; m++)
-        c->E[m] = sqrt(sum[m] / (TRIALS - c->fail[m])) / c->kcr;
-    c->E[3] = sqrt(sum[3] / REF_TRIALS) / c->kcr;
-    c->E_hyper_ref_trials = sqrt(sum_h / REF_TRIALS) / c->kcr;
+        c->E[m] = sqrt(sum[m] / (trials - c->fail[m])) / c->kcr;
+    c->E[3] = sqrt(sum[3] / ref_trials) / c->kcr;
+    c->E_hyper_ref_trials = sqrt(sum_h / ref_trials) / c->kcr;
 }
 
 /* The table of SPEC section 8 for this project's scenes, and what must hold in it:
@@ -87,7 +99,10 @@ START_TEST(test_accuracy_table)
     int scene, k, m;
     printf("fundamental E/KCR (n = %d, %d trials; the reference on the first %d): 8POINT HYPERLS "
            "ML refHyperLS+corr\n",
-           NPTS, TRIALS, REF_TRIALS);
+           NPTS, memcheck_run() ? MEMCHECK_TRIALS : TRIALS,
+           memcheck_run() ? MEMCHECK_REF_TRIALS : REF_TRIALS);
+    if (memcheck_run())
+        printf("  (TVG_TEST_MEMCHECK: a few trials per cell, the E/KCR bounds not asserted)\n");
     for (scene = 0; scene < 3; scene++)
         for (k = 0; k < 3; k++) {
             cell c;
@@ -99,6 +114,8 @@ START_TEST(test_accuracy_table)
                               SCENE_NAME[scene], sigmas[k], m, c.fail[m]);
             ck_assert_msg(fabs(c.E_hyper_ref_trials / c.E[3] - 1) <= 0.03,
                           "HYPERLS %g, reference %g", c.E_hyper_ref_trials, c.E[3]);
+            if (memcheck_run())
+                continue; /* the bounds below are on E over TRIALS trials */
             if (scene == SIM_F_CONVERGING && sigmas[k] <= 1)
                 for (m = 0; m < 3; m++)
                     ck_assert_msg(c.E[m] <= 1.15, "converging sigma %g method %d: E/KCR %g",

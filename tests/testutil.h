@@ -66,4 +66,9 @@ double max_abs(const double *a, size_t n);
 /* Canonical form of a pixel H (unit norm, H[8] > 0) for comparisons. */
 void canon_h(const double H[9], double out[9]);
 
+/* 1 when TVG_TEST_MEMCHECK is set (not "0"): make sanitize and make valgrind, which look for
+   memory errors, set it; suites with many statistical trials then run a few trials that take the
+   same code paths, and leave the statistical bounds (meaningless on a few trials) to make check. */
+int memcheck_run(void);
+
 #endif
