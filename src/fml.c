@@ -138,30 +138,14 @@ static void orth_basis(const orth *o, double B[NP][9])
     tvg__matmul_bt(T, o->V, 3, 3, 3, B[6]);
 }
 
-/* One normalised pair: e = (xi, t), g = (t, V0[xi] t), xi and w = V0[xi] t (as 3x3 matrices,
-   w = u2 (u2^T T P) + P T u1 u1^T for T the 3x3 of t). */
-static void pair_terms(const double t[9], const double u1[3], const double u2[3], double *e,
-                       double *g, double xi[9], double w[9])
-{
-    const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
-    const double a2 = t[6] * u1[0] + t[7] * u1[1] + t[8];
-    const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
-    const double a[3] = {a0, a1, 0}, b[3] = {b0, b1, 0};
-    int i, j;
-    *e = u2[0] * a0 + u2[1] * a1 + a2;
-    *g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            xi[3 * i + j] = u2[i] * u1[j];
-            w[3 * i + j] = u2[i] * b[j] + a[i] * u1[j];
-        }
-}
-
-/* J = sum r^2, r = e / sqrt(g), and (if H) g9 = sum r grad r and the exact Hessian of J / 2 in
-   theta: with k = e / g, grad r = (xi - k w) / sqrt(g) and, since grad g = 2 w and the Hessian of
-   g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0. The Gauss-Newton
-   part alone converges only linearly (rate 0.9 seen in the shallow scene), where the residual term
-   matters. Pairs at both epipoles (g = 0) contribute nothing. */
+/* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
+   the exact Hessian of J / 2 in theta: with k = e / g, grad r = (xi - k w) / sqrt(g) for
+   w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t) and, since grad g = 2 w and the
+   Hessian of g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0
+   (so r grad r = k (xi - k w)). The Gauss-Newton part alone converges only linearly (rate 0.9
+   seen in the shallow scene), where the residual term matters. Pairs at both epipoles (g = 0)
+   contribute nothing. One pass over the pairs; u1, u2 have third entry 1, which the explicit
+   products use. */
 static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
                    double *H, double g9[9])
 {
@@ -173,35 +157,44 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
         memset(g9, 0, 9 * sizeof *g9);
     }
     for (a = 0; a < n; a++) {
-        const double u1[3] = {p1[2 * a] / f0, p1[2 * a + 1] / f0, 1};
-        const double u2[3] = {p2[2 * a] / f0, p2[2 * a + 1] / f0, 1};
-        double e, g, xi[9], w[9], k, is, r, k2;
-        pair_terms(t, u1, u2, &e, &g, xi, w);
+        const double x1 = p1[2 * a] / f0, y1 = p1[2 * a + 1] / f0;
+        const double x2 = p2[2 * a] / f0, y2 = p2[2 * a + 1] / f0;
+        const double a0 = t[0] * x1 + t[1] * y1 + t[2], a1 = t[3] * x1 + t[4] * y1 + t[5];
+        const double a2 = t[6] * x1 + t[7] * y1 + t[8];
+        const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
+        const double e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+        double xi[9], w[9], k, is, k2, *zk;
         if (!(g > 0))
             continue;
-        is = 1.0 / sqrt(g);
-        k = e / g;
-        r = e * is;
-        J += r * r;
+        J += e * e / g;
         if (!H)
             continue;
+        xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
+        xi[3] = y2 * x1, xi[4] = y2 * y1, xi[5] = y2;
+        xi[6] = x1, xi[7] = y1, xi[8] = 1;
+        w[0] = x2 * b0 + a0 * x1, w[1] = x2 * b1 + a0 * y1, w[2] = a0;
+        w[3] = y2 * b0 + a1 * x1, w[4] = y2 * b1 + a1 * y1, w[5] = a1;
+        w[6] = b0, w[7] = b1, w[8] = 0;
+        is = 1.0 / sqrt(g);
+        k = e / g;
+        zk = z + 9 * nb;
         for (i = 0; i < 9; i++) {
-            g9[i] += r * (xi[i] - k * w[i]) * is;
-            z[9 * nb + i] = (xi[i] - 2 * k * w[i]) * is;
+            g9[i] += k * (xi[i] - k * w[i]);
+            zk[i] = (xi[i] - 2 * k * w[i]) * is;
         }
         if (++nb == TVG__BLOCK) {
             tvg__add_products9(H, z, z, nb);
             nb = 0;
         }
-        k2 = k * k;
-        for (i = 0; i < 3; i++)
-            for (j = i; j < 3; j++) {
-                D1[3 * i + j] += k2 * u1[i] * u1[j];
-                D2[3 * i + j] += k2 * u2[i] * u2[j];
-            }
+        k2 = k * k; /* the upper triangles of k^2 u u^T */
+        D1[0] += k2 * x1 * x1, D1[1] += k2 * x1 * y1, D1[2] += k2 * x1;
+        D1[4] += k2 * y1 * y1, D1[5] += k2 * y1, D1[8] += k2;
+        D2[0] += k2 * x2 * x2, D2[1] += k2 * x2 * y2, D2[2] += k2 * x2;
+        D2[4] += k2 * y2 * y2, D2[5] += k2 * y2;
     }
     if (!H)
         return J;
+    D2[8] = D1[8];
     if (nb > 0)
         tvg__add_products9(H, z, z, nb);
     for (i = 0; i < 3; i++)
