@@ -128,16 +128,50 @@ static void eight_point_moments(const double *p1, const double *p2, size_t n, co
 }
 
 /* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
-static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
-                           double c2[2], double *s2, double w[9], double Z[81])
+/* The Hartley normalisation and the 8-point matrix A. */
+static int eight_point_matrix(const double *p1, const double *p2, size_t n, double c1[2],
+                              double *s1, double c2[2], double *s2, double A[81])
 {
-    double A[81];
-    int st;
     hartley(p1, n, c1, s1);
     hartley(p2, n, c2, s2);
     if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
         return TVG_EDEGENERATE; /* all points of an image coincide */
     eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
+    return TVG_OK;
+}
+
+/* The tests on A's eigenvalues w without its eigen-decomposition, where they are clear: 1 when
+   A is positive definite, inverse iteration finds its smallest eigenpair (lambda, z) and
+   A + c z z^T - tau I, c = tr A, tau = max(TVG__F_DETERMINED c, planar lambda), has a Cholesky
+   factor. The rank-one update raises all but one eigenvalue of A, so its smallest eigenvalue is
+   at most w_1 (whatever z), and the factor shows w_1 > tau: determined (tr A >= w_8) and, for
+   planar > 0, w_2 >= w_1 > planar w_0 (lambda >= w_0). 0 when unclear: the eigenvalues decide. */
+static int eight_point_clear(const double A[81], double planar, double z[9])
+{
+    double L[81], B[81], lambda, c = 0, tau;
+    int i, j;
+    if (!tvg__spd9_cholesky(A, L))
+        return 0;
+    for (i = 0; i < 9; i++) {
+        z[i] = 1.0 / 3.0;
+        c += A[10 * i];
+    }
+    if (!tvg__spd9_smallest(A, L, z, &lambda))
+        return 0;
+    tau = fmax(TVG__F_DETERMINED * c, planar * lambda);
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j] - (i == j ? tau : 0);
+    return tvg__spd9_cholesky(B, L);
+}
+
+static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                           double c2[2], double *s2, double w[9], double Z[81])
+{
+    double A[81];
+    int st = eight_point_matrix(p1, p2, n, c1, s1, c2, s2, A);
+    if (st != TVG_OK)
+        return st;
     st = tvg__sym9_eig(A, w, Z);
     if (st != TVG_OK)
         return st;
@@ -209,10 +243,17 @@ static int eight_point(const double *p1, const double *p2, size_t n, double F[9]
 static int eight_point_start(const double *p1, const double *p2, size_t n, double f0,
                              double start[9])
 {
-    double c1[2], c2[2], s1, s2, w[9], Z[81], F[9];
-    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+    double c1[2], c2[2], s1, s2, w[9], Z[81], F[9], A[81];
+    int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A);
     if (st != TVG_OK)
         return st;
+    if (!eight_point_clear(A, 0, Z)) {
+        st = tvg__sym9_eig(A, w, Z);
+        if (st != TVG_OK)
+            return st;
+        if (!(w[8] > 0 && w[1] > TVG__F_DETERMINED * w[8]))
+            return TVG_EDEGENERATE;
+    }
     hartley_to_pixels(Z, c1, s1, c2, s2, F);
     if (!tvg__f_to_normalised(F, f0, start))
         memset(start, 0, 9 * sizeof *start); /* no start: M's eigen-decomposition then */
@@ -759,12 +800,20 @@ static int parallax_starts(const double *p1, const double *p2, size_t n, double 
    nearly explained by one homography (where J has several minima) also HyperLS + SVD truncation,
    the 8-point estimate and the epipole starts. *count gets their number. Away from that case the
    other starts were measured to reach the same minimum (SPEC section 8 scenes, 600 trials). The
-   8-point algorithm makes the determinacy test. */
+   8-point matrix makes the determinacy and near-planarity tests (by eight_point_clear where it
+   is clear, by its eigenvalues otherwise). */
 static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
                      double starts[9 * TVG__ML_STARTS], int *count)
 {
-    double F8[9], w[9], t8[9];
-    int st = eight_point(p1, p2, n, F8, w);
+    double F8[9], w[9], t8[9], A[81], c1[2], c2[2], s1, s2;
+    int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A), clear;
+    if (st != TVG_OK)
+        return st;
+    clear = eight_point_clear(A, NEAR_PLANAR, t8); /* determined and not near-planar */
+    if (clear)
+        hartley_to_pixels(t8, c1, s1, c2, s2, F8);
+    else
+        st = eight_point(p1, p2, n, F8, w);
     if (st == TVG_OK) {
         if (!tvg__f_to_normalised(F8, f0, t8))
             memset(t8, 0, sizeof t8); /* no start: M's eigen-decomposition then */
@@ -776,6 +825,8 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     memcpy(starts + 9, starts, 9 * sizeof *starts);
     st = rank2_correct(p1, p2, n, f0, starts);
     *count = 1;
+    if (clear)
+        return st;
     if (st != TVG_OK || !(w[2] < NEAR_PLANAR * w[0]))
         return st;
     st = svd_truncate(starts + 9);
