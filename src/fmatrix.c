@@ -8,6 +8,7 @@
 
 #include "fmatrix.h"
 #include "fml.h"
+#include "fmoments.h"
 #include "linalg.h"
 #include "small.h"
 #include "spd9.h"
@@ -349,68 +350,6 @@ static void partial_traces(const double G[81], double A2[9], double A1[9])
         }
 }
 
-static double quad3(const double A[9], const double u[3])
-{
-    int i, j;
-    double s = 0;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            s += u[i] * A[3 * i + j] * u[j];
-    return s;
-}
-
-/* C = sum_a [ tr(G V0) xi xi^T + (xi, G xi) V0 + 2 S[V0 G xi xi^T] ] (SPEC section 8), with
-   V0 y for the 3x3 Y of y: u2 (u2^T Y P) + (P Y u1) u1^T. */
-static void hyper_bracket(const double *p1, const double *p2, size_t n, double f0,
-                          const double G[81], double C[81])
-{
-    double A2[9], A1[9], D1[9] = {0}, D2[9] = {0}, V[81], xb[TVG__BLOCK * 9], zb[TVG__BLOCK * 9];
-    size_t a;
-    int i, j, nb = 0;
-    partial_traces(G, A2, A1);
-    memset(C, 0, 81 * sizeof *C);
-    for (a = 0; a < n; a++) {
-        double u1[3], u2[3], *xi = xb + 9 * nb, *z = zb + 9 * nb, y[9], w[9], r[3], q[3], d = 0;
-        normalised_pair(p1, p2, a, f0, u1, u2, xi);
-        for (i = 0; i < 9; i++) {
-            double s = 0;
-            for (j = 0; j < 9; j++)
-                s += G[9 * i + j] * xi[j];
-            y[i] = s;
-            d += s * xi[i];
-        }
-        for (j = 0; j < 3; j++) /* r = Y^T u2 (then P), q = Y u1 (then P) */
-            r[j] = y[j] * u2[0] + y[3 + j] * u2[1] + y[6 + j] * u2[2];
-        for (i = 0; i < 3; i++)
-            q[i] = y[3 * i] * u1[0] + y[3 * i + 1] * u1[1] + y[3 * i + 2] * u1[2];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                w[3 * i + j] = (j < 2 ? u2[i] * r[j] : 0) + (i < 2 ? q[i] * u1[j] : 0);
-        {
-            const double c = 0.5 * (quad3(A2, u2) + quad3(A1, u1));
-            for (i = 0; i < 9; i++)
-                z[i] = c * xi[i] + w[i];
-        }
-        if (++nb == TVG__BLOCK) { /* z xi^T + xi z^T = tr(G V0) xi xi^T + w xi^T + xi w^T */
-            tvg__add_products9(C, zb, xb, nb);
-            tvg__add_products9(C, xb, zb, nb);
-            nb = 0;
-        }
-        add_outer_upper(D2, u2, d, 3);
-        add_outer_upper(D1, u1, d, 3);
-    }
-    if (nb > 0) {
-        tvg__add_products9(C, zb, xb, nb);
-        tvg__add_products9(C, xb, zb, nb);
-    }
-    symmetrise_from_upper(C, 9, 1.0);
-    symmetrise_from_upper(D1, 3, 1.0);
-    symmetrise_from_upper(D2, 3, 1.0);
-    tvg__v0_kron(D2, D1, V);
-    for (i = 0; i < 81; i++)
-        C[i] += V[i];
-}
-
 /* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
    smallest |lambda|) by power iteration on M^-1 N, with M^-1 from its eigenpairs w, Z: the wanted
    |mu| is of order 1 / sigma^2 and the next of order 1, so the iteration converges in a few
@@ -484,10 +423,15 @@ static int moments_by_cholesky(const double M[81], const double start[9], int me
 static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
                      const double *start, double t[9])
 {
-    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81], L[81];
+    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81], L[81], A2[9], A1[9];
     const double *chol = L;
+    tvg__fmoments mo;
     int st, i;
-    first_moments(p1, p2, n, f0, M, S1, S2);
+    if (method == TVG_FUNDAMENTAL_HYPERLS) { /* the one pass over the pairs */
+        tvg__fmoments_accumulate(p1, p2, n, f0, &mo);
+        tvg__fmoments_first(&mo, M, S1, S2);
+    } else
+        first_moments(p1, p2, n, f0, M, S1, S2);
     if (n > 8 && moments_by_cholesky(M, start, method, L, t, G)) {
         if (method == TVG_FUNDAMENTAL_LS)
             return TVG_OK;
@@ -504,7 +448,8 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
     }
     tvg__v0_kron(S2, S1, N);
     if (method == TVG_FUNDAMENTAL_HYPERLS) {
-        hyper_bracket(p1, p2, n, f0, G, C);
+        partial_traces(G, A2, A1);
+        tvg__fmoments_bracket(&mo, G, A2, A1, C);
         for (i = 0; i < 81; i++)
             N[i] -= C[i] / ((double)n * (double)n);
     }
