@@ -26,6 +26,26 @@ typedef struct orth {
     double phi;
 } orth;
 
+/* c = a b and c = a b^T for 3x3 matrices, the summation order of tvg__matmul (identical
+   results), with the trip counts constant so that the compiler unrolls them: the manifold's
+   derivatives make about a hundred such products per iteration. */
+static void mul3(const double a[9], const double b[9], double c[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            c[3 * i + j] = 0 + a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+static void mul3_bt(const double a[9], const double b[9], double c[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            c[3 * i + j] = 0 + a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] +
+                           a[3 * i + 2] * b[3 * j + 2];
+}
+
 static void cross3(const double a[3], const double b[3], double c[3])
 {
     c[0] = a[1] * b[2] - a[2] * b[1];
@@ -94,7 +114,7 @@ static void rodrigues(const double w[3], double R[9])
     const double K[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
     double K2[9];
     int i;
-    tvg__matmul(K, K, 3, 3, 3, K2);
+    mul3(K, K, K2);
     for (i = 0; i < 9; i++)
         R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
 }
@@ -103,9 +123,9 @@ static void orth_step(const orth *o, const double d[NP], orth *out)
 {
     double R[9];
     rodrigues(d, R);
-    tvg__matmul(o->U, R, 3, 3, 3, out->U);
+    mul3(o->U, R, out->U);
     rodrigues(d + 3, R);
-    tvg__matmul(o->V, R, 3, 3, 3, out->V);
+    mul3(o->V, R, out->V);
     reorthonormalise(out->U);
     reorthonormalise(out->V);
     out->phi = o->phi + d[6];
@@ -125,17 +145,17 @@ static void orth_basis(const orth *o, double B[NP][9])
         K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
         K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
         if (k < 3)
-            tvg__matmul(K, S, 3, 3, 3, Mk);
+            mul3(K, S, Mk);
         else {
-            tvg__matmul(S, K, 3, 3, 3, Mk);
+            mul3(S, K, Mk);
             for (i = 0; i < 9; i++)
                 Mk[i] = -Mk[i];
         }
-        tvg__matmul(o->U, Mk, 3, 3, 3, T);
-        tvg__matmul_bt(T, o->V, 3, 3, 3, B[k]);
+        mul3(o->U, Mk, T);
+        mul3_bt(T, o->V, B[k]);
     }
-    tvg__matmul(o->U, dS, 3, 3, 3, T);
-    tvg__matmul_bt(T, o->V, 3, 3, 3, B[6]);
+    mul3(o->U, dS, T);
+    mul3_bt(T, o->V, B[6]);
 }
 
 /* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
@@ -299,29 +319,29 @@ static void second_derivative(int k, int l, const double S[9], const double dS[9
             for (i = 0; i < 9; i++)
                 X[i] = -S[i];
         else if (k < 3)
-            tvg__matmul(Kk, dS, 3, 3, 3, X);
+            mul3(Kk, dS, X);
         else {
-            tvg__matmul(dS, Kk, 3, 3, 3, X);
+            mul3(dS, Kk, X);
             for (i = 0; i < 9; i++)
                 X[i] = -X[i];
         }
         return;
     }
     if (k < 3 && l >= 3) { /* -K_k S K_l */
-        tvg__matmul(Kk, S, 3, 3, 3, P);
-        tvg__matmul(P, Kl, 3, 3, 3, X);
+        mul3(Kk, S, P);
+        mul3(P, Kl, X);
         for (i = 0; i < 9; i++)
             X[i] = -X[i];
         return;
     }
-    tvg__matmul(Kk, Kl, 3, 3, 3, P);
-    tvg__matmul(Kl, Kk, 3, 3, 3, Q);
+    mul3(Kk, Kl, P);
+    mul3(Kl, Kk, Q);
     for (i = 0; i < 9; i++)
         P[i] = 0.5 * (P[i] + Q[i]);
     if (k < 3)
-        tvg__matmul(P, S, 3, 3, 3, X);
+        mul3(P, S, X);
     else
-        tvg__matmul(S, P, 3, 3, 3, X);
+        mul3(S, P, X);
 }
 
 /* C_kl = (g9, d^2 theta / dp_k dp_l): the curvature of the representation against the gradient,
@@ -335,7 +355,7 @@ static void manifold_term(const orth *o, const double g9[9], double C[NP * NP])
     for (i = 0; i < 9; i++) /* T = U^T G */
         T[i] = o->U[i / 3] * g9[i % 3] + o->U[3 + i / 3] * g9[3 + i % 3] +
                o->U[6 + i / 3] * g9[6 + i % 3];
-    tvg__matmul(T, o->V, 3, 3, 3, Gr);
+    mul3(T, o->V, Gr);
     for (k = 0; k < NP; k++)
         for (l = k; l < NP; l++) {
             double v = 0;
