@@ -13,6 +13,7 @@
 #include "fml.h"
 #include "fmatrix.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 #include "tvg.h"
 
@@ -158,6 +159,31 @@ static void orth_basis(const orth *o, double B[NP][9])
     mul3_bt(T, o->V, B[6]);
 }
 
+/* H += sum_k z_k z_k^T over a block of TVG__BLOCK (= 4) vectors z (4 x 9), on the upper triangle
+   (and, in pairs of lanes, some entries below it, which the caller overwrites): the arithmetic of
+   tvg__add_products9, entry by entry, with TVG__LANES entries of a row at a time. */
+static void add_block_zz(double H[81], const double *z)
+{
+    int i, j;
+    for (i = 0; i < 9; i++) {
+        const tvg__vec z0 = TVG__VDUP(z[i]), z1 = TVG__VDUP(z[9 + i]);
+        const tvg__vec z2 = TVG__VDUP(z[18 + i]), z3 = TVG__VDUP(z[27 + i]);
+        for (j = i - i % TVG__LANES; j + TVG__LANES <= 9; j += TVG__LANES) {
+            tvg__vec h, a0, a1, a2, a3;
+            memcpy(&h, H + 9 * i + j, sizeof h);
+            memcpy(&a0, z + j, sizeof a0);
+            memcpy(&a1, z + 9 + j, sizeof a1);
+            memcpy(&a2, z + 18 + j, sizeof a2);
+            memcpy(&a3, z + 27 + j, sizeof a3);
+            h += a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
+            memcpy(H + 9 * i + j, &h, sizeof h);
+        }
+        for (; j < 9; j++)
+            H[9 * i + j] += z[i] * z[j] + z[9 + i] * z[9 + j] + z[18 + i] * z[18 + j] +
+                            z[27 + i] * z[27 + j];
+    }
+}
+
 /* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
    the exact Hessian of J / 2 in theta: with k = e / g, grad r = (xi - k w) / sqrt(g) for
    w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t) and, since grad g = 2 w and the
@@ -203,7 +229,7 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
             zk[i] = (xi[i] - 2 * k * w[i]) * is;
         }
         if (++nb == TVG__BLOCK) {
-            tvg__add_products9(H, z, z, nb);
+            add_block_zz(H, z);
             nb = 0;
         }
         k2 = k * k; /* the upper triangles of k^2 u u^T */
