@@ -27,24 +27,27 @@ typedef struct orth {
     double phi;
 } orth;
 
-/* c = a b and c = a b^T for 3x3 matrices, the summation order of tvg__matmul (identical
-   results), with the trip counts constant so that the compiler unrolls them: the manifold's
-   derivatives make about a hundred such products per iteration. */
+/* c = a b and c = a b^T for 3x3 matrices in tvg__matmul's summation order (identical results),
+   written out: the manifold's derivatives make about a hundred such products per iteration. */
 static void mul3(const double a[9], const double b[9], double c[9])
 {
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            c[3 * i + j] = 0 + a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+    double r[9];
+    r[0] = 0 + a[0] * b[0] + a[1] * b[3] + a[2] * b[6];
+    r[1] = 0 + a[0] * b[1] + a[1] * b[4] + a[2] * b[7];
+    r[2] = 0 + a[0] * b[2] + a[1] * b[5] + a[2] * b[8];
+    r[3] = 0 + a[3] * b[0] + a[4] * b[3] + a[5] * b[6];
+    r[4] = 0 + a[3] * b[1] + a[4] * b[4] + a[5] * b[7];
+    r[5] = 0 + a[3] * b[2] + a[4] * b[5] + a[5] * b[8];
+    r[6] = 0 + a[6] * b[0] + a[7] * b[3] + a[8] * b[6];
+    r[7] = 0 + a[6] * b[1] + a[7] * b[4] + a[8] * b[7];
+    r[8] = 0 + a[6] * b[2] + a[7] * b[5] + a[8] * b[8];
+    memcpy(c, r, sizeof r);
 }
 
 static void mul3_bt(const double a[9], const double b[9], double c[9])
 {
-    int i, j;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            c[3 * i + j] = 0 + a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] +
-                           a[3 * i + 2] * b[3 * j + 2];
+    const double bt[9] = {b[0], b[3], b[6], b[1], b[4], b[7], b[2], b[5], b[8]};
+    mul3(a, bt, c);
 }
 
 static void cross3(const double a[3], const double b[3], double c[3])
