@@ -227,9 +227,22 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
         is = 1.0 / sqrt(g);
         k = e / g;
         zk = z + 9 * nb;
-        for (i = 0; i < 9; i++) {
-            g9[i] += k * (xi[i] - k * w[i]);
-            zk[i] = (xi[i] - 2 * k * w[i]) * is;
+        {
+            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), isv = TVG__VDUP(is);
+            for (i = 0; i + TVG__LANES <= 9; i += TVG__LANES) { /* lane-wise, the same arithmetic */
+                tvg__vec x, wv, gv, zv;
+                memcpy(&x, xi + i, sizeof x);
+                memcpy(&wv, w + i, sizeof wv);
+                memcpy(&gv, g9 + i, sizeof gv);
+                gv += kv * (x - kv * wv);
+                zv = (x - k2v * wv) * isv;
+                memcpy(g9 + i, &gv, sizeof gv);
+                memcpy(zk + i, &zv, sizeof zv);
+            }
+            for (; i < 9; i++) {
+                g9[i] += k * (xi[i] - k * w[i]);
+                zk[i] = (xi[i] - 2 * k * w[i]) * is;
+            }
         }
         if (++nb == TVG__BLOCK) {
             add_block_zz(H, z);
