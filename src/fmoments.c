@@ -3,7 +3,10 @@
    the pairs that HyperLS needs is a sum of products of at most four entries of u2 and two of u1,
    or two and four, which the tables hold by monomial. An index 0, 1, 2 of u stands for x, y, 1. */
 
+#include <string.h>
+
 #include "fmoments.h"
+#include "simd.h"
 
 /* The monomial x^a y^b, a + b <= 4, by degree. */
 static int mono(int a, int b)
@@ -36,19 +39,39 @@ static void monomials(double x, double y, double v[TVG__FMONO4])
 /* t += the products of the count <= FBLOCK pairs' monomials: t42 and the 54 entries of t24 of
    degree 3 or 4 in u1 (t42 holds those of degree <= 2 in both), a block of pairs at a time so
    that each sum is loaded and stored once per block. */
+/* t[j] += sum_b c_b m1_b[j0 + j], j < len, over the FBLOCK pairs b with c_b = m2_b[i] (c points
+   at m2_0[i]; the pairs' monomials are TVG__FMONO4 apart), TVG__LANES entries at a time. */
+static void add_row(double *t, const double *m1, int j0, int len, const double *c)
+{
+    const tvg__vec c0 = TVG__VDUP(c[0]), c1 = TVG__VDUP(c[TVG__FMONO4]);
+    const tvg__vec c2 = TVG__VDUP(c[2 * TVG__FMONO4]), c3 = TVG__VDUP(c[3 * TVG__FMONO4]);
+    const double *a = m1 + j0;
+    int j;
+    for (j = 0; j + TVG__LANES <= len; j += TVG__LANES) {
+        tvg__vec h, a0, a1, a2, a3;
+        memcpy(&h, t + j, sizeof h);
+        memcpy(&a0, a + j, sizeof a0);
+        memcpy(&a1, a + TVG__FMONO4 + j, sizeof a1);
+        memcpy(&a2, a + 2 * TVG__FMONO4 + j, sizeof a2);
+        memcpy(&a3, a + 3 * TVG__FMONO4 + j, sizeof a3);
+        h += c0 * a0 + c1 * a1 + c2 * a2 + c3 * a3;
+        memcpy(t + j, &h, sizeof h);
+    }
+    for (; j < len; j++)
+        t[j] += c[0] * a[j] + c[TVG__FMONO4] * a[TVG__FMONO4 + j] +
+                c[2 * TVG__FMONO4] * a[2 * TVG__FMONO4 + j] +
+                c[3 * TVG__FMONO4] * a[3 * TVG__FMONO4 + j];
+}
+
 static void add_block(const double *m2, const double *m1, int count,
                       double t42[TVG__FMONO4 * TVG__FMONO2], double t24[TVG__FMONO2 * 9])
 {
     int i, j, b;
     if (count == FBLOCK) {
         for (i = 0; i < TVG__FMONO4; i++)
-            for (j = 0; j < TVG__FMONO2; j++)
-                t42[TVG__FMONO2 * i + j] += m2[0 + i] * m1[0 + j] + m2[15 + i] * m1[15 + j] +
-                                            m2[30 + i] * m1[30 + j] + m2[45 + i] * m1[45 + j];
+            add_row(t42 + TVG__FMONO2 * i, m1, 0, TVG__FMONO2, m2 + i);
         for (i = 0; i < TVG__FMONO2; i++)
-            for (j = TVG__FMONO2; j < TVG__FMONO4; j++)
-                t24[9 * i + j - TVG__FMONO2] += m2[0 + i] * m1[0 + j] + m2[15 + i] * m1[15 + j] +
-                                                m2[30 + i] * m1[30 + j] + m2[45 + i] * m1[45 + j];
+            add_row(t24 + 9 * i, m1, TVG__FMONO2, 9, m2 + i);
         return;
     }
     for (b = 0; b < count; b++) {
