@@ -235,11 +235,27 @@ double tvg__unit_norm(double *v, int count)
 void tvg__add_products9(double A[81], const double *a, const double *b, int count)
 {
     int i, j, k;
-    if (count == TVG__BLOCK) { /* the common case, with a constant trip count */
-        for (i = 0; i < 9; i++)
-            for (j = i; j < 9; j++)
+    if (count == TVG__BLOCK) { /* the common case: TVG__LANES entries of a row at a time */
+        for (i = 0; i < 9; i++) {
+            const tvg__vec a0 = TVG__VDUP(a[i]), a1 = TVG__VDUP(a[9 + i]);
+            const tvg__vec a2 = TVG__VDUP(a[18 + i]), a3 = TVG__VDUP(a[27 + i]);
+            for (j = i; j < 9 && (j % TVG__LANES != 0 || j + TVG__LANES > 9); j++)
                 A[9 * i + j] += a[i] * b[j] + a[9 + i] * b[9 + j] + a[18 + i] * b[18 + j] +
                                 a[27 + i] * b[27 + j];
+            for (; j + TVG__LANES <= 9; j += TVG__LANES) {
+                tvg__vec h, b0, b1, b2, b3;
+                memcpy(&h, A + 9 * i + j, sizeof h);
+                memcpy(&b0, b + j, sizeof b0);
+                memcpy(&b1, b + 9 + j, sizeof b1);
+                memcpy(&b2, b + 18 + j, sizeof b2);
+                memcpy(&b3, b + 27 + j, sizeof b3);
+                h += a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3;
+                memcpy(A + 9 * i + j, &h, sizeof h);
+            }
+            for (; j < 9; j++)
+                A[9 * i + j] += a[i] * b[j] + a[9 + i] * b[9 + j] + a[18 + i] * b[18 + j] +
+                                a[27 + i] * b[27 + j];
+        }
         return;
     }
     for (i = 0; i < 9; i++)
