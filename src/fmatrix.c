@@ -8,8 +8,10 @@
 
 #include "fmatrix.h"
 #include "fml.h"
+#include "fmoments.h"
 #include "linalg.h"
 #include "small.h"
+#include "spd9.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -127,16 +129,50 @@ static void eight_point_moments(const double *p1, const double *p2, size_t n, co
 }
 
 /* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
-static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
-                           double c2[2], double *s2, double w[9], double Z[81])
+/* The Hartley normalisation and the 8-point matrix A. */
+static int eight_point_matrix(const double *p1, const double *p2, size_t n, double c1[2],
+                              double *s1, double c2[2], double *s2, double A[81])
 {
-    double A[81];
-    int st;
     hartley(p1, n, c1, s1);
     hartley(p2, n, c2, s2);
     if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
         return TVG_EDEGENERATE; /* all points of an image coincide */
     eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
+    return TVG_OK;
+}
+
+/* The tests on A's eigenvalues w without its eigen-decomposition, where they are clear: 1 when
+   A is positive definite, inverse iteration finds its smallest eigenpair (lambda, z) and
+   A + c z z^T - tau I, c = tr A, tau = max(TVG__F_DETERMINED c, planar lambda), has a Cholesky
+   factor. The rank-one update raises all but one eigenvalue of A, so its smallest eigenvalue is
+   at most w_1 (whatever z), and the factor shows w_1 > tau: determined (tr A >= w_8) and, for
+   planar > 0, w_2 >= w_1 > planar w_0 (lambda >= w_0). 0 when unclear: the eigenvalues decide. */
+static int eight_point_clear(const double A[81], double planar, double z[9])
+{
+    double L[81], B[81], lambda, c = 0, tau;
+    int i, j;
+    if (!tvg__spd9_cholesky(A, L))
+        return 0;
+    for (i = 0; i < 9; i++) {
+        z[i] = 1.0 / 3.0;
+        c += A[10 * i];
+    }
+    if (!tvg__spd9_smallest(A, L, z, &lambda))
+        return 0;
+    tau = fmax(TVG__F_DETERMINED * c, planar * lambda);
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j] - (i == j ? tau : 0);
+    return tvg__spd9_cholesky(B, L);
+}
+
+static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                           double c2[2], double *s2, double w[9], double Z[81])
+{
+    double A[81];
+    int st = eight_point_matrix(p1, p2, n, c1, s1, c2, s2, A);
+    if (st != TVG_OK)
+        return st;
     st = tvg__sym9_eig(A, w, Z);
     if (st != TVG_OK)
         return st;
@@ -166,16 +202,12 @@ static int svd_truncate(double t[9])
 
 /* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
    then F = T2^T F T1; w gets the eigenvalues of A (ascending). */
-static int eight_point(const double *p1, const double *p2, size_t n, double F[9], double w[9])
+/* F = T2^T G T1: the pixel F of G for the Hartley-normalised points. */
+static void hartley_to_pixels(const double G[9], const double c1[2], double s1, const double c2[2],
+                              double s2, double F[9])
 {
-    double c1[2], c2[2], s1, s2, Z[81], T1[9], T2[9], tmp[9], G[9];
-    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z), i, j;
-    if (st != TVG_OK)
-        return st;
-    memcpy(G, Z, sizeof G);
-    st = svd_truncate(G);
-    if (st != TVG_OK)
-        return st;
+    double T1[9], T2[9], tmp[9];
+    int i, j;
     memset(T1, 0, sizeof T1);
     T1[0] = T1[4] = s1;
     T1[2] = -s1 * c1[0];
@@ -190,8 +222,44 @@ static int eight_point(const double *p1, const double *p2, size_t n, double F[9]
     for (i = 0; i < 3; i++) /* F = T2^T tmp */
         for (j = 0; j < 3; j++)
             F[3 * i + j] = T2[i] * tmp[j] + T2[3 + i] * tmp[3 + j] + T2[6 + i] * tmp[6 + j];
+}
+
+static int eight_point(const double *p1, const double *p2, size_t n, double F[9], double w[9])
+{
+    double c1[2], c2[2], s1, s2, Z[81], G[9];
+    int st = eight_point_eig(p1, p2, n, c1, &s1, c2, &s2, w, Z);
+    if (st != TVG_OK)
+        return st;
+    memcpy(G, Z, sizeof G);
+    st = svd_truncate(G);
+    if (st != TVG_OK)
+        return st;
+    hartley_to_pixels(G, c1, s1, c2, s2, F);
     tvg__fundamental_canonical(F);
     return tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* The determinacy test of the 8-point algorithm and its unconstrained estimate as a unit
+   normalised theta (start), near the LS solution. */
+static int eight_point_start(const double *p1, const double *p2, size_t n, double f0,
+                             double start[9])
+{
+    double c1[2], c2[2], s1, s2, w[9], Z[81], F[9], A[81];
+    int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A);
+    if (st != TVG_OK)
+        return st;
+    if (!eight_point_clear(A, 0, Z)) {
+        st = tvg__sym9_eig(A, w, Z);
+        if (st != TVG_OK)
+            return st;
+        if (!(w[8] > 0 && w[1] > TVG__F_DETERMINED * w[8]))
+            return TVG_EDEGENERATE;
+    }
+    hartley_to_pixels(Z, c1, s1, c2, s2, F);
+    if (!tvg__f_to_normalised(F, f0, start))
+        memset(start, 0, 9 * sizeof *start); /* no start: M's eigen-decomposition then */
+    tvg__unit_norm(start, 9);
+    return TVG_OK;
 }
 
 /* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
@@ -282,75 +350,14 @@ static void partial_traces(const double G[81], double A2[9], double A1[9])
         }
 }
 
-static double quad3(const double A[9], const double u[3])
-{
-    int i, j;
-    double s = 0;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            s += u[i] * A[3 * i + j] * u[j];
-    return s;
-}
-
-/* C = sum_a [ tr(G V0) xi xi^T + (xi, G xi) V0 + 2 S[V0 G xi xi^T] ] (SPEC section 8), with
-   V0 y for the 3x3 Y of y: u2 (u2^T Y P) + (P Y u1) u1^T. */
-static void hyper_bracket(const double *p1, const double *p2, size_t n, double f0,
-                          const double G[81], double C[81])
-{
-    double A2[9], A1[9], D1[9] = {0}, D2[9] = {0}, V[81], xb[TVG__BLOCK * 9], zb[TVG__BLOCK * 9];
-    size_t a;
-    int i, j, nb = 0;
-    partial_traces(G, A2, A1);
-    memset(C, 0, 81 * sizeof *C);
-    for (a = 0; a < n; a++) {
-        double u1[3], u2[3], *xi = xb + 9 * nb, *z = zb + 9 * nb, y[9], w[9], r[3], q[3], d = 0;
-        normalised_pair(p1, p2, a, f0, u1, u2, xi);
-        for (i = 0; i < 9; i++) {
-            double s = 0;
-            for (j = 0; j < 9; j++)
-                s += G[9 * i + j] * xi[j];
-            y[i] = s;
-            d += s * xi[i];
-        }
-        for (j = 0; j < 3; j++) /* r = Y^T u2 (then P), q = Y u1 (then P) */
-            r[j] = y[j] * u2[0] + y[3 + j] * u2[1] + y[6 + j] * u2[2];
-        for (i = 0; i < 3; i++)
-            q[i] = y[3 * i] * u1[0] + y[3 * i + 1] * u1[1] + y[3 * i + 2] * u1[2];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++)
-                w[3 * i + j] = (j < 2 ? u2[i] * r[j] : 0) + (i < 2 ? q[i] * u1[j] : 0);
-        {
-            const double c = 0.5 * (quad3(A2, u2) + quad3(A1, u1));
-            for (i = 0; i < 9; i++)
-                z[i] = c * xi[i] + w[i];
-        }
-        if (++nb == TVG__BLOCK) { /* z xi^T + xi z^T = tr(G V0) xi xi^T + w xi^T + xi w^T */
-            tvg__add_products9(C, zb, xb, nb);
-            tvg__add_products9(C, xb, zb, nb);
-            nb = 0;
-        }
-        add_outer_upper(D2, u2, d, 3);
-        add_outer_upper(D1, u1, d, 3);
-    }
-    if (nb > 0) {
-        tvg__add_products9(C, zb, xb, nb);
-        tvg__add_products9(C, xb, zb, nb);
-    }
-    symmetrise_from_upper(C, 9, 1.0);
-    symmetrise_from_upper(D1, 3, 1.0);
-    symmetrise_from_upper(D2, 3, 1.0);
-    tvg__v0_kron(D2, D1, V);
-    for (i = 0; i < 81; i++)
-        C[i] += V[i];
-}
-
 /* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
    smallest |lambda|) by power iteration on M^-1 N, with M^-1 from its eigenpairs w, Z: the wanted
    |mu| is of order 1 / sigma^2 and the next of order 1, so the iteration converges in a few
    steps from the LS solution t (in place), and with no Cholesky factor of the nearly singular M
    (dsygv's loses up to half the digits on nearly exact data). Returns 1 once converged, 0 when
    it did not within GEN_MAX_STEPS. */
-static int power_generalised(const double N[81], const double w[9], const double Z[81], double t[9])
+static int power_generalised(const double N[81], const double w[9], const double Z[81],
+                             const double *L, double t[9])
 {
     int it, i, j;
     for (it = 0; it < GEN_MAX_STEPS; it++) {
@@ -360,16 +367,20 @@ static int power_generalised(const double N[81], const double w[9], const double
             for (j = 0; j < 9; j++)
                 Nt[i] += N[9 * i + j] * t[j];
         }
-        for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
-            c[i] = 0;
-            for (j = 0; j < 9; j++)
-                c[i] += Z[9 * i + j] * Nt[j];
-            c[i] /= w[i];
-        }
-        for (j = 0; j < 9; j++) {
-            y[j] = 0;
-            for (i = 0; i < 9; i++)
-                y[j] += Z[9 * i + j] * c[i];
+        if (L)
+            tvg__spd9_solve(L, Nt, y);
+        else {
+            for (i = 0; i < 9; i++) { /* c = W^-1 Z^T N t */
+                c[i] = 0;
+                for (j = 0; j < 9; j++)
+                    c[i] += Z[9 * i + j] * Nt[j];
+                c[i] /= w[i];
+            }
+            for (j = 0; j < 9; j++) {
+                y[j] = 0;
+                for (i = 0; i < 9; i++)
+                    y[j] += Z[9 * i + j] * c[i];
+            }
         }
         if (tvg__unit_norm(y, 9) == 0)
             return 0;
@@ -386,30 +397,67 @@ static int power_generalised(const double N[81], const double w[9], const double
     return 0;
 }
 
-/* Unconstrained unit theta by LS, TAUBIN or HYPERLS. */
-static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
-                     double t[9])
+/* M's smallest eigenpair (lambda, z) and, for HYPERLS, G = M^-_8, without an eigen-decomposition:
+   inverse iteration from start (the 8-point estimate, near z) on M's Cholesky factor L. 0 where
+   that does not apply (M not numerically positive definite, the iteration unsettled, or lambda
+   small enough for the exact-data test below, which the eigenvalues then decide). */
+static int moments_by_cholesky(const double M[81], const double start[9], int method, double L[81],
+                               double z[9], double G[81])
 {
-    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81];
+    double lambda, trace = 0;
+    int i;
+    if (!tvg__spd9_cholesky(M, L))
+        return 0;
+    memcpy(z, start, 9 * sizeof *z);
+    if (!tvg__spd9_smallest(M, L, z, &lambda))
+        return 0;
+    for (i = 0; i < 9; i++)
+        trace += M[10 * i];
+    if (!(lambda > M_SINGULAR * trace)) /* tr M >= the largest eigenvalue */
+        return 0;
+    return method != TVG_FUNDAMENTAL_HYPERLS || tvg__spd9_pinv_deflated(M, z, lambda, G);
+}
+
+/* Unconstrained unit theta by LS, TAUBIN or HYPERLS; start (unit normalised theta near the LS
+   solution; zero for none) lets it do without an eigen-decomposition of M. */
+static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
+                     const double *start, double t[9])
+{
+    double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81], L[81], A2[9], A1[9];
+    const double *chol = L;
+    tvg__fmoments mo;
     int st, i;
-    first_moments(p1, p2, n, f0, M, S1, S2);
-    st = tvg__sym9_eig(M, w, Z);
-    if (st != TVG_OK)
-        return st;
-    memcpy(t, Z, 9 * sizeof *t); /* LS */
-    if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
-        return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
+    if (method == TVG_FUNDAMENTAL_HYPERLS) { /* the one pass over the pairs */
+        tvg__fmoments_accumulate(p1, p2, n, f0, &mo);
+        tvg__fmoments_first(&mo, M, S1, S2);
+    } else
+        first_moments(p1, p2, n, f0, M, S1, S2);
+    if (n > 8 && moments_by_cholesky(M, start, method, L, t, G)) {
+        if (method == TVG_FUNDAMENTAL_LS)
+            return TVG_OK;
+    } else {
+        chol = NULL;
+        st = tvg__sym9_eig(M, w, Z);
+        if (st != TVG_OK)
+            return st;
+        memcpy(t, Z, 9 * sizeof *t); /* LS */
+        if (method == TVG_FUNDAMENTAL_LS || n <= 8 || w[0] <= M_SINGULAR * w[8])
+            return TVG_OK; /* eight pairs or exact data: the null vector of M, for every method */
+        if (method == TVG_FUNDAMENTAL_HYPERLS)
+            tvg__sym9_pinv(w, Z, 1, G);
+    }
     tvg__v0_kron(S2, S1, N);
     if (method == TVG_FUNDAMENTAL_HYPERLS) {
-        tvg__sym9_pinv(w, Z, 1, G);
-        hyper_bracket(p1, p2, n, f0, G, C);
+        partial_traces(G, A2, A1);
+        tvg__fmoments_bracket(&mo, G, A2, A1, C);
         for (i = 0; i < 81; i++)
             N[i] -= C[i] / ((double)n * (double)n);
     }
-    if (power_generalised(N, w, Z, t))
+    memcpy(C, t, 9 * sizeof *t); /* the LS solution, should the iteration fail */
+    if (power_generalised(N, w, Z, chol, t))
         return TVG_OK;
     if (tvg__sygv9_largest(N, M, t) != TVG_OK && tvg__ggev9_smallest(M, N, t) != TVG_OK)
-        memcpy(t, Z, 9 * sizeof *t);
+        memcpy(t, C, 9 * sizeof *t);
     return TVG_OK;
 }
 
@@ -480,19 +528,41 @@ void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, d
     symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
 }
 
+/* G = (Mw)^-_8, *has_g = 0 when Mw's second smallest eigenvalue is not positive. The smallest
+   eigenvector of Mw is close to t, so that inverse iteration from t finds it in a few steps and
+   the deflated inverse gives G without an eigen-decomposition; the LAPACK one where Mw is not
+   positive definite or the iteration does not settle. */
+static int weighted_pinv(const double Mw[81], const double t[9], double G[81], int *has_g)
+{
+    double L[81], z[9], lambda, w[9], Z[81];
+    int st;
+    memcpy(z, t, sizeof z);
+    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, z, &lambda) &&
+        tvg__spd9_pinv_deflated(Mw, z, lambda, G)) {
+        *has_g = 1;
+        return TVG_OK;
+    }
+    st = tvg__sym9_eig(Mw, w, Z);
+    if (st != TVG_OK)
+        return st;
+    *has_g = w[1] > 0;
+    if (*has_g)
+        tvg__sym9_pinv(w, Z, 1, G);
+    return TVG_OK;
+}
+
 /* theta <- N[theta - (theta_dag, theta) V theta_dag / (3 (theta_dag, V theta_dag))], V <- P V P,
    with V = P (Mw)^-_8 P the first-order covariance of the unconstrained theta (up to scale), until
    det theta vanishes to rounding; then exactly rank 2 by SVD truncation. */
 static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
 {
-    double Mw[81], w[9], Z[81], G[81], V[81], Vn[81];
-    int st, k, i, j;
+    double Mw[81], G[81], V[81], Vn[81];
+    int st, k, i, j, has_g;
     tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
-    st = tvg__sym9_eig(Mw, w, Z);
+    st = weighted_pinv(Mw, t, G, &has_g);
     if (st != TVG_OK)
         return st;
-    if (w[1] > 0) {
-        tvg__sym9_pinv(w, Z, 1, G);
+    if (has_g) {
         project_both(G, t, V);
         for (k = 0; k < RANK2_MAX_STEPS; k++) {
             double c[9], Vc[9], det3 = 0, cVc = 0;
@@ -675,19 +745,33 @@ static int parallax_starts(const double *p1, const double *p2, size_t n, double 
    nearly explained by one homography (where J has several minima) also HyperLS + SVD truncation,
    the 8-point estimate and the epipole starts. *count gets their number. Away from that case the
    other starts were measured to reach the same minimum (SPEC section 8 scenes, 600 trials). The
-   8-point algorithm makes the determinacy test. */
+   8-point matrix makes the determinacy and near-planarity tests (by eight_point_clear where it
+   is clear, by its eigenvalues otherwise). */
 static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
                      double starts[9 * TVG__ML_STARTS], int *count)
 {
-    double F8[9], w[9];
-    int st = eight_point(p1, p2, n, F8, w);
-    if (st == TVG_OK)
-        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, starts);
+    double F8[9], w[9], t8[9], A[81], c1[2], c2[2], s1, s2;
+    int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A), clear;
+    if (st != TVG_OK)
+        return st;
+    clear = eight_point_clear(A, NEAR_PLANAR, t8); /* determined and not near-planar */
+    if (clear)
+        hartley_to_pixels(t8, c1, s1, c2, s2, F8);
+    else
+        st = eight_point(p1, p2, n, F8, w);
+    if (st == TVG_OK) {
+        if (!tvg__f_to_normalised(F8, f0, t8))
+            memset(t8, 0, sizeof t8); /* no start: M's eigen-decomposition then */
+        tvg__unit_norm(t8, 9);
+        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, t8, starts);
+    }
     if (st != TVG_OK)
         return st;
     memcpy(starts + 9, starts, 9 * sizeof *starts);
     st = rank2_correct(p1, p2, n, f0, starts);
     *count = 1;
+    if (clear)
+        return st;
     if (st != TVG_OK || !(w[2] < NEAR_PLANAR * w[0]))
         return st;
     st = svd_truncate(starts + 9);
@@ -721,9 +805,9 @@ static int estimate_normalised(const double *p1, const double *p2, size_t n, int
             return st;
         return tvg__fundamental_ml(p1, p2, n, o->f0, o->max_iter, o->tol, starts, count, t, iters);
     }
-    st = tvg__fundamental_determined(p1, p2, n);
+    st = eight_point_start(p1, p2, n, o->f0, starts);
     if (st == TVG_OK)
-        st = algebraic(p1, p2, n, o->f0, method, t);
+        st = algebraic(p1, p2, n, o->f0, method, starts, t);
     if (st == TVG_OK)
         st = rank2_correct(p1, p2, n, o->f0, t);
     return st;

@@ -13,6 +13,7 @@
 #include "fml.h"
 #include "fmatrix.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 #include "tvg.h"
 
@@ -25,6 +26,29 @@ typedef struct orth {
     double U[9], V[9]; /* row-major, the columns are the singular vectors */
     double phi;
 } orth;
+
+/* c = a b and c = a b^T for 3x3 matrices in tvg__matmul's summation order (identical results),
+   written out: the manifold's derivatives make about a hundred such products per iteration. */
+static void mul3(const double a[9], const double b[9], double c[9])
+{
+    double r[9];
+    r[0] = 0 + a[0] * b[0] + a[1] * b[3] + a[2] * b[6];
+    r[1] = 0 + a[0] * b[1] + a[1] * b[4] + a[2] * b[7];
+    r[2] = 0 + a[0] * b[2] + a[1] * b[5] + a[2] * b[8];
+    r[3] = 0 + a[3] * b[0] + a[4] * b[3] + a[5] * b[6];
+    r[4] = 0 + a[3] * b[1] + a[4] * b[4] + a[5] * b[7];
+    r[5] = 0 + a[3] * b[2] + a[4] * b[5] + a[5] * b[8];
+    r[6] = 0 + a[6] * b[0] + a[7] * b[3] + a[8] * b[6];
+    r[7] = 0 + a[6] * b[1] + a[7] * b[4] + a[8] * b[7];
+    r[8] = 0 + a[6] * b[2] + a[7] * b[5] + a[8] * b[8];
+    memcpy(c, r, sizeof r);
+}
+
+static void mul3_bt(const double a[9], const double b[9], double c[9])
+{
+    const double bt[9] = {b[0], b[3], b[6], b[1], b[4], b[7], b[2], b[5], b[8]};
+    mul3(a, bt, c);
+}
 
 static void cross3(const double a[3], const double b[3], double c[3])
 {
@@ -94,7 +118,7 @@ static void rodrigues(const double w[3], double R[9])
     const double K[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0};
     double K2[9];
     int i;
-    tvg__matmul(K, K, 3, 3, 3, K2);
+    mul3(K, K, K2);
     for (i = 0; i < 9; i++)
         R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
 }
@@ -103,9 +127,9 @@ static void orth_step(const orth *o, const double d[NP], orth *out)
 {
     double R[9];
     rodrigues(d, R);
-    tvg__matmul(o->U, R, 3, 3, 3, out->U);
+    mul3(o->U, R, out->U);
     rodrigues(d + 3, R);
-    tvg__matmul(o->V, R, 3, 3, 3, out->V);
+    mul3(o->V, R, out->V);
     reorthonormalise(out->U);
     reorthonormalise(out->V);
     out->phi = o->phi + d[6];
@@ -125,43 +149,52 @@ static void orth_basis(const orth *o, double B[NP][9])
         K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
         K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
         if (k < 3)
-            tvg__matmul(K, S, 3, 3, 3, Mk);
+            mul3(K, S, Mk);
         else {
-            tvg__matmul(S, K, 3, 3, 3, Mk);
+            mul3(S, K, Mk);
             for (i = 0; i < 9; i++)
                 Mk[i] = -Mk[i];
         }
-        tvg__matmul(o->U, Mk, 3, 3, 3, T);
-        tvg__matmul_bt(T, o->V, 3, 3, 3, B[k]);
+        mul3(o->U, Mk, T);
+        mul3_bt(T, o->V, B[k]);
     }
-    tvg__matmul(o->U, dS, 3, 3, 3, T);
-    tvg__matmul_bt(T, o->V, 3, 3, 3, B[6]);
+    mul3(o->U, dS, T);
+    mul3_bt(T, o->V, B[6]);
 }
 
-/* One normalised pair: e = (xi, t), g = (t, V0[xi] t), xi and w = V0[xi] t (as 3x3 matrices,
-   w = u2 (u2^T T P) + P T u1 u1^T for T the 3x3 of t). */
-static void pair_terms(const double t[9], const double u1[3], const double u2[3], double *e,
-                       double *g, double xi[9], double w[9])
+/* H += sum_k z_k z_k^T over a block of TVG__BLOCK (= 4) vectors z (4 x 9), on the upper triangle
+   (and, in pairs of lanes, some entries below it, which the caller overwrites): the arithmetic of
+   tvg__add_products9, entry by entry, with TVG__LANES entries of a row at a time. */
+static void add_block_zz(double H[81], const double *z)
 {
-    const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
-    const double a2 = t[6] * u1[0] + t[7] * u1[1] + t[8];
-    const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
-    const double a[3] = {a0, a1, 0}, b[3] = {b0, b1, 0};
     int i, j;
-    *e = u2[0] * a0 + u2[1] * a1 + a2;
-    *g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            xi[3 * i + j] = u2[i] * u1[j];
-            w[3 * i + j] = u2[i] * b[j] + a[i] * u1[j];
+    for (i = 0; i < 9; i++) {
+        const tvg__vec z0 = TVG__VDUP(z[i]), z1 = TVG__VDUP(z[9 + i]);
+        const tvg__vec z2 = TVG__VDUP(z[18 + i]), z3 = TVG__VDUP(z[27 + i]);
+        for (j = i - i % TVG__LANES; j + TVG__LANES <= 9; j += TVG__LANES) {
+            tvg__vec h, a0, a1, a2, a3;
+            memcpy(&h, H + 9 * i + j, sizeof h);
+            memcpy(&a0, z + j, sizeof a0);
+            memcpy(&a1, z + 9 + j, sizeof a1);
+            memcpy(&a2, z + 18 + j, sizeof a2);
+            memcpy(&a3, z + 27 + j, sizeof a3);
+            h += a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
+            memcpy(H + 9 * i + j, &h, sizeof h);
         }
+        for (; j < 9; j++)
+            H[9 * i + j] += z[i] * z[j] + z[9 + i] * z[9 + j] + z[18 + i] * z[18 + j] +
+                            z[27 + i] * z[27 + j];
+    }
 }
 
-/* J = sum r^2, r = e / sqrt(g), and (if H) g9 = sum r grad r and the exact Hessian of J / 2 in
-   theta: with k = e / g, grad r = (xi - k w) / sqrt(g) and, since grad g = 2 w and the Hessian of
-   g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0. The Gauss-Newton
-   part alone converges only linearly (rate 0.9 seen in the shallow scene), where the residual term
-   matters. Pairs at both epipoles (g = 0) contribute nothing. */
+/* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
+   the exact Hessian of J / 2 in theta: with k = e / g, grad r = (xi - k w) / sqrt(g) for
+   w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t) and, since grad g = 2 w and the
+   Hessian of g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0
+   (so r grad r = k (xi - k w)). The Gauss-Newton part alone converges only linearly (rate 0.9
+   seen in the shallow scene), where the residual term matters. Pairs at both epipoles (g = 0)
+   contribute nothing. One pass over the pairs; u1, u2 have third entry 1, which the explicit
+   products use. */
 static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
                    double *H, double g9[9])
 {
@@ -173,35 +206,57 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
         memset(g9, 0, 9 * sizeof *g9);
     }
     for (a = 0; a < n; a++) {
-        const double u1[3] = {p1[2 * a] / f0, p1[2 * a + 1] / f0, 1};
-        const double u2[3] = {p2[2 * a] / f0, p2[2 * a + 1] / f0, 1};
-        double e, g, xi[9], w[9], k, is, r, k2;
-        pair_terms(t, u1, u2, &e, &g, xi, w);
+        const double x1 = p1[2 * a] / f0, y1 = p1[2 * a + 1] / f0;
+        const double x2 = p2[2 * a] / f0, y2 = p2[2 * a + 1] / f0;
+        const double a0 = t[0] * x1 + t[1] * y1 + t[2], a1 = t[3] * x1 + t[4] * y1 + t[5];
+        const double a2 = t[6] * x1 + t[7] * y1 + t[8];
+        const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
+        const double e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+        double xi[9], w[9], k, is, k2, *zk;
         if (!(g > 0))
             continue;
-        is = 1.0 / sqrt(g);
-        k = e / g;
-        r = e * is;
-        J += r * r;
+        J += e * e / g;
         if (!H)
             continue;
-        for (i = 0; i < 9; i++) {
-            g9[i] += r * (xi[i] - k * w[i]) * is;
-            z[9 * nb + i] = (xi[i] - 2 * k * w[i]) * is;
+        xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
+        xi[3] = y2 * x1, xi[4] = y2 * y1, xi[5] = y2;
+        xi[6] = x1, xi[7] = y1, xi[8] = 1;
+        w[0] = x2 * b0 + a0 * x1, w[1] = x2 * b1 + a0 * y1, w[2] = a0;
+        w[3] = y2 * b0 + a1 * x1, w[4] = y2 * b1 + a1 * y1, w[5] = a1;
+        w[6] = b0, w[7] = b1, w[8] = 0;
+        is = 1.0 / sqrt(g);
+        k = e / g;
+        zk = z + 9 * nb;
+        {
+            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), isv = TVG__VDUP(is);
+            for (i = 0; i + TVG__LANES <= 9; i += TVG__LANES) { /* lane-wise, the same arithmetic */
+                tvg__vec x, wv, gv, zv;
+                memcpy(&x, xi + i, sizeof x);
+                memcpy(&wv, w + i, sizeof wv);
+                memcpy(&gv, g9 + i, sizeof gv);
+                gv += kv * (x - kv * wv);
+                zv = (x - k2v * wv) * isv;
+                memcpy(g9 + i, &gv, sizeof gv);
+                memcpy(zk + i, &zv, sizeof zv);
+            }
+            for (; i < 9; i++) {
+                g9[i] += k * (xi[i] - k * w[i]);
+                zk[i] = (xi[i] - 2 * k * w[i]) * is;
+            }
         }
         if (++nb == TVG__BLOCK) {
-            tvg__add_products9(H, z, z, nb);
+            add_block_zz(H, z);
             nb = 0;
         }
-        k2 = k * k;
-        for (i = 0; i < 3; i++)
-            for (j = i; j < 3; j++) {
-                D1[3 * i + j] += k2 * u1[i] * u1[j];
-                D2[3 * i + j] += k2 * u2[i] * u2[j];
-            }
+        k2 = k * k; /* the upper triangles of k^2 u u^T */
+        D1[0] += k2 * x1 * x1, D1[1] += k2 * x1 * y1, D1[2] += k2 * x1;
+        D1[4] += k2 * y1 * y1, D1[5] += k2 * y1, D1[8] += k2;
+        D2[0] += k2 * x2 * x2, D2[1] += k2 * x2 * y2, D2[2] += k2 * x2;
+        D2[4] += k2 * y2 * y2, D2[5] += k2 * y2;
     }
     if (!H)
         return J;
+    D2[8] = D1[8];
     if (nb > 0)
         tvg__add_products9(H, z, z, nb);
     for (i = 0; i < 3; i++)
@@ -306,29 +361,29 @@ static void second_derivative(int k, int l, const double S[9], const double dS[9
             for (i = 0; i < 9; i++)
                 X[i] = -S[i];
         else if (k < 3)
-            tvg__matmul(Kk, dS, 3, 3, 3, X);
+            mul3(Kk, dS, X);
         else {
-            tvg__matmul(dS, Kk, 3, 3, 3, X);
+            mul3(dS, Kk, X);
             for (i = 0; i < 9; i++)
                 X[i] = -X[i];
         }
         return;
     }
     if (k < 3 && l >= 3) { /* -K_k S K_l */
-        tvg__matmul(Kk, S, 3, 3, 3, P);
-        tvg__matmul(P, Kl, 3, 3, 3, X);
+        mul3(Kk, S, P);
+        mul3(P, Kl, X);
         for (i = 0; i < 9; i++)
             X[i] = -X[i];
         return;
     }
-    tvg__matmul(Kk, Kl, 3, 3, 3, P);
-    tvg__matmul(Kl, Kk, 3, 3, 3, Q);
+    mul3(Kk, Kl, P);
+    mul3(Kl, Kk, Q);
     for (i = 0; i < 9; i++)
         P[i] = 0.5 * (P[i] + Q[i]);
     if (k < 3)
-        tvg__matmul(P, S, 3, 3, 3, X);
+        mul3(P, S, X);
     else
-        tvg__matmul(S, P, 3, 3, 3, X);
+        mul3(S, P, X);
 }
 
 /* C_kl = (g9, d^2 theta / dp_k dp_l): the curvature of the representation against the gradient,
@@ -342,7 +397,7 @@ static void manifold_term(const orth *o, const double g9[9], double C[NP * NP])
     for (i = 0; i < 9; i++) /* T = U^T G */
         T[i] = o->U[i / 3] * g9[i % 3] + o->U[3 + i / 3] * g9[3 + i % 3] +
                o->U[6 + i / 3] * g9[6 + i % 3];
-    tvg__matmul(T, o->V, 3, 3, 3, Gr);
+    mul3(T, o->V, Gr);
     for (k = 0; k < NP; k++)
         for (l = k; l < NP; l++) {
             double v = 0;
