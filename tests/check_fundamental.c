@@ -92,30 +92,6 @@ static void noisy_scene(int scene, uint64_t seed, size_t n, double sigma, double
     memcpy(Ft, s.F, 9 * sizeof *Ft);
 }
 
-START_TEST(test_noise_free_recovery)
-{
-    static const size_t sizes[] = {8, 9, 30, 200};
-    double p1[2 * MAXN], p2[2 * MAXN], Ft[9], F[9], c[9], err;
-    char what[96];
-    int scene, k, m, st;
-    for (scene = 0; scene < 3; scene++)
-        for (k = 0; k < 4; k++) {
-            noisy_scene(scene, 40 + (uint64_t)k, sizes[k], 0.0, p1, p2, Ft);
-            for (m = 0; m < NMETH; m++) {
-                snprintf(what, sizeof what, "scene %d, n %zu, method %d", scene, sizes[k],
-                         FMETHODS[m]);
-                st = tvg_fundamental_estimate(p1, p2, sizes[k], FMETHODS[m], NULL, F, NULL);
-                ck_assert_msg(st == TVG_OK, "%s: status %d", what, st);
-                check_form(F, what);
-                canon_f(Ft, c);
-                ck_assert_msg(rel_diff9(F, c) <= 1e-9, "%s: off by %g", what, rel_diff9(F, c));
-                ck_assert_int_eq(tvg_fundamental_error(F, Ft, 600.0, &err), TVG_OK);
-                ck_assert_msg(err <= 1e-9, "%s: error %g", what, err);
-            }
-        }
-}
-END_TEST
-
 /* lambda_max / (lambda_2 - lambda_1) of M = sum xi xi^T: rounding of relative size eps in M moves
    its smallest eigenvector, and the estimates built on it, by about eps times this. */
 static double eigen_sensitivity(const double *p1, const double *p2, size_t n, double f0)
@@ -131,6 +107,37 @@ static double eigen_sensitivity(const double *p1, const double *p2, size_t n, do
     LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'N', 'U', 9, M, 9, w);
     return w[8] / (w[1] - w[0]);
 }
+
+/* Exact data are recovered up to the rounding the eigenproblem amplifies: 1e-9, or 10 eps times
+   the sensitivity of M's null vector where that is larger (only 8 points of the shallow scene:
+   sensitivity 6e8, where the rounding of a different LAPACK/BLAS or of valgrind's arithmetic gave
+   1.1e-9 to 1.3e-9). */
+START_TEST(test_noise_free_recovery)
+{
+    static const size_t sizes[] = {8, 9, 30, 200};
+    double p1[2 * MAXN], p2[2 * MAXN], Ft[9], F[9], c[9], err, tol;
+    char what[96];
+    int scene, k, m, st;
+    for (scene = 0; scene < 3; scene++)
+        for (k = 0; k < 4; k++) {
+            noisy_scene(scene, 40 + (uint64_t)k, sizes[k], 0.0, p1, p2, Ft);
+            tol = fmax(1e-9,
+                       10 * 2.220446049250313e-16 * eigen_sensitivity(p1, p2, sizes[k], 600.0));
+            for (m = 0; m < NMETH; m++) {
+                snprintf(what, sizeof what, "scene %d, n %zu, method %d", scene, sizes[k],
+                         FMETHODS[m]);
+                st = tvg_fundamental_estimate(p1, p2, sizes[k], FMETHODS[m], NULL, F, NULL);
+                ck_assert_msg(st == TVG_OK, "%s: status %d", what, st);
+                check_form(F, what);
+                canon_f(Ft, c);
+                ck_assert_msg(rel_diff9(F, c) <= tol, "%s: off by %g (tol %g)", what,
+                              rel_diff9(F, c), tol);
+                ck_assert_int_eq(tvg_fundamental_error(F, Ft, 600.0, &err), TVG_OK);
+                ck_assert_msg(err <= tol, "%s: error %g (tol %g)", what, err, tol);
+            }
+        }
+}
+END_TEST
 
 /* LS, Taubin and HyperLS, each with the rank-2 correction, and the 8-point algorithm equal the
    literal references. The two sides solve the same eigenproblems in different coordinates and
