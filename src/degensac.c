@@ -1,0 +1,446 @@
+/* SPDX-License-Identifier: MIT */
+/* Plane and parallax (Chum, Werner and Matas, CVPR 2005; Hartley and Zisserman, Multiple View
+   Geometry, 2nd ed., sec. 13.2-13.3). With H the homography of a plane, every F = [e2]x H explains
+   the plane; a match (x1, x2) off it says only that e2 lies on the line through x2 and H x1. So
+   the epipole is found from the off-plane matches alone, by 2-point samples (two lines meet in
+   e2), and a second search among the off-plane matches that do not support the first epipole
+   measures how well the data decide between epipoles. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "degensac.h"
+#include "hyperls.h"
+#include "seven_point.h"
+#include "small.h"
+#include "tvg.h"
+
+#define PLANE_TRIALS 200     /* 3-point samples for the plane of a consensus */
+#define PLANE_REFITS 2       /* least-squares refits of the plane on its members */
+#define PARALLAX_TRIALS 1000 /* 2-point samples of the epipole, at most */
+#define PARALLAX_CONFIDENCE 0.999
+#define EPIPOLE_REFITS 3 /* reweighted least-squares refits of the best epipole */
+
+/* ---- a small generator: splitmix64 is enough for drawing indices, and keeps no global state */
+static uint64_t next_random(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static size_t below(uint64_t *x, size_t n)
+{
+    return (size_t)(next_random(x) % (uint64_t)n); /* bias below 2^-40 for n < 2^24 */
+}
+
+/* ---- geometry ------------------------------------------------------------------------------- */
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void mat_vec(const double M[9], const double *x, double y[3])
+{
+    y[0] = M[0] * x[0] + M[1] * x[1] + M[2];
+    y[1] = M[3] * x[0] + M[4] * x[1] + M[5];
+    y[2] = M[6] * x[0] + M[7] * x[1] + M[8];
+}
+
+double tvg__sampson_f(const double F[9], const double *x1, const double *x2)
+{
+    double a[3], b0, b1, e, den;
+    mat_vec(F, x1, a);
+    b0 = F[0] * x2[0] + F[3] * x2[1] + F[6];
+    b1 = F[1] * x2[0] + F[4] * x2[1] + F[7];
+    e = x2[0] * a[0] + x2[1] * a[1] + a[2];
+    den = a[0] * a[0] + a[1] * a[1] + b0 * b0 + b1 * b1;
+    return den > 0 ? e * e / den : HUGE_VAL;
+}
+
+/* Squared transfer distance |x2 - H x1|^2 in image 2. */
+static double transfer2(const double H[9], const double *x1, const double *x2)
+{
+    double y[3], du, dv;
+    mat_vec(H, x1, y);
+    if (!(fabs(y[2]) > 0))
+        return HUGE_VAL;
+    du = y[0] / y[2] - x2[0];
+    dv = y[1] / y[2] - x2[1];
+    return du * du + dv * dv;
+}
+
+/* [e]x M, for the plane-and-parallax F = [e2]x H and for A = [e2]x F. */
+static void skew_times(const double e[3], const double M[9], double out[9])
+{
+    int j;
+    for (j = 0; j < 3; j++) {
+        const double m0 = M[j], m1 = M[3 + j], m2 = M[6 + j];
+        out[j] = e[1] * m2 - e[2] * m1;
+        out[3 + j] = e[2] * m0 - e[0] * m2;
+        out[6 + j] = e[0] * m1 - e[1] * m0;
+    }
+}
+
+/* The epipole in image 2, F^T e2 = 0: the largest cross product of two columns of F. */
+static int left_epipole(const double F[9], double e2[3])
+{
+    static const int pair[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    double best = 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const double a[3] = {F[pair[k][0]], F[3 + pair[k][0]], F[6 + pair[k][0]]};
+        const double b[3] = {F[pair[k][1]], F[3 + pair[k][1]], F[6 + pair[k][1]]};
+        double c[3];
+        cross(a, b, c);
+        if (dot3(c, c) > best) {
+            best = dot3(c, c);
+            memcpy(e2, c, sizeof c);
+        }
+    }
+    return tvg__unit_norm(e2, 3) > 0 && best > 0;
+}
+
+/* The homography of the plane through three matches compatible with F (Hartley-Zisserman result
+   13.6): H = A - e2 (M^-1 b)^T, A = [e2]x F, M the rows x1_i^T, b_i = (x2_i x A x1_i) .
+   (x2_i x e2) / |x2_i x e2|^2. Returns 0 when the three are collinear or at the epipole. */
+static int compatible_h(const double A[9], const double e2[3], const double *x1, const double *x2,
+                        const size_t idx[3], double H[9])
+{
+    double M[9], Mi[9], b[3], v[3];
+    int k, i, j;
+    for (k = 0; k < 3; k++) {
+        const double *p = x1 + 2 * idx[k], *q = x2 + 2 * idx[k];
+        const double qh[3] = {q[0], q[1], 1};
+        double ax[3], c1[3], c2[3], den;
+        mat_vec(A, p, ax);
+        cross(qh, ax, c1);
+        cross(qh, e2, c2);
+        den = dot3(c2, c2);
+        if (!(den > 0))
+            return 0;
+        b[k] = dot3(c1, c2) / den;
+        M[3 * k] = p[0];
+        M[3 * k + 1] = p[1];
+        M[3 * k + 2] = 1;
+    }
+    if (!tvg__inv3(M, Mi))
+        return 0;
+    for (i = 0; i < 3; i++)
+        v[i] = Mi[3 * i] * b[0] + Mi[3 * i + 1] * b[1] + Mi[3 * i + 2] * b[2];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            H[3 * i + j] = A[3 * i + j] - e2[i] * v[j];
+    return tvg__unit_norm(H, 9) > 0;
+}
+
+/* The unit eigenvector of the smallest eigenvalue of the symmetric positive semi-definite S: the
+   root of the characteristic cubic, then the largest row of adj(S - lambda I). */
+static int smallest_eigenvector3(const double S[9], double v[3])
+{
+    double c[4], roots[3], lambda, K[9], best = 0;
+    const double tr = S[0] + S[4] + S[8];
+    int k, count;
+    if (!(tr > 0))
+        return 0;
+    /* det(S - l I) = det S - c1 l + tr l^2 - l^3, c1 the sum of the principal 2x2 minors */
+    c[0] = S[0] * (S[4] * S[8] - S[5] * S[7]) - S[1] * (S[3] * S[8] - S[5] * S[6]) +
+           S[2] * (S[3] * S[7] - S[4] * S[6]);
+    c[1] = -(S[0] * S[4] - S[1] * S[3] + S[0] * S[8] - S[2] * S[6] + S[4] * S[8] - S[5] * S[7]);
+    c[2] = tr;
+    c[3] = -1;
+    count = tvg__cubic_roots(c, roots);
+    if (count == 0)
+        return 0;
+    lambda = roots[0];
+    for (k = 1; k < count; k++)
+        lambda = roots[k] < lambda ? roots[k] : lambda;
+    memcpy(K, S, sizeof K);
+    K[0] -= lambda;
+    K[4] -= lambda;
+    K[8] -= lambda;
+    for (k = 0; k < 3; k++) {
+        const double *r0 = K + 3 * ((k + 1) % 3), *r1 = K + 3 * ((k + 2) % 3);
+        double w[3];
+        cross(r0, r1, w);
+        if (dot3(w, w) > best) {
+            best = dot3(w, w);
+            memcpy(v, w, sizeof w);
+        }
+    }
+    return best > 0 && tvg__unit_norm(v, 3) > 0;
+}
+
+/* ---- the plane ------------------------------------------------------------------------------ */
+static size_t plane_members(const tvg__degensac *d, const double *x1, const double *x2,
+                            const double H[9], double tp2, const unsigned char *within,
+                            unsigned char *flag)
+{
+    size_t i, count = 0;
+    for (i = 0; i < d->n; i++) {
+        flag[i] = (!within || within[i]) && transfer2(H, x1 + 2 * i, x2 + 2 * i) < tp2;
+        count += flag[i];
+    }
+    return count;
+}
+
+/* The plane of the consensus: 3-point samples of homographies compatible with F, the one with
+   the most consensus members, refitted by least squares on all its members. Returns 0 when no
+   plane was found. */
+static int find_plane(tvg__degensac *d, const double *x1, const double *x2, const double F[9],
+                      const unsigned char *cons, double tp2, uint64_t *rng)
+{
+    double e2[3], A[9], H[9];
+    size_t *idx = d->off, m = 0, i, best = 0;
+    int trial, round;
+    if (!left_epipole(F, e2))
+        return 0;
+    skew_times(e2, F, A);
+    for (i = 0; i < d->n; i++)
+        if (cons[i])
+            idx[m++] = i;
+    if (m < 4)
+        return 0;
+    for (trial = 0; trial < PLANE_TRIALS; trial++) {
+        size_t s[3], count;
+        s[0] = idx[below(rng, m)];
+        s[1] = idx[below(rng, m)];
+        s[2] = idx[below(rng, m)];
+        if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2] || !compatible_h(A, e2, x1, x2, s, H))
+            continue;
+        count = plane_members(d, x1, x2, H, tp2, cons, d->plane);
+        if (count > best) {
+            best = count;
+            memcpy(d->H, H, sizeof H);
+        }
+    }
+    if (best < 4)
+        return 0;
+    for (round = 0; round < PLANE_REFITS; round++) {
+        size_t k = 0;
+        if (plane_members(d, x1, x2, d->H, tp2, NULL, d->plane) < 4)
+            return 0;
+        for (i = 0; i < d->n; i++)
+            if (d->plane[i]) {
+                memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
+                memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
+                k++;
+            }
+        /* the points are normalised already: f0 = 1 */
+        if (tvg__ls_quick(d->g1, d->g2, k, 1.0, H) != TVG_OK)
+            return 0;
+        memcpy(d->H, H, sizeof H);
+    }
+    plane_members(d, x1, x2, d->H, tp2, NULL, d->plane);
+    return 1;
+}
+
+/* ---- the epipole ---------------------------------------------------------------------------- */
+/* The off-plane matches (transfer distance at least `tq`) and their lines x2 x (H x1). */
+static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, double tq2)
+{
+    size_t i, m = 0;
+    for (i = 0; i < d->n; i++) {
+        const double q[3] = {x2[2 * i], x2[2 * i + 1], 1};
+        double y[3];
+        if (!(transfer2(d->H, x1 + 2 * i, x2 + 2 * i) >= tq2))
+            continue;
+        mat_vec(d->H, x1 + 2 * i, y);
+        cross(q, y, d->lines + 3 * m);
+        d->off[m++] = i;
+    }
+    return m;
+}
+
+/* The off-plane matches among the m of `use` (NULL: all) within t of F = [e]x H: their count. */
+static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                              const double e[3], const unsigned char *excluded, double t2,
+                              double F[9], unsigned char *flag)
+{
+    size_t k, count = 0;
+    skew_times(e, d->H, F);
+    for (k = 0; k < m; k++) {
+        const size_t i = d->off[k];
+        const int in = !(excluded && excluded[k]) && tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+        if (flag)
+            flag[k] = (unsigned char)in;
+        count += (size_t)in;
+    }
+    return count;
+}
+
+/* The epipole minimising the linearised Sampson cost of the supporting lines: the smallest
+   eigenvector of sum l l^T / (|(F x1)_12|^2 + |(F^T x2)_12|^2), weights at the current e. */
+static int refit_epipole(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                         const unsigned char *flag, double e[3])
+{
+    double S[9] = {0}, F[9];
+    size_t k;
+    int i, j;
+    skew_times(e, d->H, F);
+    for (k = 0; k < m; k++) {
+        const size_t p = d->off[k];
+        const double *l = d->lines + 3 * k, *a = x1 + 2 * p, *b = x2 + 2 * p;
+        double fa[3], b0, b1, w;
+        if (!flag[k])
+            continue;
+        mat_vec(F, a, fa);
+        b0 = F[0] * b[0] + F[3] * b[1] + F[6];
+        b1 = F[1] * b[0] + F[4] * b[1] + F[7];
+        w = fa[0] * fa[0] + fa[1] * fa[1] + b0 * b0 + b1 * b1;
+        if (!(w > 0))
+            continue;
+        for (i = 0; i < 3; i++)
+            for (j = 0; j < 3; j++)
+                S[3 * i + j] += l[i] * l[j] / w;
+    }
+    return smallest_eigenvector3(S, e);
+}
+
+/* The best-supported epipole of the off-plane matches not `excluded`: 2-point samples, then
+   reweighted least squares on the winner's support. Returns its support; e and flag (the
+   support, per off-plane match) are written when it is nonzero. */
+static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                             const unsigned char *excluded, double t2, uint64_t *rng, double e[3],
+                             unsigned char *flag)
+{
+    size_t *cand = d->off + d->n, nc = 0, k, best = 0;
+    double F[9], need = PARALLAX_TRIALS;
+    int trial, round;
+    for (k = 0; k < m; k++)
+        if (!(excluded && excluded[k]))
+            cand[nc++] = k;
+    if (nc < 2)
+        return 0;
+    for (trial = 0; trial < PARALLAX_TRIALS && trial < need; trial++) {
+        const size_t a = cand[below(rng, nc)], b = cand[below(rng, nc)];
+        double c[3];
+        size_t count;
+        if (a == b)
+            continue;
+        cross(d->lines + 3 * a, d->lines + 3 * b, c);
+        if (!(tvg__unit_norm(c, 3) > 0))
+            continue;
+        count = epipole_support(d, x1, x2, m, c, excluded, t2, F, NULL);
+        if (count > best) {
+            const double w = (double)count / (double)nc;
+            best = count;
+            memcpy(e, c, sizeof c);
+            need = w < 1 ? log(1 - PARALLAX_CONFIDENCE) / log(1 - w * w) : 1;
+        }
+    }
+    if (best == 0)
+        return 0;
+    epipole_support(d, x1, x2, m, e, excluded, t2, F, flag);
+    for (round = 0; round < EPIPOLE_REFITS; round++) {
+        double er[3];
+        size_t count;
+        memcpy(er, e, sizeof er);
+        if (!refit_epipole(d, x1, x2, m, flag, er))
+            break;
+        count = epipole_support(d, x1, x2, m, er, excluded, t2, F, NULL);
+        if (count < best)
+            break;
+        best = count;
+        memcpy(e, er, sizeof er);
+        epipole_support(d, x1, x2, m, e, excluded, t2, F, flag);
+    }
+    return best;
+}
+
+/* ---- the analysis --------------------------------------------------------------------------- */
+int tvg__degensac_init(tvg__degensac *d, size_t n)
+{
+    memset(d, 0, sizeof *d);
+    d->n = n;
+    d->verdict = TVG__DG_PENDING;
+    d->plane = malloc(3 * n);
+    d->off = malloc(2 * n * sizeof *d->off);
+    d->lines = malloc(7 * n * sizeof *d->lines);
+    if (!d->plane || !d->off || !d->lines) {
+        tvg__degensac_free(d);
+        return TVG_ENOMEM;
+    }
+    d->support = d->plane + n;
+    d->rival = d->plane + 2 * n;
+    d->g1 = d->lines + 3 * n;
+    d->g2 = d->lines + 5 * n;
+    return TVG_OK;
+}
+
+void tvg__degensac_free(tvg__degensac *d)
+{
+    free(d->plane);
+    free(d->off);
+    free(d->lines);
+    d->plane = d->support = d->rival = NULL;
+    d->off = NULL;
+    d->lines = d->g1 = d->g2 = NULL;
+}
+
+static size_t count_flags(const unsigned char *f, size_t n)
+{
+    size_t i, k = 0;
+    for (i = 0; i < n; i++)
+        k += f[i];
+    return k;
+}
+
+/* The off-plane support of the consensus's F, counted as the parallax's is. */
+static size_t consensus_support(const tvg__degensac *d, const double *x1, const double *x2,
+                                size_t m, const double F[9], double t2)
+{
+    size_t k, count = 0;
+    for (k = 0; k < m; k++) {
+        const size_t i = d->off[k];
+        count += tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+    }
+    return count;
+}
+
+int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, size_t n,
+                          const double F[9], const unsigned char *cons, double t, uint64_t seed)
+{
+    const double tp = TVG__PLANE_FACTOR * t, tq = TVG__PARALLAX_FACTOR * t;
+    uint64_t rng = seed ^ 0x5bd1e9955bd1e995ULL;
+    double e_rival[3];
+    size_t m, i;
+    d->verdict = TVG__DG_FREE;
+    d->n_consensus = count_flags(cons, n);
+    d->n_plane = d->n_off = d->n_support = d->n_rival = 0;
+    if (!find_plane(d, x1, x2, F, cons, tp * tp, &rng))
+        return TVG_OK;
+    for (i = 0; i < n; i++)
+        d->n_plane += d->plane[i] && cons[i];
+    if ((double)d->n_plane < TVG__PLANE_DOMINANT * (double)d->n_consensus)
+        return TVG_OK;
+    m = d->n_off = off_plane(d, x1, x2, tq * tq);
+    memset(d->support, 0, n);
+    d->n_support = search_epipole(d, x1, x2, m, NULL, t * t, &rng, d->e2, d->support);
+    skew_times(d->e2, d->H, d->F);
+    tvg__unit_norm(d->F, 9);
+    if (d->n_support < TVG__OFF_MIN) {
+        d->verdict = TVG__DG_NO_PARALLAX;
+        return TVG_OK;
+    }
+    memset(d->rival, 0, n);
+    d->n_rival = search_epipole(d, x1, x2, m, d->support, t * t, &rng, e_rival, d->rival);
+    if ((double)d->n_rival >= TVG__RIVAL_RATIO * (double)d->n_support) {
+        d->verdict = TVG__DG_AMBIGUOUS;
+        return TVG_OK;
+    }
+    if (consensus_support(d, x1, x2, m, F, t * t) >= d->n_support) {
+        d->verdict = TVG__DG_AGREE;
+        return TVG_OK;
+    }
+    d->verdict = TVG__DG_REPLACED;
+    return TVG_OK;
+}

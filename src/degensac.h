@@ -1,0 +1,71 @@
+/* SPDX-License-Identifier: MIT */
+/* Dominant planes in the robust fundamental matrix (src/degensac.c), after Chum, Werner and
+   Matas, "Two-view geometry estimation unaffected by a dominant plane" (CVPR 2005). When most of
+   a consensus lies on one plane, any F compatible with that plane's homography H explains most
+   of it, and the score cannot tell a wrong epipole from the right one. The epipole is then
+   searched in the plane-and-parallax family F = [e2]x H, supported by the matches off the plane
+   only, and the data are judged ambiguous when nothing off the plane supports an epipole, or when
+   a second epipole, supported by other off-plane matches, has comparable support. All points and
+   thresholds are f0-normalised. */
+#ifndef TVG_DEGENSAC_H
+#define TVG_DEGENSAC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* The rule (documented in tvg.h; the tests check it). Plane membership is judged by the transfer
+   distance |x2 - H x1| in image 2, against t, the caller's threshold. */
+#define TVG__PLANE_FACTOR 2.0 /* on the plane: transfer distance below 2 t */
+#define TVG__PARALLAX_FACTOR                                                                       \
+  4.0 /* off the plane: transfer distance of at least 4 t (a smaller
+                                    parallax fits nearly every epipole within t) */
+#define TVG__PLANE_DOMINANT                                                                        \
+  0.5                   /* a consensus is plane-dominated when at least half of it is on
+                                    one plane */
+#define TVG__OFF_MIN 10 /* fewest off-plane matches that an epipole needs */
+#define TVG__RIVAL_RATIO                                                                           \
+  0.5 /* ambiguous when the rival has at least this fraction of the
+                                    support of the best epipole */
+
+enum tvg__degensac_verdict {
+    TVG__DG_PENDING = -1,    /* not analysed yet (set by tvg__degensac_init) */
+    TVG__DG_FREE = 0,        /* the consensus is not plane-dominated */
+    TVG__DG_AGREE = 1,       /* plane-dominated; the consensus's F has at least the off-plane
+                             support of the parallax's */
+    TVG__DG_REPLACED = 2,    /* plane-dominated; the parallax's F has more, and replaces it */
+    TVG__DG_NO_PARALLAX = 3, /* plane-dominated, and no epipole has TVG__OFF_MIN off-plane
+                                matches */
+    TVG__DG_AMBIGUOUS = 4    /* plane-dominated, and a rival epipole has comparable support */
+};
+
+/* Scratch and findings of one analysis; tvg__degensac_init allocates the scratch for n points. */
+typedef struct tvg__degensac {
+    size_t n;
+    unsigned char *plane, *support, *rival; /* n flags each */
+    size_t *off;                            /* indices of the off-plane matches */
+    double *lines;                          /* 3 per off-plane match: x2 x (H x1), unit normal */
+    double *g1, *g2;                        /* 2n each: gathered points */
+    int verdict;                            /* a tvg__degensac_verdict */
+    size_t n_consensus, n_plane, n_off, n_support, n_rival;
+    double H[9];  /* the plane, normalised */
+    double F[9];  /* the parallax's F = [e2]x H, normalised, unit norm */
+    double e2[3]; /* its epipole in image 2, unit */
+} tvg__degensac;
+
+/* A tvg status: TVG_OK or TVG_ENOMEM. tvg__degensac_free accepts a zeroed struct. */
+int tvg__degensac_init(tvg__degensac *d, size_t n);
+void tvg__degensac_free(tvg__degensac *d);
+
+/* Analyses the consensus (flags cons) of the normalised F over the n normalised pairs x1, x2 with
+   the caller's threshold t (normalised), drawing from the generator seeded by seed. Sets
+   d->verdict and the counts, and d->F for TVG__DG_AGREE and TVG__DG_REPLACED. Returns TVG_OK (a
+   plane that cannot be fitted is no plane). */
+int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, size_t n,
+                          const double F[9], const unsigned char *cons, double t, uint64_t seed);
+
+/* Squared Sampson distance of x1 -> x2 from F (normalised), (x2^T F x1)^2 / ((F x1)_1^2 +
+   (F x1)_2^2 + (F^T x2)_1^2 + (F^T x2)_2^2): the first-order joint distance of the pair to the
+   nearest pair that satisfies F exactly. HUGE_VAL when F x1 and F^T x2 both vanish. */
+double tvg__sampson_f(const double F[9], const double *x1, const double *x2);
+
+#endif /* TVG_DEGENSAC_H */
