@@ -475,6 +475,57 @@ TVG_API int tvg_fundamental_kcr(const double *p1, const double *p2, size_t n, co
 TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], double f0,
                                   double *err);
 
+/* ---- robust fundamental matrix --------------------------------------------------------------- */
+/**
+ * Robust fundamental matrix: sample consensus over minimal 7-point samples (the cubic
+ * det(F1 + a F2) = 0 of the sample's two-dimensional null space: one to three F per sample),
+ * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, near-best
+ * models locally refined by the 8-point algorithm on their inliers; then the inliers are refitted
+ * by maximum likelihood (TVG_FUNDAMENTAL_ML) and re-evaluated until the inlier set is stable.
+ *
+ * Dominant planes (after Chum, Werner and Matas, "Two-view geometry estimation unaffected by a
+ * dominant plane", CVPR 2005). When most matches lie on one plane, every F compatible with that
+ * plane's homography H explains them, and a wrong epipole can collect as much support as the true
+ * one. So the consensus of the best model is analysed before the refit, with t = opt->threshold:
+ *  - the plane: the homography compatible with F through three consensus matches that carries the
+ *    most consensus matches (transfer distance |x2 - H x1| below 2 t), refitted by least squares
+ *    on all matches within 2 t of it. The consensus is plane-dominated when at least half of it
+ *    lies on that plane; otherwise it is kept as it is.
+ *  - the parallax: the matches at least 4 t off the plane (a smaller parallax fits nearly every
+ *    epipole) each put the epipole e2 on the line through x2 and H x1; the epipole of
+ *    F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
+ *    samples and refined by least squares: its support S. Then the same search among the
+ *    off-plane matches not in S gives the best rival epipole, supported by other matches
+ *    (so it lies far from the first): its support R.
+ *  - TVG_EDEGENERATE when |S| < 10 (nothing off the plane supports any F: a planar scene, a pure
+ *    rotation) or |R| >= |S| / 2 (two epipoles far apart with comparable support: the data do not
+ *    decide). Otherwise the consensus stands if its F keeps at least half of S, and is replaced by
+ *    the matches within t / 2 of [e2]x H if not; the refit follows.
+ * Scene structure the rule cannot see (two planes and nothing else, each alone seeming planar) is
+ * handled by the consensus itself: the second plane's matches are the parallax of the first.
+ *
+ * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
+ * @param[in]  opt    robust options, or NULL for the defaults. threshold: pixels of Sampson
+ *                    distance from F (the first-order joint distance, both images); the default
+ *                    of tvg_robust_options_init (3 px) is meant for homographies, about 1 px
+ *                    suits SIFT matches. refine_method is not used (the refit is ML) but must
+ *                    still be a valid TVG_HOMOGRAPHY_* value, as the init function sets it.
+ * @param[in]  fopt   options of the refit (f0, ML iterations), or NULL for the defaults; f0 = 0
+ *                    chooses f0 from the data.
+ * @param[out] F      9 doubles as in tvg_fundamental_estimate: rank 2, unit norm, the entry of
+ *                    largest magnitude positive.
+ * @param[out] inlier_mask  n bytes (1 = inlier: Sampson distance from F below threshold), or NULL.
+ * @param[out] res    details, or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, bad options); TVG_ESIZE;
+ *         TVG_EDEGENERATE when no model is supported by at least 14 correspondences, or by the
+ *         dominant-plane rule above; TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK.
+ *         Deterministic for a given seed; no global state. Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
+                                   const tvg_robust_options *opt,
+                                   const tvg_fundamental_options *fopt, double F[9],
+                                   unsigned char *inlier_mask, tvg_robust_result *res);
+
 #ifdef __cplusplus
 }
 #endif

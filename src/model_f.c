@@ -1,0 +1,137 @@
+/* SPDX-License-Identifier: MIT */
+/* The fundamental matrix as a model of the sample consensus: 7-point samples (up to three F
+   each), the Sampson distance for scoring, the 8-point algorithm for local optimisation, and
+   maximum likelihood for the final refit, preceded once by the dominant-plane analysis of
+   src/degensac.c. Models are f0-normalised F (x2n^T F x1n = 0, xn = (x / f0, y / f0, 1)). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "consensus.h"
+#include "degensac.h"
+#include "fmatrix.h"
+#include "model_f.h"
+#include "seven_point.h"
+#include "tvg.h"
+
+/* A model has at least this many inliers: twice a minimal sample, as for the homography. */
+#define MIN_SUPPORT 14
+/* Two points of a sample closer than this (squared, relative to the points' mean squared spread)
+   coincide: the seven constraints are then dependent. */
+#define SAMPLE_COINCIDE 1e-12
+
+static int coincide(const double *s, double scale2)
+{
+    int a, b;
+    for (a = 0; a < 7; a++)
+        for (b = a + 1; b < 7; b++) {
+            const double dx = s[2 * a] - s[2 * b], dy = s[2 * a + 1] - s[2 * b + 1];
+            if (!(dx * dx + dy * dy > SAMPLE_COINCIDE * scale2))
+                return 1;
+        }
+    return 0;
+}
+
+static int degenerate(const tvg__consensus *c, const double *s1, const double *s2)
+{
+    return coincide(s1, c->scale2) || coincide(s2, c->scale2);
+}
+
+static int solve(const double *s1, const double *s2, double *models)
+{
+    return tvg__seven_point(s1, s2, models);
+}
+
+static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
+}
+
+/* F by method on the points of mask: pixel F, and the normalised Fn. */
+static int fit_mask(const tvg__consensus *c, const unsigned char *mask, int method, double F[9],
+                    double Fn[9])
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    const size_t m = tvg__consensus_gather(c, mask);
+    int st;
+    if (m < 8)
+        return TVG_EDEGENERATE;
+    st = tvg__fundamental_fit(c->g1, c->g2, m, method, &ctx->fopt, F, NULL, NULL);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+static int fit(const tvg__consensus *c, const unsigned char *mask, double *Fn)
+{
+    double F[9];
+    return fit_mask(c, mask, TVG_FUNDAMENTAL_8POINT, F, Fn);
+}
+
+int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
+{
+    int st;
+    memset(s, 0, sizeof *s);
+    s->mask = malloc(n);
+    st = tvg__degensac_init(&s->dg, n);
+    if (st == TVG_OK && !s->mask)
+        st = TVG_ENOMEM;
+    return st;
+}
+
+void tvg__model_f_state_free(tvg__model_f_state *s)
+{
+    tvg__degensac_free(&s->dg);
+    free(s->mask);
+    s->mask = NULL;
+}
+
+/* The dominant-plane analysis decides, once, whether the consensus of the best model stands, is
+   replaced by the plane-and-parallax consensus, or the data do not decide F (TVG_EDEGENERATE). */
+static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    tvg__degensac *dg = &s->dg;
+    size_t i;
+    tvg__degensac_analyse(dg, c->x1, c->x2, c->n, c->best, s->mask, sqrt(c->t2), ctx->seed);
+    if (dg->verdict == TVG__DG_NO_PARALLAX || dg->verdict == TVG__DG_AMBIGUOUS)
+        return TVG_EDEGENERATE;
+    if (dg->verdict == TVG__DG_REPLACED)
+        for (i = 0; i < c->n; i++)
+            s->mask[i] = tvg__sampson_f(dg->F, c->x1 + 2 * i, c->x2 + 2 * i) < c->t2;
+    return TVG_OK;
+}
+
+/* The refit is on the matches within the full threshold of the previous model (the best model at
+   first), not on the engine's tighter scoring set: maximum likelihood on a set truncated at about
+   one noise sigma confirms the model it was cut by (measured on the dominant-plane scenes of the
+   tests, 1 px threshold and sigma 0.5 px: the off-plane matches that disagreed with the epipole
+   were dropped, and the epipole stayed off). The engine's mask decides only when to stop. */
+static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, double *d2)
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    tvg__model_f_state *s = ctx->state;
+    double Fp[9], Fn[9];
+    size_t i;
+    int st = TVG_OK;
+    (void)mask;
+    residuals(s->refits == 0 ? c->best : s->last, c->x1, c->x2, c->n, d2);
+    for (i = 0; i < c->n; i++)
+        s->mask[i] = d2[i] < c->t2;
+    if (s->refits == 0)
+        st = plane_check(c, s);
+    s->refits++;
+    if (st == TVG_OK)
+        st = fit_mask(c, s->mask, TVG_FUNDAMENTAL_ML, Fp, Fn);
+    if (st != TVG_OK)
+        return st;
+    residuals(Fn, c->x1, c->x2, c->n, d2);
+    memcpy(s->last, Fn, sizeof Fn);
+    memcpy(F, Fp, sizeof Fp);
+    return TVG_OK;
+}
+
+const tvg__model tvg__model_fundamental = {7,         MIN_SUPPORT, degenerate, solve,
+                                           residuals, fit,         refit};
