@@ -499,10 +499,8 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  *    (so it lies far from the first): its support R.
  *  - TVG_EDEGENERATE when |S| < 10 (nothing off the plane supports any F: a planar scene, a pure
  *    rotation) or |R| >= |S| / 2 (two epipoles far apart with comparable support: the data do not
- *    decide). Otherwise the consensus stands if its F keeps at least half of S, and is replaced by
- *    the matches within t / 2 of [e2]x H if not; the refit follows.
- * Scene structure the rule cannot see (two planes and nothing else, each alone seeming planar) is
- * handled by the consensus itself: the second plane's matches are the parallax of the first.
+ *    decide). Otherwise the consensus stands if its F has at least |S| off-plane matches within
+ *    t, and is replaced by the matches within t of [e2]x H if not; the refit follows.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
  * @param[in]  opt    robust options, or NULL for the defaults. threshold: pixels of Sampson
@@ -525,6 +523,39 @@ TVG_API int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
                                    const tvg_robust_options *opt,
                                    const tvg_fundamental_options *fopt, double F[9],
                                    unsigned char *inlier_mask, tvg_robust_result *res);
+
+/* ---- relative pose of calibrated cameras ----------------------------------------------------- */
+/**
+ * The relative pose of two calibrated cameras from their F: the essential matrix, and the
+ * rotation R and translation direction t of camera 2, P1 = K1 [I | 0], P2 = K2 [R | t], so that
+ * tvg_triangulate_optimal(P1, P2, ...) can follow.
+ *
+ * K2^T F K1 is projected onto the essential matrices (the nearest in the Frobenius norm up to
+ * scale: singular values (1, 1, 0)); of its four decompositions (R = U W V^T or U W^T V^T,
+ * t = +-u3; Hartley and Zisserman, Multiple View Geometry, 2nd ed., sec. 9.6) the one is
+ * returned that puts the most pairs in front of both cameras, the pairs first moved optimally
+ * (TVG_CORRECT_OPTIMAL, default options) onto the essential matrix's F = K2^-T E K1^-1, so that
+ * their rays meet and each depth is exact. Pairs whose rays are parallel (at infinity, or on the
+ * baseline) count for no candidate.
+ *
+ * @param[in]  F      9 doubles, (x2, y2, 1) F (x1, y1, 1)^T = 0, pixels, any scale, rank 2 (an F
+ *                    of rank 3 is projected with E).
+ * @param[in]  K1,K2  9 doubles each, row-major camera matrices (pixels), invertible.
+ * @param[in]  p1,p2  n points each, interleaved, pixels: the matches that vote for a candidate.
+ * @param[in]  n      >= 1.
+ * @param[out] E      9 doubles: E = [t]x R / sqrt(2), unit Frobenius norm, x2n^T E x1n = 0 for
+ *                    xn = K^-1 (x, y, 1).
+ * @param[out] R      9 doubles, row-major rotation (det +1).
+ * @param[out] t      3 doubles, unit norm: the translation direction (the scale is not
+ *                    determined by two views); camera 2's centre is -R^T t.
+ * @param[out] n_front  the pairs in front of both cameras for (R, t), or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL F/K1/K2/p1/p2/E/R/t, n = 0, NaN/Inf, a singular K, a zero F);
+ *         TVG_EDEGENERATE (K2^T F K1 of rank below 2, or no pair in front for any candidate);
+ *         TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK. Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_relative_pose(const double F[9], const double K1[9], const double K2[9],
+                              const double *p1, const double *p2, size_t n, double E[9],
+                              double R[9], double t[3], size_t *n_front);
 
 #ifdef __cplusplus
 }

@@ -14,6 +14,7 @@ int main(void)
     srunner_add_suite(sr, robust_suite());
     srunner_add_suite(sr, seven_point_suite());
     srunner_add_suite(sr, fundamental_robust_suite());
+    srunner_add_suite(sr, pose_suite());
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);

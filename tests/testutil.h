@@ -16,6 +16,7 @@ Suite *edges_suite(void);
 Suite *robust_suite(void);
 Suite *seven_point_suite(void);
 Suite *fundamental_robust_suite(void);
+Suite *pose_suite(void);
 
 /* ---- ref_homography.c: the literal 9x9 formulas of SPEC.md section 1, in pixels with f0 ----- */
 void ref_xi(const double p[4], double f0, double xi[3][9]);
