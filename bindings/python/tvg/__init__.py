@@ -15,6 +15,7 @@ from importlib import metadata
 from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, CorrectMethod, HomographyMethod, Status,
                   TvgError, correct_matches, fundamental_from_cameras, homography,
                   homography_error, homography_kcr, homography_robust, triangulate, version)
+from .api import fundamental_robust, relative_pose
 
 
 def _installed_version():
@@ -32,3 +33,4 @@ __all__ = ["TvgError", "Status", "HomographyMethod", "CorrectMethod", "homograph
            "homography_robust", "homography_kcr", "homography_error", "correct_matches",
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
            "CORRECT_METHODS", "__version__"]
+__all__ += ["fundamental_robust", "relative_pose"]

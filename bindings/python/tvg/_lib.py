@@ -155,6 +155,23 @@ PROTOTYPES = {
     "tvg_fundamental_from_cameras": (ctypes.c_int, [_arr(2), _arr(2), _out(2)]),
 }
 
+
+
+# ---- robust fundamental matrix and relative pose (tvg 0.2) ----
+class FundamentalOptions(ctypes.Structure):
+    _fields_ = [("struct_size", ctypes.c_uint32), ("max_iter", ctypes.c_int32),
+                ("f0", ctypes.c_double), ("tol", ctypes.c_double)]
+
+
+PROTOTYPES.update({
+    "tvg_fundamental_options_init": (None, [ctypes.POINTER(FundamentalOptions)]),
+    "tvg_fundamental_robust": (ctypes.c_int, [_arr(2), _arr(2), _sz, ctypes.POINTER(RobustOptions),
+                                              ctypes.POINTER(FundamentalOptions), _out(2),
+                                              ctypes.c_void_p, ctypes.POINTER(RobustResult)]),
+    "tvg_relative_pose": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _arr(2), _arr(2), _sz,
+                                         _out(2), _out(2), _out(1), ctypes.POINTER(_sz)]),
+})
+
 for _name, (_res, _args) in PROTOTYPES.items():
     _f = getattr(lib, _name)
     _f.restype = _res
@@ -192,3 +209,7 @@ def robust_options():
 
 def robust_result():
     return _checked(RobustResult, lib.tvg_robust_result_init)
+
+
+def fundamental_options():
+    return _checked(FundamentalOptions, lib.tvg_fundamental_options_init)

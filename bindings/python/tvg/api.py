@@ -207,3 +207,43 @@ def triangulate(P1, P2, p1, p2, method="optimal", f0=None):
     _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CorrectMethod, method),
                                             ctypes.byref(opt), X, None, None))
     return X
+
+
+# ---- robust fundamental matrix and relative pose (tvg 0.2) ----
+def fundamental_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None, f0=None,
+                       max_iter=None, full_output=False):
+    """Robust F (3, 3), (x2, y2, 1) F (x1, y1, 1)^T = 0, rank 2, unit norm, and the inlier mask
+    (n,) bool, from (n, 2) point arrays (n >= 8); threshold in pixels of Sampson distance (None:
+    the library's default, 3 px, meant for homographies; about 1 px suits SIFT matches). Raises
+    TvgError(EDEGENERATE) when the data do not decide F (a dominant plane without parallax, or two
+    epipoles with comparable support: see tvg.h). With full_output also (trials, n_inliers,
+    inlier_rms). Options left None take the library's defaults (f0 None: chosen from the
+    data)."""
+    a, b = _pair(p1, p2)
+    opt = _options(_lib.robust_options, threshold=threshold, confidence=confidence,
+                   max_trials=max_trials, seed=seed)
+    fopt = _options(_lib.fundamental_options, f0=f0, max_iter=max_iter)
+    res = _lib.robust_result()
+    F = np.empty((3, 3))
+    mask = np.zeros(a.shape[0], dtype=np.uint8)
+    _check(_lib.lib.tvg_fundamental_robust(a, b, a.shape[0], ctypes.byref(opt),
+                                           ctypes.byref(fopt), F,
+                                           mask.ctypes.data_as(ctypes.c_void_p),
+                                           ctypes.byref(res)))
+    if full_output:
+        return F, mask.astype(bool), (res.trials, res.n_inliers, res.inlier_rms)
+    return F, mask.astype(bool)
+
+
+def relative_pose(F, K1, K2, p1, p2, full_output=False):
+    """(E, R, t) of calibrated cameras from F and the camera matrices K1, K2 (3, 3): E (3, 3) =
+    [t]x R / sqrt(2), R (3, 3) a rotation, t (3,) unit, with P1 = K1 [I | 0], P2 = K2 [R | t] the
+    decomposition that puts the most of the (optimally corrected) matches p1, p2 in front of both
+    cameras. With full_output also that count."""
+    a, b = _pair(p1, p2)
+    E, R, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
+    n_front = ctypes.c_size_t(0)
+    _check(_lib.lib.tvg_relative_pose(_matrix(F, (3, 3), "F"), _matrix(K1, (3, 3), "K1"),
+                                      _matrix(K2, (3, 3), "K2"), a, b, a.shape[0], E, R, t,
+                                      ctypes.byref(n_front)))
+    return (E, R, t, n_front.value) if full_output else (E, R, t)
