@@ -489,14 +489,14 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * one. So the consensus of the best model is analysed before the refit, with t = opt->threshold:
  *  - the plane: the homography compatible with F through three consensus matches that carries the
  *    most consensus matches (transfer distance |x2 - H x1| below 2 t), refitted by least squares
- *    on all matches within 2 t of it. The consensus is plane-dominated when at least half of it
+ *    on all matches within 2 t of it. The consensus is plane-dominated when at least 30 % of it
  *    lies on that plane; otherwise it is kept as it is.
  *  - the parallax: the matches at least 4 t off the plane (a smaller parallax fits nearly every
  *    epipole) each put the epipole e2 on the line through x2 and H x1; the epipole of
  *    F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
- *    samples and refined by least squares: its support S. Then the same search among the
- *    off-plane matches not in S gives the best rival epipole, supported by other matches
- *    (so it lies far from the first): its support R.
+ *    samples and refined by least squares: its support S. Then the same search for a rival
+ *    epipole, supported mostly by other matches (at least half of its support not in S, so that
+ *    it lies far from the first), gives the rival's support R.
  *  - TVG_EDEGENERATE when |S| < 10 (nothing off the plane supports any F: a planar scene, a pure
  *    rotation) or |R| >= |S| / 2 (two epipoles far apart with comparable support: the data do not
  *    decide). Otherwise the consensus stands if its F has at least |S| off-plane matches within

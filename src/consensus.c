@@ -173,7 +173,9 @@ static double trials_needed(double w, int sample_size, double confidence)
         return 1;
     if (p <= 0)
         return HUGE_VAL;
-    return log(1 - confidence) / log(1 - p);
+    /* log1p: for a 7-point sample at a low first inlier ratio p underflows 1 - p to 1, and the
+       bound would be -inf, ending the search after one trial */
+    return log(1 - confidence) / log1p(-p);
 }
 
 /* ---- the search ----------------------------------------------------------------------------- */

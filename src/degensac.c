@@ -3,8 +3,8 @@
    Geometry, 2nd ed., sec. 13.2-13.3). With H the homography of a plane, every F = [e2]x H explains
    the plane; a match (x1, x2) off it says only that e2 lies on the line through x2 and H x1. So
    the epipole is found from the off-plane matches alone, by 2-point samples (two lines meet in
-   e2), and a second search among the off-plane matches that do not support the first epipole
-   measures how well the data decide between epipoles. */
+   e2), and a second search for a rival epipole, supported mostly by other off-plane matches,
+   measures how well the data decide: a rival of comparable support means they do not. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -260,21 +260,31 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
     return m;
 }
 
-/* The off-plane matches among the m of `use` (NULL: all) within t of F = [e]x H: their count. */
+/* The off-plane matches within t of F = [e]x H: their count, and in *own how many of them are
+   not flagged in `against` (NULL: all of them). */
 static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                              const double e[3], const unsigned char *excluded, double t2,
-                              double F[9], unsigned char *flag)
+                              const double e[3], const unsigned char *against, double t2,
+                              double F[9], unsigned char *flag, size_t *own)
 {
     size_t k, count = 0;
     skew_times(e, d->H, F);
+    *own = 0;
     for (k = 0; k < m; k++) {
         const size_t i = d->off[k];
-        const int in = !(excluded && excluded[k]) && tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+        const int in = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
         if (flag)
             flag[k] = (unsigned char)in;
         count += (size_t)in;
+        *own += (size_t)(in && !(against && against[k]));
     }
     return count;
+}
+
+/* A rival must be supported mostly by matches of its own: at least half of its support is not
+   the best epipole's. Epipoles near each other share their support and are one answer. */
+static int admissible(size_t count, size_t own, const unsigned char *against)
+{
+    return !against || 2 * own >= count;
 }
 
 /* The epipole minimising the linearised Sampson cost of the supporting lines: the smallest
@@ -305,23 +315,21 @@ static int refit_epipole(const tvg__degensac *d, const double *x1, const double 
     return smallest_eigenvector3(S, e);
 }
 
-/* The best-supported epipole of the off-plane matches not `excluded`: 2-point samples, then
-   reweighted least squares on the winner's support. Returns its support; e and flag (the
-   support, per off-plane match) are written when it is nonzero. */
+/* The best-supported epipole of the off-plane matches (an admissible rival of `against` when
+   that is not NULL): 2-point samples, then reweighted least squares on the winner's support.
+   Returns its support; e and flag (the support, per off-plane match) are written when it is
+   nonzero. */
 static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                             const unsigned char *excluded, double t2, uint64_t *rng, double e[3],
+                             const unsigned char *against, double t2, uint64_t *rng, double e[3],
                              unsigned char *flag)
 {
-    size_t *cand = d->off + d->n, nc = 0, k, best = 0;
+    size_t best = 0, own;
     double F[9], need = PARALLAX_TRIALS;
     int trial, round;
-    for (k = 0; k < m; k++)
-        if (!(excluded && excluded[k]))
-            cand[nc++] = k;
-    if (nc < 2)
+    if (m < 2)
         return 0;
     for (trial = 0; trial < PARALLAX_TRIALS && trial < need; trial++) {
-        const size_t a = cand[below(rng, nc)], b = cand[below(rng, nc)];
+        const size_t a = below(rng, m), b = below(rng, m);
         double c[3];
         size_t count;
         if (a == b)
@@ -329,29 +337,29 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         cross(d->lines + 3 * a, d->lines + 3 * b, c);
         if (!(tvg__unit_norm(c, 3) > 0))
             continue;
-        count = epipole_support(d, x1, x2, m, c, excluded, t2, F, NULL);
-        if (count > best) {
-            const double w = (double)count / (double)nc;
+        count = epipole_support(d, x1, x2, m, c, against, t2, F, NULL, &own);
+        if (count > best && admissible(count, own, against)) {
+            const double w = (double)count / (double)m;
             best = count;
             memcpy(e, c, sizeof c);
-            need = w < 1 ? log(1 - PARALLAX_CONFIDENCE) / log(1 - w * w) : 1;
+            need = w < 1 ? log(1 - PARALLAX_CONFIDENCE) / log1p(-w * w) : 1;
         }
     }
     if (best == 0)
         return 0;
-    epipole_support(d, x1, x2, m, e, excluded, t2, F, flag);
+    epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
     for (round = 0; round < EPIPOLE_REFITS; round++) {
         double er[3];
         size_t count;
         memcpy(er, e, sizeof er);
         if (!refit_epipole(d, x1, x2, m, flag, er))
             break;
-        count = epipole_support(d, x1, x2, m, er, excluded, t2, F, NULL);
-        if (count < best)
+        count = epipole_support(d, x1, x2, m, er, against, t2, F, NULL, &own);
+        if (count < best || !admissible(count, own, against))
             break;
         best = count;
         memcpy(e, er, sizeof er);
-        epipole_support(d, x1, x2, m, e, excluded, t2, F, flag);
+        epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
     }
     return best;
 }

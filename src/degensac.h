@@ -15,17 +15,17 @@
 
 /* The rule (documented in tvg.h; the tests check it). Plane membership is judged by the transfer
    distance |x2 - H x1| in image 2, against t, the caller's threshold. */
-#define TVG__PLANE_FACTOR 2.0 /* on the plane: transfer distance below 2 t */
-#define TVG__PARALLAX_FACTOR                                                                       \
-  4.0 /* off the plane: transfer distance of at least 4 t (a smaller
-                                    parallax fits nearly every epipole within t) */
-#define TVG__PLANE_DOMINANT                                                                        \
-  0.5                   /* a consensus is plane-dominated when at least half of it is on
-                                    one plane */
-#define TVG__OFF_MIN 10 /* fewest off-plane matches that an epipole needs */
-#define TVG__RIVAL_RATIO                                                                           \
-  0.5 /* ambiguous when the rival has at least this fraction of the
-                                    support of the best epipole */
+/* On the plane: transfer distance below 2 t. */
+#define TVG__PLANE_FACTOR 2.0
+/* Off the plane: transfer distance of at least 4 t (a smaller parallax fits nearly every epipole
+   within t). */
+#define TVG__PARALLAX_FACTOR 4.0
+/* A consensus is plane-dominated when at least this fraction of it is on one plane. */
+#define TVG__PLANE_DOMINANT 0.3
+/* The fewest off-plane matches that an epipole needs. */
+#define TVG__OFF_MIN 10
+/* Ambiguous when a rival has at least this fraction of the support of the best epipole. */
+#define TVG__RIVAL_RATIO 0.5
 
 enum tvg__degensac_verdict {
     TVG__DG_PENDING = -1,    /* not analysed yet (set by tvg__degensac_init) */
