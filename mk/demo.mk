@@ -6,7 +6,7 @@ $(eval $(call program,$(B)/demo/fig3,demo/fig3.c))
 $(eval $(call program,$(B)/demo/triangulation,demo/triangulation.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 $(eval $(call program,$(B)/demo/panorama,examples/panorama.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 $(eval $(call program,$(B)/demo/fundamental,demo/fundamental.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
-BENCH := bench_homography bench_triangulation bench_robust
+BENCH := bench_homography bench_triangulation bench_robust bench_fundamental_robust
 $(foreach b,$(BENCH),$(eval $(call program,$(B)/bench/$(b),bench/$(b).cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS))))
 
 demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in build/demo/)
@@ -30,3 +30,5 @@ bench: deps ## time tvg against OpenCV on the same data
 	$(RUN) $(B)/bench/bench_triangulation
 	@echo
 	$(RUN) $(B)/bench/bench_robust $(OPENCV_DATA)
+	@echo
+	$(RUN) $(B)/bench/bench_fundamental_robust $(OPENCV_DATA)

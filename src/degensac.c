@@ -15,7 +15,9 @@
 #include "small.h"
 #include "tvg.h"
 
-#define PLANE_TRIALS 200     /* 3-point samples for the plane of a consensus */
+/* 3-point samples for the plane of a consensus: a fixed count, as stopping at the confidence of
+   the first good plane missed the dominant plane on 2 of the 13 stereo pairs of the demo */
+#define PLANE_TRIALS 200
 #define PLANE_REFITS 2       /* least-squares refits of the plane on its members */
 #define PARALLAX_TRIALS 1000 /* 2-point samples of the epipole, at most */
 #define PARALLAX_CONFIDENCE 0.999

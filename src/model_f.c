@@ -10,8 +10,10 @@
 #include "consensus.h"
 #include "degensac.h"
 #include "fmatrix.h"
+#include "linalg.h"
 #include "model_f.h"
 #include "seven_point.h"
+#include "small.h"
 #include "tvg.h"
 
 /* A model has at least this many inliers: twice a minimal sample, as for the homography. */
@@ -74,7 +76,8 @@ int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
 {
     int st;
     memset(s, 0, sizeof *s);
-    s->mask = malloc(n);
+    s->mask = malloc(2 * n);
+    s->prev = s->mask ? s->mask + n : NULL;
     st = tvg__degensac_init(&s->dg, n);
     if (st == TVG_OK && !s->mask)
         st = TVG_ENOMEM;
@@ -85,7 +88,23 @@ void tvg__model_f_state_free(tvg__model_f_state *s)
 {
     tvg__degensac_free(&s->dg);
     free(s->mask);
-    s->mask = NULL;
+    s->mask = s->prev = NULL;
+}
+
+/* The nearest rank-2 F (Frobenius), F - F v3 v3^T for the smallest right singular vector v3: the
+   plane analysis needs the epipole, and a sample's 7-point F is of rank 2 only to rounding. */
+static int rank2(const double Fin[9], double F[9])
+{
+    double s[3], vt[9], Fv[3];
+    int i, j, st = tvg__svd_small(Fin, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    for (i = 0; i < 3; i++)
+        Fv[i] = Fin[3 * i] * vt[6] + Fin[3 * i + 1] * vt[7] + Fin[3 * i + 2] * vt[8];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] = Fin[3 * i + j] - Fv[i] * vt[6 + j];
+    return TVG_OK;
 }
 
 /* The dominant-plane analysis decides, once, whether the consensus of the best model stands, is
@@ -94,8 +113,12 @@ static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
 {
     const tvg__model_f_ctx *ctx = c->model_ctx;
     tvg__degensac *dg = &s->dg;
+    double F[9];
     size_t i;
-    tvg__degensac_analyse(dg, c->x1, c->x2, c->n, c->best, s->mask, sqrt(c->t2), ctx->seed);
+    int st = rank2(c->best, F);
+    if (st != TVG_OK)
+        return st;
+    tvg__degensac_analyse(dg, c->x1, c->x2, c->n, F, s->mask, sqrt(c->t2), ctx->seed);
     if (dg->verdict == TVG__DG_NO_PARALLAX || dg->verdict == TVG__DG_AMBIGUOUS)
         return TVG_EDEGENERATE;
     if (dg->verdict == TVG__DG_REPLACED)
@@ -122,13 +145,22 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, 
         s->mask[i] = d2[i] < c->t2;
     if (s->refits == 0)
         st = plane_check(c, s);
+    if (st != TVG_OK)
+        return st;
+    /* the same matches as the last refit give the same ML fit: reuse it */
+    if (s->refits > 0 && memcmp(s->mask, s->prev, c->n) == 0) {
+        residuals(s->last, c->x1, c->x2, c->n, d2);
+        memcpy(F, s->last_pixels, sizeof s->last_pixels);
+        return TVG_OK;
+    }
     s->refits++;
-    if (st == TVG_OK)
-        st = fit_mask(c, s->mask, TVG_FUNDAMENTAL_ML, Fp, Fn);
+    st = fit_mask(c, s->mask, TVG_FUNDAMENTAL_ML, Fp, Fn);
     if (st != TVG_OK)
         return st;
     residuals(Fn, c->x1, c->x2, c->n, d2);
+    memcpy(s->prev, s->mask, c->n);
     memcpy(s->last, Fn, sizeof Fn);
+    memcpy(s->last_pixels, Fp, sizeof Fp);
     memcpy(F, Fp, sizeof Fp);
     return TVG_OK;
 }

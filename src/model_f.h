@@ -15,9 +15,11 @@
    TVG__DG_PENDING until then), and the last refitted model with the inliers it is refitted on. */
 typedef struct tvg__model_f_state {
     tvg__degensac dg;
-    double last[9];      /* normalised */
-    int refits;          /* refits so far */
-    unsigned char *mask; /* n flags */
+    double last[9];        /* normalised */
+    double last_pixels[9]; /* the same, as returned */
+    int refits;            /* ML fits so far */
+    unsigned char *mask;   /* n flags: the matches of this refit */
+    unsigned char *prev;   /* n flags: those of the last ML fit */
 } tvg__model_f_state;
 
 /* A tvg status: TVG_OK or TVG_ENOMEM. tvg__model_f_state_free accepts what init left. */

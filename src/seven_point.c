@@ -116,7 +116,7 @@ static int normalise(const double *x, double *y, double T[9])
     mx /= NPTS;
     my /= NPTS;
     for (i = 0; i < NPTS; i++)
-        d += hypot(x[2 * i] - mx, x[2 * i + 1] - my);
+        d += sqrt((x[2 * i] - mx) * (x[2 * i] - mx) + (x[2 * i + 1] - my) * (x[2 * i + 1] - my));
     if (!(d > 0))
         return 0;
     s = 1.4142135623730951 * NPTS / d;

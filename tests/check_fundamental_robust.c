@@ -45,9 +45,9 @@ static int compare_doubles(const void *a, const void *b)
 
 /* Dominant planes of 60-90 % of the inliers, 10-50 % outliers: TVG_OK never with a wrong F, on
    most scenes (the rule must not give up on data that decide), and at the accuracy of right_f in
-   the median. Measured (this seed): 36 of 36 TVG_OK; the worst two, at 50 % outliers, 0.57 and
-   1.03 px off-plane RMS: two to four outliers within the threshold but hundreds of pixels off the
-   plane outweigh the off-plane inliers' small parallax in the epipole. */
+   the median. Measured (this seed): 36 of 36 TVG_OK, median off-plane RMS 0.125 px; the worst
+   two, at 50 % outliers, 0.57 and 1.03 px: a few outliers within the threshold but hundreds of
+   pixels off the plane outweigh the off-plane inliers' small parallax in the epipole. */
 START_TEST(test_robust_dominant_plane_right_or_degenerate)
 {
     static const double plane[] = {0.6, 0.75, 0.9}, outliers[] = {0.1, 0.3, 0.5};
