@@ -10,9 +10,11 @@
 //    the SIFT matches are undistorted with them.
 // Error of an F against the truth: the RMS distance, in image 2, between points of the true
 // epipolar lines of a 10 x 10 grid of image 1 and the estimated lines (px). Wrong: above 10 px.
-// Usage: fundamental DATA_DIR OUT_DIR
+// Usage: fundamental DATA_DIR OUT_DIR [SEEDS]: with SEEDS, tvg also runs with seeds 0..SEEDS-1 on
+// every pair with a true F, and the counts over all runs are printed.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -182,7 +184,7 @@ void report(const char *who, const Outcome &o, const Pair &pr, cv::Size size, in
     (void)size;
 }
 
-Outcome run_tvg(const Matches &m)
+Outcome run_tvg(const Matches &m, uint64_t seed = 0)
 {
     Outcome o;
     double F[9];
@@ -191,6 +193,7 @@ Outcome run_tvg(const Matches &m)
     tvg_robust_options_init(&opt);
     tvg_robust_result_init(&res);
     opt.threshold = THRESHOLD;
+    opt.seed = seed;
     o.mask.resize(m.p1.size());
     o.status = tvg_fundamental_robust(&m.p1[0].x, &m.p2[0].x, m.p1.size(), &opt, nullptr, F,
                                       o.mask.data(), &res);
@@ -386,7 +389,8 @@ int main(int argc, char **argv)
                 pairs.push_back(p);
             }
     }
-    int right[3] = {0}, wrong[3] = {0}, refused[3] = {0};
+    const int seeds = argc > 3 ? std::atoi(argv[3]) : 0;
+    int right[3] = {0}, wrong[3] = {0}, refused[3] = {0}, sr = 0, sw = 0, sd = 0;
     const char *names[3] = {"tvg_fundamental_robust", "cv FM_RANSAC", "cv USAC_MAGSAC"};
     for (const auto &pr : pairs) {
         const cv::Mat a = cv::imread(data + "/" + pr.a), b = cv::imread(data + "/" + pr.b);
@@ -407,6 +411,15 @@ int main(int argc, char **argv)
         }
         if (pr.has_k)
             pipelines(pr, m, o[0], o[1]);
+        for (int k = 0; pr.has_truth && k < seeds; k++) {
+            const Outcome t = run_tvg(m, (uint64_t)k);
+            if (t.status != TVG_OK)
+                sd++;
+            else if (f_error(t.F, pr.Ft, a.size()) > WRONG_PX)
+                sw++;
+            else
+                sr++;
+        }
         if (pr.name == "aloe" || pr.name == "leuven" || pr.name == "stereo 01")
             picture(a, b, m, o[0],
                     out + "/fundamental_" + (pr.name == "stereo 01" ? "stereo01" : pr.name) +
@@ -416,5 +429,8 @@ int main(int argc, char **argv)
                 WRONG_PX);
     for (int k = 0; k < 3; k++)
         std::printf("  %-22s %2d / %2d / %2d\n", names[k], right[k], wrong[k], refused[k]);
+    if (seeds > 0)
+        std::printf("  tvg_fundamental_robust, seeds 0-%d on every pair: %d / %d / %d\n", seeds - 1,
+                    sr, sw, sd);
     return 0;
 }

@@ -17,7 +17,7 @@ demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in buil
 	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
 	$(RUN) $(B)/demo/panorama $(OPENCV_DATA) $(B)/demo --seeds 10
 	$(MAKE) $(B)/demo/fundamental
-	$(RUN) $(B)/demo/fundamental $(OPENCV_DATA) $(B)/demo
+	$(RUN) $(B)/demo/fundamental $(OPENCV_DATA) $(B)/demo 10
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
 	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png $(B)/demo/panorama_graf.png" \
 	  "$(B)/demo/box_in_scene.png $(B)/demo/fundamental_aloe.png $(B)/demo/fundamental_leuven.png" \

@@ -4,7 +4,7 @@
 # for FUZZ_SECONDS. A crash leaves its input in build/fuzz/: fix it, then add it to the corpus.
 .PHONY: fuzz fuzz-replay fuzz-run
 
-FUZZ_TARGETS := homography correct
+FUZZ_TARGETS := homography correct robustf
 FUZZ_CC ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_FLAGS := -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
