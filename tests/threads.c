@@ -77,6 +77,25 @@ static void work(job *jb)
     *s++ = tvg_triangulate_optimal(st.P1, st.P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, &co, o, NULL,
                                    NULL);
     o += 4 * SIM_N;
+    {
+        /* the grid is planar: the robust F meets its dominant-plane rule */
+        tvg_robust_options ro;
+        tvg_robust_result rr;
+        unsigned char mask[SIM_N];
+        double F[9], E[9], R[9], t[3];
+        size_t n_front = 0;
+        tvg_robust_options_init(&ro);
+        tvg_robust_result_init(&rr);
+        ro.seed = jb->seed;
+        ro.threshold = 2.0;
+        *s++ = tvg_fundamental_robust(p1, p2, SIM_N, &ro, NULL, F, mask, &rr);
+        *s++ = (int)rr.n_inliers + rr.trials;
+        *s++ = tvg_relative_pose(H, st.K, st.K, p1, p2, SIM_N, E, R, t, &n_front);
+        memcpy(o, R, sizeof R);
+        memcpy(o + 9, t, sizeof t);
+        o += 12;
+        *o++ = (double)n_front;
+    }
     *s++ = (int)strlen(tvg_strerror((int)(jb->seed % 8))) + (int)tvg_version_number();
     *o++ = (double)strlen(tvg_version_string());
 }
