@@ -165,5 +165,11 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, 
     return TVG_OK;
 }
 
-const tvg__model tvg__model_fundamental = {7,         MIN_SUPPORT, degenerate, solve,
-                                           residuals, fit,         refit};
+/* Designated: fields the engine may add later keep their defaults. */
+const tvg__model tvg__model_fundamental = {.sample_size = 7,
+                                           .min_support = MIN_SUPPORT,
+                                           .degenerate = degenerate,
+                                           .solve = solve,
+                                           .residuals = residuals,
+                                           .fit = fit,
+                                           .refit = refit};
