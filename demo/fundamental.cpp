@@ -411,15 +411,19 @@ int main(int argc, char **argv)
         }
         if (pr.has_k)
             pipelines(pr, m, o[0], o[1]);
+        std::string per_seed;
         for (int k = 0; pr.has_truth && k < seeds; k++) {
             const Outcome t = run_tvg(m, (uint64_t)k);
             if (t.status != TVG_OK)
-                sd++;
+                sd++, per_seed += '-';
             else if (f_error(t.F, pr.Ft, a.size()) > WRONG_PX)
-                sw++;
+                sw++, per_seed += 'W';
             else
-                sr++;
+                sr++, per_seed += 'R';
         }
+        if (!per_seed.empty())
+            std::printf("    tvg seeds 0-%d (R right, W WRONG, - refused): %s\n", seeds - 1,
+                        per_seed.c_str());
         if (pr.name == "aloe" || pr.name == "leuven" || pr.name == "stereo 01")
             picture(a, b, m, o[0],
                     out + "/fundamental_" + (pr.name == "stereo 01" ? "stereo01" : pr.name) +

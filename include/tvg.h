@@ -504,16 +504,22 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  *    most consensus matches (transfer distance |x2 - H x1| below 2 t), refitted by least squares
  *    on all matches within 2 t of it. The consensus is plane-dominated when at least 30 % of it
  *    lies on that plane; otherwise it is kept as it is.
- *  - the parallax: the matches at least 4 t off the plane (a smaller parallax fits nearly every
- *    epipole) each put the epipole e2 on the line through x2 and H x1; the epipole of
- *    F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
+ *  - the parallax: the matches at least 16 t off the plane (a smaller parallax fits a wide fan
+ *    of epipoles within t) each put the epipole e2 on the line through x2 and H x1; the epipole
+ *    of F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
  *    samples and refined by least squares: its support S. Then the same search for a rival
  *    epipole, supported mostly by other matches (at least half of its support not in S, so that
  *    it lies far from the first), gives the rival's support R.
- *  - TVG_EDEGENERATE when |S| < 10 (nothing off the plane supports any F: a planar scene, a pure
- *    rotation) or |R| >= |S| / 2 (two epipoles far apart with comparable support: the data do not
- *    decide). Otherwise the consensus stands if its F has at least |S| off-plane matches within
- *    t, and is replaced by the matches within t of [e2]x H if not; the refit follows.
+ *  - supports are counted in distinct points: matches whose points coincide (within 0.1 t in x
+ *    and y) in image 1, or in image 2, are one piece of evidence, and a support is the smaller of
+ *    its numbers of distinct points in image 1 and in image 2 (a keypoint matched by a row of
+ *    keypoints of the other image otherwise supports every epipole on that row's line).
+ *  - TVG_EDEGENERATE when S < 10 (nothing off the plane supports any F: a planar scene, a pure
+ *    rotation), or when the rival is comparable: R >= S / 2, or S - R < 3 sqrt(S + R) (the two
+ *    counts not apart by three standard deviations of their difference). Otherwise the consensus
+ *    stands if its F has at least S off-plane matches within t (counted the same way), and is
+ *    replaced by the matches within t of [e2]x H if not; the refit follows, from the matches
+ *    within t of that model.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
  * @param[in]  opt    robust options, or NULL for the defaults. threshold: pixels of Sampson

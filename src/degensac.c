@@ -262,23 +262,80 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
     return m;
 }
 
+/* ---- distinct points ------------------------------------------------------------------------ */
+struct tvg__dg_key {
+    double x, y;
+    size_t k;
+};
+
+static int by_x(const void *a, const void *b)
+{
+    const struct tvg__dg_key *p = a, *q = b;
+    return p->x < q->x ? -1 : p->x > q->x ? 1 : (p->k > q->k) - (p->k < q->k);
+}
+
+/* group[k]: the lowest off-plane index whose point (of x, image 1 or 2) is within `tol` of
+   match k's in both coordinates, found over a sort by x (chains of near points join). */
+static void group_points(tvg__degensac *d, const double *x, size_t m, double tol, size_t *group)
+{
+    size_t a, b;
+    for (a = 0; a < m; a++) {
+        d->keys[a].x = x[2 * d->off[a]];
+        d->keys[a].y = x[2 * d->off[a] + 1];
+        d->keys[a].k = a;
+        group[a] = a;
+    }
+    qsort(d->keys, m, sizeof *d->keys, by_x);
+    for (a = 0; a < m; a++)
+        for (b = a + 1; b < m && d->keys[b].x - d->keys[a].x <= tol; b++)
+            if (fabs(d->keys[b].y - d->keys[a].y) <= tol) {
+                size_t *ga = &group[d->keys[a].k], *gb = &group[d->keys[b].k];
+                const size_t g = *ga < *gb ? *ga : *gb;
+                *ga = *gb = g;
+            }
+    /* a chain's members point at members: follow to the root (groups only decrease) */
+    for (a = 0; a < m; a++)
+        while (group[group[a]] != group[a])
+            group[a] = group[group[a]];
+}
+
+/* The distinct points among the flagged off-plane matches: the fewer of those in image 1 and in
+   image 2. */
+static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t m)
+{
+    size_t k, c1 = 0, c2 = 0;
+    memset(d->seen1, 0, m);
+    memset(d->seen2, 0, m);
+    for (k = 0; k < m; k++)
+        if (flag[k]) {
+            c1 += !d->seen1[d->group1[k]];
+            c2 += !d->seen2[d->group2[k]];
+            d->seen1[d->group1[k]] = d->seen2[d->group2[k]] = 1;
+        }
+    return c1 < c2 ? c1 : c2;
+}
+
 /* The off-plane matches within t of F = [e]x H: their count, and in *own how many of them are
    not flagged in `against` (NULL: all of them). */
 static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
                               const double e[3], const unsigned char *against, double t2,
                               double F[9], unsigned char *flag, size_t *own)
 {
-    size_t k, count = 0;
+    unsigned char *in = flag ? flag : d->in;
+    size_t k, count;
     skew_times(e, d->H, F);
-    *own = 0;
     for (k = 0; k < m; k++) {
         const size_t i = d->off[k];
-        const int in = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
-        if (flag)
-            flag[k] = (unsigned char)in;
-        count += (size_t)in;
-        *own += (size_t)(in && !(against && against[k]));
+        in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
     }
+    count = distinct(d, in, m);
+    if (!against) {
+        *own = count;
+        return count;
+    }
+    for (k = 0; k < m; k++)
+        d->in[k] = in[k] && !against[k];
+    *own = distinct(d, d->in, m);
     return count;
 }
 
@@ -372,15 +429,21 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     memset(d, 0, sizeof *d);
     d->n = n;
     d->verdict = TVG__DG_PENDING;
-    d->plane = malloc(3 * n);
-    d->off = malloc(2 * n * sizeof *d->off);
+    d->plane = malloc(6 * n);
+    d->off = malloc(4 * n * sizeof *d->off);
     d->lines = malloc(7 * n * sizeof *d->lines);
-    if (!d->plane || !d->off || !d->lines) {
+    d->keys = malloc(n * sizeof *d->keys);
+    if (!d->plane || !d->off || !d->lines || !d->keys) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
     }
     d->support = d->plane + n;
     d->rival = d->plane + 2 * n;
+    d->seen1 = d->plane + 3 * n;
+    d->seen2 = d->plane + 4 * n;
+    d->in = d->plane + 5 * n;
+    d->group1 = d->off + 2 * n;
+    d->group2 = d->off + 3 * n;
     d->g1 = d->lines + 3 * n;
     d->g2 = d->lines + 5 * n;
     return TVG_OK;
@@ -391,8 +454,10 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->plane);
     free(d->off);
     free(d->lines);
-    d->plane = d->support = d->rival = NULL;
-    d->off = NULL;
+    free(d->keys);
+    d->keys = NULL;
+    d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
+    d->off = d->group1 = d->group2 = NULL;
     d->lines = d->g1 = d->g2 = NULL;
 }
 
@@ -408,12 +473,19 @@ static size_t count_flags(const unsigned char *f, size_t n)
 static size_t consensus_support(const tvg__degensac *d, const double *x1, const double *x2,
                                 size_t m, const double F[9], double t2)
 {
-    size_t k, count = 0;
+    size_t k;
     for (k = 0; k < m; k++) {
         const size_t i = d->off[k];
-        count += tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+        d->in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
     }
-    return count;
+    return distinct(d, d->in, m);
+}
+
+/* The rule of TVG__RIVAL_RATIO and TVG__RIVAL_Z. */
+static int rival_comparable(size_t best, size_t rival)
+{
+    const double s = (double)best, r = (double)rival;
+    return r >= TVG__RIVAL_RATIO * s || s - r < TVG__RIVAL_Z * sqrt(s + r);
 }
 
 int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, size_t n,
@@ -433,6 +505,8 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     if ((double)d->n_plane < TVG__PLANE_DOMINANT * (double)d->n_consensus)
         return TVG_OK;
     m = d->n_off = off_plane(d, x1, x2, tq * tq);
+    group_points(d, x1, m, TVG__SAME_POINT * t, d->group1);
+    group_points(d, x2, m, TVG__SAME_POINT * t, d->group2);
     memset(d->support, 0, n);
     d->n_support = search_epipole(d, x1, x2, m, NULL, t * t, &rng, d->e2, d->support);
     skew_times(d->e2, d->H, d->F);
@@ -443,7 +517,7 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     }
     memset(d->rival, 0, n);
     d->n_rival = search_epipole(d, x1, x2, m, d->support, t * t, &rng, e_rival, d->rival);
-    if ((double)d->n_rival >= TVG__RIVAL_RATIO * (double)d->n_support) {
+    if (rival_comparable(d->n_support, d->n_rival)) {
         d->verdict = TVG__DG_AMBIGUOUS;
         return TVG_OK;
     }

@@ -19,13 +19,26 @@
 #define TVG__PLANE_FACTOR 2.0
 /* Off the plane: transfer distance of at least 4 t (a smaller parallax fits nearly every epipole
    within t). */
-#define TVG__PARALLAX_FACTOR 4.0
+#define TVG__PARALLAX_FACTOR 16.0
 /* A consensus is plane-dominated when at least this fraction of it is on one plane. */
 #define TVG__PLANE_DOMINANT 0.3
 /* The fewest off-plane matches that an epipole needs. */
 #define TVG__OFF_MIN 10
-/* Ambiguous when a rival has at least this fraction of the support of the best epipole. */
+/* Two image points closer than this times t (in x and in y) are one point: matches that share a
+   point in either image are one piece of evidence, and supports are counted in distinct points
+   (the fewer of the distinct points in image 1 and in image 2). A keypoint of one image matched
+   by a row of keypoints of the other (an edge, repeated texture) otherwise supports every
+   epipolar line through that row: on a stereo-calibration pair of the demo such rows gave a
+   wrong epipole twice the off-plane support of the true one. */
+#define TVG__SAME_POINT 0.1
+/* Ambiguous when a rival has at least this fraction of the support of the best epipole ... */
 #define TVG__RIVAL_RATIO 0.5
+/* ... or when the two supports S > R are not apart by this many standard deviations of their
+   difference as counts, S - R < z sqrt(S + R) (the difference of two Poisson counts): on the
+   demo's stereo pairs, a rival made of mismatches that happen to agree (a keypoint matched by a
+   row of keypoints) had R = 15-30 % of S in right answers and the wrong epipoles won by S = 21-23
+   against R = 10-14. */
+#define TVG__RIVAL_Z 3.0
 
 enum tvg__degensac_verdict {
     TVG__DG_PENDING = -1,    /* not analysed yet (set by tvg__degensac_init) */
@@ -45,7 +58,10 @@ typedef struct tvg__degensac {
     size_t *off;                            /* indices of the off-plane matches */
     double *lines;                          /* 3 per off-plane match: x2 x (H x1), unit normal */
     double *g1, *g2;                        /* 2n each: gathered points */
-    int verdict;                            /* a tvg__degensac_verdict */
+    size_t *group1, *group2; /* per off-plane match: the first off-plane match at its point */
+    unsigned char *seen1, *seen2, *in; /* n flags each: scratch of the distinct counts */
+    struct tvg__dg_key *keys;          /* n: scratch of the grouping */
+    int verdict;                       /* a tvg__degensac_verdict */
     size_t n_consensus, n_plane, n_off, n_support, n_rival;
     double H[9];  /* the plane, normalised */
     double F[9];  /* the parallax's F = [e2]x H, normalised, unit norm */

@@ -107,6 +107,12 @@ static int rank2(const double Fin[9], double F[9])
     return TVG_OK;
 }
 
+/* The model the final refit starts from: the engine's settled basin (its best model before). */
+static const double *start_model(const tvg__consensus *c)
+{
+    return c->refit_start ? c->refit_start : c->best;
+}
+
 /* The dominant-plane analysis decides, once, whether the consensus of the best model stands, is
    replaced by the plane-and-parallax consensus, or the data do not decide F (TVG_EDEGENERATE). */
 static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
@@ -115,7 +121,7 @@ static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
     tvg__degensac *dg = &s->dg;
     double F[9];
     size_t i;
-    int st = rank2(c->best, F);
+    int st = rank2(start_model(c), F);
     if (st != TVG_OK)
         return st;
     tvg__degensac_analyse(dg, c->x1, c->x2, c->n, F, s->mask, sqrt(c->t2), ctx->seed);
@@ -127,8 +133,8 @@ static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
     return TVG_OK;
 }
 
-/* The refit is on the matches within the full threshold of the previous model (the best model at
-   first), not on the engine's tighter scoring set: maximum likelihood on a set truncated at about
+/* The refit is on the matches within the full threshold of the previous model (the engine's
+   settled basin at first), not on the engine's tighter scoring set: maximum likelihood on a set truncated at about
    one noise sigma confirms the model it was cut by (measured on the dominant-plane scenes of the
    tests, 1 px threshold and sigma 0.5 px: the off-plane matches that disagreed with the epipole
    were dropped, and the epipole stayed off). The engine's mask decides only when to stop. */
@@ -140,7 +146,7 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, 
     size_t i;
     int st = TVG_OK;
     (void)mask;
-    residuals(s->refits == 0 ? c->best : s->last, c->x1, c->x2, c->n, d2);
+    residuals(s->refits == 0 ? start_model(c) : s->last, c->x1, c->x2, c->n, d2);
     for (i = 0; i < c->n; i++)
         s->mask[i] = d2[i] < c->t2;
     if (s->refits == 0)

@@ -45,9 +45,9 @@ static int compare_doubles(const void *a, const void *b)
 
 /* Dominant planes of 60-90 % of the inliers, 10-50 % outliers: TVG_OK never with a wrong F, on
    most scenes (the rule must not give up on data that decide), and at the accuracy of right_f in
-   the median. Measured (this seed): 36 of 36 TVG_OK, median off-plane RMS 0.125 px; the worst
-   two, at 50 % outliers, 0.57 and 1.03 px: a few outliers within the threshold but hundreds of
-   pixels off the plane outweigh the off-plane inliers' small parallax in the epipole. */
+   the median. Measured (this seed): 27 of 36 TVG_OK (36 with the parallax at 4 t and without
+   the count test of the rival; the refused are mostly the 90 % planes, whose 30 off-plane
+   matches have too few at 16 t), median off-plane RMS 0.108 px, worst 0.351 px. */
 START_TEST(test_robust_dominant_plane_right_or_degenerate)
 {
     static const double plane[] = {0.6, 0.75, 0.9}, outliers[] = {0.1, 0.3, 0.5};
@@ -88,6 +88,82 @@ START_TEST(test_robust_dominant_plane_right_or_degenerate)
            "%.3f px (worst %.3f), off the plane %.3f px (worst %.3f)\n",
            ok, total, wrong, rms_all[ok / 2], rms_all[ok - 1], rms_off[ok / 2], rms_off[ok - 1]);
     ck_assert(rms_all[ok / 2] <= RIGHT_RMS_ALL && rms_off[ok / 2] <= RIGHT_RMS_OFF);
+}
+END_TEST
+
+/* Mismatches that agree: a keypoint of image 2 matched by a row of keypoints of image 1 along its
+   epipolar line under a wrong F = [e]x H of the dominant plane H (an edge, repeated texture). Two
+   such rows (40 or more matches, within the image) satisfy that wrong F exactly, more than the
+   30 true off-plane matches; counted in
+   distinct points they are 2 (one point in image 2 each), and F must be the true one, or
+   refused. */
+static void add_row(scene *s, const double Fw[9], const double q[2], int count)
+{
+    /* the line l = Fw^T (q, 1) of image 1, walked across the image in x */
+    const double l[3] = {Fw[0] * q[0] + Fw[3] * q[1] + Fw[6], Fw[1] * q[0] + Fw[4] * q[1] + Fw[7],
+                         Fw[2] * q[0] + Fw[5] * q[1] + Fw[8]};
+    int k;
+    for (k = 0; k < count; k++) {
+        const size_t i = s->n;
+        const double x = 50 + 900 * (k + 0.5) / count, y = -(l[0] * x + l[2]) / l[1];
+        if (!(y > 0 && y < 800))
+            continue;
+        s->p1[2 * i] = x;
+        s->p1[2 * i + 1] = y;
+        s->p2[2 * i] = q[0];
+        s->p2[2 * i + 1] = q[1];
+        s->kind[i] = 0;
+        s->n++;
+    }
+}
+
+START_TEST(test_robust_rows_of_mismatches_count_once)
+{
+    static scene s;
+    static unsigned char mask[NMAX];
+    static const double e_wrong[3] = {300, 250, 1}, q[2][2] = {{150, 650}, {850, 600}};
+    double g1[2 * NMAX], g2[2 * NMAX], H[9], Fw[9];
+    sim_rng r;
+    int t, right = 0;
+    sim_seed(&r, 709);
+    for (t = 0; t < 6; t++) {
+        tvg_homography_options ho;
+        tvg_robust_result res;
+        size_t i, m = 0, before;
+        int st;
+        double F[9];
+        make_scene(&s, &r, 240, 30, 20);
+        for (i = 0; i < s.n; i++)
+            if (s.kind[i] == 1) {
+                memcpy(g1 + 2 * m, s.t1 + 2 * i, 2 * sizeof *g1);
+                memcpy(g2 + 2 * m, s.t2 + 2 * i, 2 * sizeof *g2);
+                m++;
+            }
+        tvg_homography_options_init(&ho);
+        ck_assert_int_eq(tvg_homography_estimate(g1, g2, m, TVG_HOMOGRAPHY_LS, &ho, H, NULL),
+                         TVG_OK);
+        /* Fw = [e]x H */
+        for (i = 0; i < 3; i++) {
+            Fw[i] = e_wrong[1] * H[6 + i] - e_wrong[2] * H[3 + i];
+            Fw[3 + i] = e_wrong[2] * H[i] - e_wrong[0] * H[6 + i];
+            Fw[6 + i] = e_wrong[0] * H[3 + i] - e_wrong[1] * H[i];
+        }
+        before = s.n;
+        add_row(&s, Fw, q[0], 30);
+        add_row(&s, Fw, q[1], 30);
+        ck_assert_int_ge((int)(s.n - before), 40);
+        st = robust(&s, (uint64_t)t, F, mask, &res);
+        ck_assert_msg(st == TVG_OK || st == TVG_EDEGENERATE, "status %d", st);
+        if (st != TVG_OK)
+            continue;
+        ck_assert_msg(!wrong_epipole(&s, F, 1.0), "seed %d: rms %.3f off %.3f", t,
+                      true_rms(&s, F, 0), true_rms(&s, F, 2));
+        right++;
+    }
+    printf("robust F, dominant plane and two rows of mismatches: %d of 6 right, the rest "
+           "refused\n",
+           right);
+    ck_assert_int_ge(right, 3);
 }
 END_TEST
 
@@ -355,6 +431,7 @@ Suite *fundamental_robust_suite(void)
     TCase *tc = tcase_create("robust F");
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_robust_dominant_plane_right_or_degenerate);
+    tcase_add_test(tc, test_robust_rows_of_mismatches_count_once);
     tcase_add_test(tc, test_robust_general_scene);
     tcase_add_test(tc, test_robust_planar_scene_is_degenerate);
     tcase_add_test(tc, test_robust_same_seed_same_result);
