@@ -20,6 +20,12 @@
 #define PLANE_TRIALS 200
 #define PLANE_REFITS 2       /* least-squares refits of the plane on its members */
 #define PARALLAX_TRIALS 1000 /* 2-point samples of the epipole, at most */
+/* Samples are scored on at most this many consensus matches (the plane) or off-plane matches
+   (the epipole), the first ones in the engine's random order, and the winner on all: on aloe
+   (8801 matches, 7000 in the consensus, 2000 off the plane) the analysis took most of the time
+   when every trial scored every match. */
+#define PLANE_EVAL 512
+#define PARALLAX_EVAL 512
 #define PARALLAX_CONFIDENCE 0.999
 #define EPIPOLE_REFITS 3 /* reweighted least-squares refits of the best epipole */
 
@@ -194,6 +200,16 @@ static size_t plane_members(const tvg__degensac *d, const double *x1, const doub
     return count;
 }
 
+/* The matches idx[0..m) within tp of the plane H. */
+static size_t plane_count(const double *x1, const double *x2, const double H[9], double tp2,
+                          const size_t *idx, size_t m)
+{
+    size_t k, count = 0;
+    for (k = 0; k < m; k++)
+        count += transfer2(H, x1 + 2 * idx[k], x2 + 2 * idx[k]) < tp2;
+    return count;
+}
+
 /* The plane of the consensus: 3-point samples of homographies compatible with F, the one with
    the most consensus members, refitted by least squares on all its members. Returns 0 when no
    plane was found. */
@@ -218,7 +234,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
         s[2] = idx[below(rng, m)];
         if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2] || !compatible_h(A, e2, x1, x2, s, H))
             continue;
-        count = plane_members(d, x1, x2, H, tp2, cons, d->plane);
+        count = plane_count(x1, x2, H, tp2, idx, m < PLANE_EVAL ? m : PLANE_EVAL);
         if (count > best) {
             best = count;
             memcpy(d->H, H, sizeof H);
@@ -382,13 +398,14 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
                              const unsigned char *against, double t2, uint64_t *rng, double e[3],
                              unsigned char *flag)
 {
+    const size_t me = m < PARALLAX_EVAL ? m : PARALLAX_EVAL;
     size_t best = 0, own;
     double F[9], need = PARALLAX_TRIALS;
     int trial, round;
     if (m < 2)
         return 0;
     for (trial = 0; trial < PARALLAX_TRIALS && trial < need; trial++) {
-        const size_t a = below(rng, m), b = below(rng, m);
+        const size_t a = below(rng, me), b = below(rng, me);
         double c[3];
         size_t count;
         if (a == b)
@@ -396,9 +413,9 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         cross(d->lines + 3 * a, d->lines + 3 * b, c);
         if (!(tvg__unit_norm(c, 3) > 0))
             continue;
-        count = epipole_support(d, x1, x2, m, c, against, t2, F, NULL, &own);
+        count = epipole_support(d, x1, x2, me, c, against, t2, F, NULL, &own);
         if (count > best && admissible(count, own, against)) {
-            const double w = (double)count / (double)m;
+            const double w = (double)count / (double)me;
             best = count;
             memcpy(e, c, sizeof c);
             need = w < 1 ? log(1 - PARALLAX_CONFIDENCE) / log1p(-w * w) : 1;
@@ -406,7 +423,11 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
     }
     if (best == 0)
         return 0;
-    epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
+    best = epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
+    if (!admissible(best, own, against)) {
+        memset(flag, 0, m);
+        return 0;
+    }
     for (round = 0; round < EPIPOLE_REFITS; round++) {
         double er[3];
         size_t count;
@@ -481,11 +502,17 @@ static size_t consensus_support(const tvg__degensac *d, const double *x1, const 
     return distinct(d, d->in, m);
 }
 
+/* best - other >= z sqrt(best + other): best is more than other beyond the counts' noise. */
+static int clearly_more(size_t best, size_t other)
+{
+    const double s = (double)best, r = (double)other;
+    return s - r >= TVG__RIVAL_Z * sqrt(s + r);
+}
+
 /* The rule of TVG__RIVAL_RATIO and TVG__RIVAL_Z. */
 static int rival_comparable(size_t best, size_t rival)
 {
-    const double s = (double)best, r = (double)rival;
-    return r >= TVG__RIVAL_RATIO * s || s - r < TVG__RIVAL_Z * sqrt(s + r);
+    return (double)rival >= TVG__RIVAL_RATIO * (double)best || !clearly_more(best, rival);
 }
 
 int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, size_t n,

@@ -10,6 +10,7 @@
 #include "consensus.h"
 #include "degensac.h"
 #include "fmatrix.h"
+#include "fml.h"
 #include "linalg.h"
 #include "model_f.h"
 #include "seven_point.h"
@@ -107,6 +108,34 @@ static int rank2(const double Fin[9], double F[9])
     return TVG_OK;
 }
 
+/* Maximum likelihood on the points of mask from the one start Fs (normalised): the refit's model
+   is already in the right basin (the consensus's, then the previous round's), so the estimator's
+   own starts (HyperLS, and on near-planar points four more) are not needed. Measured on aloe
+   (8801 SIFT matches, 6950 inliers): the same F within the stopping tolerance as from the
+   estimator's starts, in a third of the time. */
+static int ml_from(const tvg__consensus *c, const unsigned char *mask, const double Fs[9],
+                   double F[9], double Fn[9])
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    const size_t m = tvg__consensus_gather(c, mask);
+    double start[9], t[9];
+    int st, it = 0;
+    if (m < 8)
+        return TVG_EDEGENERATE;
+    st = rank2(Fs, start);
+    if (st != TVG_OK)
+        return st;
+    if (!(tvg__unit_norm(start, 9) > 0))
+        return TVG_EDEGENERATE;
+    st = tvg__fundamental_ml(c->g1, c->g2, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start, 1, t,
+                             &it);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    if (!tvg__f_to_pixels(t, c->f0, F))
+        return TVG_EDEGENERATE;
+    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
+}
+
 /* The model the final refit starts from: the engine's settled basin (its best model before). */
 static const double *start_model(const tvg__consensus *c)
 {
@@ -159,8 +188,12 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, 
         memcpy(F, s->last_pixels, sizeof s->last_pixels);
         return TVG_OK;
     }
+    st = ml_from(c, s->mask,
+                 s->refits > 0                       ? s->last
+                 : s->dg.verdict == TVG__DG_REPLACED ? s->dg.F
+                                                     : start_model(c),
+                 Fp, Fn);
     s->refits++;
-    st = fit_mask(c, s->mask, TVG_FUNDAMENTAL_ML, Fp, Fn);
     if (st != TVG_OK)
         return st;
     residuals(Fn, c->x1, c->x2, c->n, d2);
