@@ -63,6 +63,17 @@ def test_fundamental_robust_general_scene():
     assert np.array_equal(F, F2) and np.array_equal(mask, mask2)
 
 
+def test_fundamental_robust_threshold_none_is_the_c_default():
+    # None leaves tvg_robust_options_init's threshold (3 px): the same call as threshold=3.0
+    rng = np.random.default_rng(4)
+    p1, p2, _, _, _, _, _, _ = scene(rng, 0, 200, 100)
+    F, mask = tvg.fundamental_robust(p1, p2, seed=5)
+    F3, mask3 = tvg.fundamental_robust(p1, p2, threshold=3.0, seed=5)
+    F1, mask1 = tvg.fundamental_robust(p1, p2, threshold=1.0, seed=5)
+    assert np.array_equal(F, F3) and np.array_equal(mask, mask3)
+    assert mask.sum() > mask1.sum()
+
+
 def test_fundamental_robust_dominant_plane_is_right_or_refused():
     rng = np.random.default_rng(2)
     p1, p2, t1, t2, on_plane, _, _, _ = scene(rng, 240, 60, 100)

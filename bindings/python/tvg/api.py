@@ -215,8 +215,9 @@ def triangulate(P1, P2, p1, p2, method="optimal", f0=None):
 def fundamental_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None, f0=None,
                        max_iter=None, full_output=False):
     """Robust F (3, 3), (x2, y2, 1) F (x1, y1, 1)^T = 0, rank 2, unit norm, and the inlier mask
-    (n,) bool, from (n, 2) point arrays (n >= 8); threshold in pixels of Sampson distance (None:
-    the library's default, 3 px, meant for homographies; about 1 px suits SIFT matches). Raises
+    (n,) bool, from (n, 2) point arrays (n >= 8); threshold in pixels of Sampson distance. None
+    is the C library's default, that of tvg_robust_options_init: 3 px, chosen for homographies;
+    pass about 1 px for SIFT matches (threshold=1.0, as in the documented example). Raises
     TvgError(EDEGENERATE) when the data do not decide F (a dominant plane without parallax, or two
     epipoles with comparable support: see tvg.h). With full_output also (trials, n_inliers,
     inlier_rms). Options left None take the library's defaults (f0 None: chosen from the
