@@ -110,9 +110,9 @@ static int rank2(const double Fin[9], double F[9])
 
 /* Maximum likelihood on the points of mask from the one start Fs (normalised): the refit's model
    is already in the right basin (the consensus's, then the previous round's), so the estimator's
-   own starts (HyperLS, and on near-planar points four more) are not needed. Measured on aloe
-   (8801 SIFT matches, 6950 inliers): the same F within the stopping tolerance as from the
-   estimator's starts, in a third of the time. */
+   own starts (HyperLS, and on near-planar points four more) are not needed. Measured on the
+   demo's 15 pairs, seeds 0-9: the same outcomes and errors against the truth as with the
+   estimator's starts, aloe (6950 inliers) 6 % faster. */
 static int ml_from(const tvg__consensus *c, const unsigned char *mask, const double Fs[9],
                    double F[9], double Fn[9])
 {
