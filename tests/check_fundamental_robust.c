@@ -46,8 +46,9 @@ static int compare_doubles(const void *a, const void *b)
 /* Dominant planes of 60-90 % of the inliers, 10-50 % outliers: TVG_OK never with a wrong F, on
    most scenes (the rule must not give up on data that decide), and at the accuracy of right_f in
    the median. Measured (this seed): 27 of 36 TVG_OK (36 with the parallax at 4 t and without
-   the count test of the rival; the refused are mostly the 90 % planes, whose 30 off-plane
-   matches have too few at 16 t), median off-plane RMS 0.108 px, worst 0.351 px. */
+   the count test of the rival); the 9 refused are 90 % planes, whose epipole has S = 14-23
+   distinct supporters at 16 t against a rival of R = 6-10 made by chance of the outliers (not
+   three standard deviations apart); median off-plane RMS 0.108 px, worst 0.351 px. */
 START_TEST(test_robust_dominant_plane_right_or_degenerate)
 {
     static const double plane[] = {0.6, 0.75, 0.9}, outliers[] = {0.1, 0.3, 0.5};
