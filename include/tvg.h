@@ -494,7 +494,9 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * det(F1 + a F2) = 0 of the sample's two-dimensional null space: one to three F per sample),
  * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, near-best
  * models locally refined by the 8-point algorithm on their inliers; then the inliers are refitted
- * by maximum likelihood (TVG_FUNDAMENTAL_ML) and re-evaluated until the inlier set is stable.
+ * by maximum likelihood (the cost of TVG_FUNDAMENTAL_ML, minimised from the consensus's model and
+ * then from each previous fit, not from that method's own starts) and re-evaluated until the
+ * inlier set is stable.
  *
  * Dominant planes (after Chum, Werner and Matas, "Two-view geometry estimation unaffected by a
  * dominant plane", CVPR 2005). When most matches lie on one plane, every F compatible with that
