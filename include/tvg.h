@@ -520,6 +520,96 @@ TVG_API int tvg_fundamental_kcr(const double *p1, const double *p2, size_t n, co
 TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], double f0,
                                   double *err);
 
+/* ---- robust fundamental matrix --------------------------------------------------------------- */
+/**
+ * Robust fundamental matrix: sample consensus over minimal 7-point samples (the cubic
+ * det(F1 + a F2) = 0 of the sample's two-dimensional null space: one to three F per sample),
+ * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, near-best
+ * models locally refined by the 8-point algorithm on their inliers; then the inliers are refitted
+ * by maximum likelihood (the cost of TVG_FUNDAMENTAL_ML, minimised from the consensus's model and
+ * then from each previous fit, not from that method's own starts) and re-evaluated until the
+ * inlier set is stable.
+ *
+ * Dominant planes (after Chum, Werner and Matas, "Two-view geometry estimation unaffected by a
+ * dominant plane", CVPR 2005). When most matches lie on one plane, every F compatible with that
+ * plane's homography H explains them, and a wrong epipole can collect as much support as the true
+ * one. So the consensus of the best model is analysed before the refit, with t = opt->threshold:
+ *  - the plane: the homography compatible with F through three consensus matches that carries the
+ *    most consensus matches (transfer distance |x2 - H x1| below 2 t), refitted by least squares
+ *    on all matches within 2 t of it. The consensus is plane-dominated when at least 30 % of it
+ *    lies on that plane; otherwise it is kept as it is.
+ *  - the parallax: the matches at least 16 t off the plane (a smaller parallax fits a wide fan
+ *    of epipoles within t) each put the epipole e2 on the line through x2 and H x1; the epipole
+ *    of F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
+ *    samples and refined by least squares: its support S. Then the same search for a rival
+ *    epipole, supported mostly by other matches (at least half of its support not in S, so that
+ *    it lies far from the first), gives the rival's support R.
+ *  - supports are counted in distinct points: matches whose points coincide (within 0.1 t in x
+ *    and y) in image 1, or in image 2, are one piece of evidence, and a support is the smaller of
+ *    its numbers of distinct points in image 1 and in image 2 (a keypoint matched by a row of
+ *    keypoints of the other image otherwise supports every epipole on that row's line).
+ *  - TVG_EDEGENERATE when S < 10 (nothing off the plane supports any F: a planar scene, a pure
+ *    rotation), or when the rival is comparable: R >= S / 2, or S - R < 3 sqrt(S + R) (the two
+ *    counts not apart by three standard deviations of their difference). Otherwise the consensus
+ *    stands if its F has at least S off-plane matches within t (counted the same way), and is
+ *    replaced by the matches within t of [e2]x H if not; the refit follows, from the matches
+ *    within t of that model.
+ *
+ * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
+ * @param[in]  opt    robust options, or NULL for the defaults. threshold: pixels of Sampson
+ *                    distance from F (the first-order joint distance, both images); the default
+ *                    of tvg_robust_options_init (3 px) is meant for homographies, about 1 px
+ *                    suits SIFT matches. refine_method is not used (the refit is ML) but must
+ *                    still be a valid TVG_HOMOGRAPHY_* value, as the init function sets it.
+ * @param[in]  fopt   options of the refit (f0, ML iterations), or NULL for the defaults; f0 = 0
+ *                    chooses f0 from the data.
+ * @param[out] F      9 doubles as in tvg_fundamental_estimate: rank 2, unit norm, the entry of
+ *                    largest magnitude positive.
+ * @param[out] inlier_mask  n bytes (1 = inlier: Sampson distance from F below threshold), or NULL.
+ * @param[out] res    details, or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, bad options); TVG_ESIZE;
+ *         TVG_EDEGENERATE when no model is supported by at least 14 correspondences, or by the
+ *         dominant-plane rule above; TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK.
+ *         Deterministic for a given seed; no global state. Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
+                                   const tvg_robust_options *opt,
+                                   const tvg_fundamental_options *fopt, double F[9],
+                                   unsigned char *inlier_mask, tvg_robust_result *res);
+
+/* ---- relative pose of calibrated cameras ----------------------------------------------------- */
+/**
+ * The relative pose of two calibrated cameras from their F: the essential matrix, and the
+ * rotation R and translation direction t of camera 2, P1 = K1 [I | 0], P2 = K2 [R | t], so that
+ * tvg_triangulate_optimal(P1, P2, ...) can follow.
+ *
+ * K2^T F K1 is projected onto the essential matrices (the nearest in the Frobenius norm up to
+ * scale: singular values (1, 1, 0)); of its four decompositions (R = U W V^T or U W^T V^T,
+ * t = +-u3; Hartley and Zisserman, Multiple View Geometry, 2nd ed., sec. 9.6) the one is
+ * returned that puts the most pairs in front of both cameras, the pairs first moved optimally
+ * (TVG_CORRECT_OPTIMAL, default options) onto the essential matrix's F = K2^-T E K1^-1, so that
+ * their rays meet and each depth is exact. Pairs whose rays are parallel (at infinity, or on the
+ * baseline) count for no candidate.
+ *
+ * @param[in]  F      9 doubles, (x2, y2, 1) F (x1, y1, 1)^T = 0, pixels, any scale, rank 2 (an F
+ *                    of rank 3 is projected with E).
+ * @param[in]  K1,K2  9 doubles each, row-major camera matrices (pixels), invertible.
+ * @param[in]  p1,p2  n points each, interleaved, pixels: the matches that vote for a candidate.
+ * @param[in]  n      >= 1.
+ * @param[out] E      9 doubles: E = [t]x R / sqrt(2), unit Frobenius norm, x2n^T E x1n = 0 for
+ *                    xn = K^-1 (x, y, 1).
+ * @param[out] R      9 doubles, row-major rotation (det +1).
+ * @param[out] t      3 doubles, unit norm: the translation direction (the scale is not
+ *                    determined by two views); camera 2's centre is -R^T t.
+ * @param[out] n_front  the pairs in front of both cameras for (R, t), or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL F/K1/K2/p1/p2/E/R/t, n = 0, NaN/Inf, a singular K, a zero F);
+ *         TVG_EDEGENERATE (K2^T F K1 of rank below 2, or no pair in front for any candidate);
+ *         TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK. Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_relative_pose(const double F[9], const double K1[9], const double K2[9],
+                              const double *p1, const double *p2, size_t n, double E[9],
+                              double R[9], double t[3], size_t *n_front);
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,7 +6,9 @@ $(eval $(call program,$(B)/demo/fig3,demo/fig3.c))
 $(eval $(call program,$(B)/demo/triangulation,demo/triangulation.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 $(eval $(call program,$(B)/demo/fig_fundamental,demo/fig_fundamental.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
 $(eval $(call program,$(B)/demo/panorama,examples/panorama.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
-BENCH := bench_homography bench_triangulation bench_robust bench_fundamental
+$(eval $(call program,$(B)/demo/fundamental,demo/fundamental.cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS)))
+BENCH := bench_homography bench_triangulation bench_robust bench_fundamental \
+  bench_fundamental_robust
 $(foreach b,$(BENCH),$(eval $(call program,$(B)/bench/$(b),bench/$(b).cpp,$$(OPENCV_CFLAGS),$$(OPENCV_LIBS))))
 
 demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in build/demo/)
@@ -16,16 +18,21 @@ demo: deps ## reproduce the papers' figures (tables on stdout, PNG plots in buil
 	cd $(B)/demo && $(RUN) ./triangulation
 	cd $(B)/demo && gnuplot ../../demo/triangulation.gp
 	$(RUN) $(B)/demo/panorama $(OPENCV_DATA) $(B)/demo --seeds 10
+	$(MAKE) $(B)/demo/fundamental
+	$(RUN) $(B)/demo/fundamental $(OPENCV_DATA) $(B)/demo 10
 	$(RUN) $(B)/demo/fig_fundamental $(B)/demo
 	cd $(B)/demo && gnuplot ../../demo/fig_fundamental.gp
 	@echo "plots: $(B)/demo/fig3_A.png $(B)/demo/fig3_C.png $(B)/demo/tri_fig3.png" \
 	  "$(B)/demo/tri_fig4.png $(B)/demo/tri_fig5.png $(B)/demo/panorama_graf.png" \
-	  "$(B)/demo/box_in_scene.png $(B)/demo/ffig_converging.png $(B)/demo/ffig_forward.png"
+	  "$(B)/demo/box_in_scene.png $(B)/demo/ffig_converging.png $(B)/demo/ffig_forward.png" \
+	  "$(B)/demo/fundamental_aloe.png $(B)/demo/fundamental_leuven.png" \
+	  "$(B)/demo/fundamental_stereo01.png"
 
 # make bench runs every program once per LAPACK/BLAS backend (BACKEND_SPECS of mk/test.mk), under
 # a header that names the backend and says whether it is the system default; LAPACK_BACKEND=NAME
 # runs only that one. BENCH_ARGS.NAME: the program's arguments.
 BENCH_ARGS.bench_robust = $(OPENCV_DATA)
+BENCH_ARGS.bench_fundamental_robust = $(OPENCV_DATA)
 BENCH_SPECS = $(if $(LAPACK_BACKEND),$(filter $(LAPACK_BACKEND)=%,$(BACKEND_SPECS)),$(BACKEND_SPECS))
 LAPACK_ALTERNATIVE := liblapack.so.3-$(MULTIARCH)
 

@@ -13,6 +13,9 @@ int main(void)
     srunner_add_suite(sr, edges_suite());
     srunner_add_suite(sr, robust_suite());
     srunner_add_suite(sr, precision_suite());
+    srunner_add_suite(sr, seven_point_suite());
+    srunner_add_suite(sr, fundamental_robust_suite());
+    srunner_add_suite(sr, pose_suite());
     srunner_add_suite(sr, fundamental_suite());
     srunner_add_suite(sr, fundamental_stats_suite());
     srunner_add_suite(sr, roots_suite());

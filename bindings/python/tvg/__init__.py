@@ -16,6 +16,7 @@ from importlib import metadata
 from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, CorrectMethod, HomographyMethod, Status,
                   TvgError, correct_matches, fundamental_from_cameras, homography,
                   homography_error, homography_kcr, homography_robust, triangulate, version)
+from .api import fundamental_robust, relative_pose
 from .api import FUNDAMENTAL_METHODS, FundamentalMethod, fundamental, fundamental_error, \
     fundamental_kcr
 
@@ -36,3 +37,4 @@ __all__ = ["TvgError", "Status", "HomographyMethod", "CorrectMethod", "homograph
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
            "CORRECT_METHODS", "__version__", "FundamentalMethod", "FUNDAMENTAL_METHODS",
            "fundamental", "fundamental_kcr", "fundamental_error"]
+__all__ += ["fundamental_robust", "relative_pose"]

@@ -184,6 +184,15 @@ PROTOTYPES = {
     "tvg_fundamental_error": (ctypes.c_int, [_arr(2), _arr(2), ctypes.c_double, _d]),
 }
 
+# ---- robust fundamental matrix and relative pose (tvg 0.2) ----
+PROTOTYPES.update({
+    "tvg_fundamental_robust": (ctypes.c_int, [_arr(2), _arr(2), _sz, ctypes.POINTER(RobustOptions),
+                                              ctypes.POINTER(FundamentalOptions), _out(2),
+                                              ctypes.c_void_p, ctypes.POINTER(RobustResult)]),
+    "tvg_relative_pose": (ctypes.c_int, [_arr(2), _arr(2), _arr(2), _arr(2), _arr(2), _sz,
+                                         _out(2), _out(2), _out(1), ctypes.POINTER(_sz)]),
+})
+
 for _name, (_res, _args) in PROTOTYPES.items():
     _f = getattr(lib, _name)
     _f.restype = _res

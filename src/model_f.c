@@ -1,0 +1,214 @@
+/* SPDX-License-Identifier: MIT */
+/* The fundamental matrix as a model of the sample consensus: 7-point samples (up to three F
+   each), the Sampson distance for scoring, the 8-point algorithm for local optimisation, and
+   maximum likelihood for the final refit, preceded once by the dominant-plane analysis of
+   src/degensac.c. Models are f0-normalised F (x2n^T F x1n = 0, xn = (x / f0, y / f0, 1)). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "consensus.h"
+#include "degensac.h"
+#include "fmatrix.h"
+#include "fml.h"
+#include "linalg.h"
+#include "model_f.h"
+#include "seven_point.h"
+#include "small.h"
+#include "tvg.h"
+
+/* A model has at least this many inliers: twice a minimal sample, as for the homography. */
+#define MIN_SUPPORT 14
+/* Two points of a sample closer than this (squared, relative to the points' mean squared spread)
+   coincide: the seven constraints are then dependent. */
+#define SAMPLE_COINCIDE 1e-12
+
+static int coincide(const double *s, double scale2)
+{
+    int a, b;
+    for (a = 0; a < 7; a++)
+        for (b = a + 1; b < 7; b++) {
+            const double dx = s[2 * a] - s[2 * b], dy = s[2 * a + 1] - s[2 * b + 1];
+            if (!(dx * dx + dy * dy > SAMPLE_COINCIDE * scale2))
+                return 1;
+        }
+    return 0;
+}
+
+static int degenerate(const tvg__consensus *c, const double *s1, const double *s2)
+{
+    return coincide(s1, c->scale2) || coincide(s2, c->scale2);
+}
+
+static int solve(const double *s1, const double *s2, double *models)
+{
+    return tvg__seven_point(s1, s2, models);
+}
+
+static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
+}
+
+/* F by method on the points of mask: pixel F, and the normalised Fn. */
+static int fit_mask(const tvg__consensus *c, const unsigned char *mask, int method, double F[9],
+                    double Fn[9])
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    const size_t m = tvg__consensus_gather(c, mask);
+    int st;
+    if (m < 8)
+        return TVG_EDEGENERATE;
+    st = tvg__fundamental_fit(c->g1, c->g2, m, method, &ctx->fopt, F, NULL, NULL);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+static int fit(const tvg__consensus *c, const unsigned char *mask, double *Fn)
+{
+    double F[9];
+    return fit_mask(c, mask, TVG_FUNDAMENTAL_8POINT, F, Fn);
+}
+
+int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
+{
+    int st;
+    memset(s, 0, sizeof *s);
+    s->mask = malloc(2 * n);
+    s->prev = s->mask ? s->mask + n : NULL;
+    st = tvg__degensac_init(&s->dg, n);
+    if (st == TVG_OK && !s->mask)
+        st = TVG_ENOMEM;
+    return st;
+}
+
+void tvg__model_f_state_free(tvg__model_f_state *s)
+{
+    tvg__degensac_free(&s->dg);
+    free(s->mask);
+    s->mask = s->prev = NULL;
+}
+
+/* The nearest rank-2 F (Frobenius), F - F v3 v3^T for the smallest right singular vector v3: the
+   plane analysis needs the epipole, and a sample's 7-point F is of rank 2 only to rounding. */
+static int rank2(const double Fin[9], double F[9])
+{
+    double s[3], vt[9], Fv[3];
+    int i, j, st = tvg__svd_small(Fin, 3, 3, s, vt);
+    if (st != TVG_OK)
+        return st;
+    for (i = 0; i < 3; i++)
+        Fv[i] = Fin[3 * i] * vt[6] + Fin[3 * i + 1] * vt[7] + Fin[3 * i + 2] * vt[8];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            F[3 * i + j] = Fin[3 * i + j] - Fv[i] * vt[6 + j];
+    return TVG_OK;
+}
+
+/* Maximum likelihood on the points of mask from the one start Fs (normalised): the refit's model
+   is already in the right basin (the consensus's, then the previous round's), so the estimator's
+   own starts (HyperLS, and on near-planar points four more) are not needed. Measured on the
+   demo's 15 pairs, seeds 0-9: the same outcomes and errors against the truth as with the
+   estimator's starts, aloe (6950 inliers) 6 % faster. */
+static int ml_from(const tvg__consensus *c, const unsigned char *mask, const double Fs[9],
+                   double F[9], double Fn[9])
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    const size_t m = tvg__consensus_gather(c, mask);
+    double start[9], t[9];
+    int st, it = 0;
+    if (m < 8)
+        return TVG_EDEGENERATE;
+    st = rank2(Fs, start);
+    if (st != TVG_OK)
+        return st;
+    if (!(tvg__unit_norm(start, 9) > 0))
+        return TVG_EDEGENERATE;
+    st = tvg__fundamental_ml(c->g1, c->g2, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start, 1, t,
+                             &it);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    if (!tvg__f_to_pixels(t, c->f0, F))
+        return TVG_EDEGENERATE;
+    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
+}
+
+/* The model the final refit starts from: the engine's settled basin (its best model before). */
+static const double *start_model(const tvg__consensus *c)
+{
+    return c->refit_start ? c->refit_start : c->best;
+}
+
+/* The dominant-plane analysis decides, once, whether the consensus of the best model stands, is
+   replaced by the plane-and-parallax consensus, or the data do not decide F (TVG_EDEGENERATE). */
+static int plane_check(const tvg__consensus *c, tvg__model_f_state *s)
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    tvg__degensac *dg = &s->dg;
+    double F[9];
+    size_t i;
+    int st = rank2(start_model(c), F);
+    if (st != TVG_OK)
+        return st;
+    tvg__degensac_analyse(dg, c->x1, c->x2, c->n, F, s->mask, sqrt(c->t2), ctx->seed);
+    if (dg->verdict == TVG__DG_NO_PARALLAX || dg->verdict == TVG__DG_AMBIGUOUS)
+        return TVG_EDEGENERATE;
+    if (dg->verdict == TVG__DG_REPLACED)
+        for (i = 0; i < c->n; i++)
+            s->mask[i] = tvg__sampson_f(dg->F, c->x1 + 2 * i, c->x2 + 2 * i) < c->t2;
+    return TVG_OK;
+}
+
+/* The refit is on the matches within the full threshold of the previous model (the engine's
+   settled basin at first), not on the engine's tighter scoring set: maximum likelihood on a set truncated at about
+   one noise sigma confirms the model it was cut by (measured on the dominant-plane scenes of the
+   tests, 1 px threshold and sigma 0.5 px: the off-plane matches that disagreed with the epipole
+   were dropped, and the epipole stayed off). The engine's mask decides only when to stop. */
+static int refit(const tvg__consensus *c, const unsigned char *mask, double *F, double *d2)
+{
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    tvg__model_f_state *s = ctx->state;
+    double Fp[9], Fn[9];
+    size_t i;
+    int st = TVG_OK;
+    (void)mask;
+    residuals(s->refits == 0 ? start_model(c) : s->last, c->x1, c->x2, c->n, d2);
+    for (i = 0; i < c->n; i++)
+        s->mask[i] = d2[i] < c->t2;
+    if (s->refits == 0)
+        st = plane_check(c, s);
+    if (st != TVG_OK)
+        return st;
+    /* the same matches as the last refit give the same ML fit: reuse it */
+    if (s->refits > 0 && memcmp(s->mask, s->prev, c->n) == 0) {
+        residuals(s->last, c->x1, c->x2, c->n, d2);
+        memcpy(F, s->last_pixels, sizeof s->last_pixels);
+        return TVG_OK;
+    }
+    st = ml_from(c, s->mask,
+                 s->refits > 0                       ? s->last
+                 : s->dg.verdict == TVG__DG_REPLACED ? s->dg.F
+                                                     : start_model(c),
+                 Fp, Fn);
+    s->refits++;
+    if (st != TVG_OK)
+        return st;
+    residuals(Fn, c->x1, c->x2, c->n, d2);
+    memcpy(s->prev, s->mask, c->n);
+    memcpy(s->last, Fn, sizeof Fn);
+    memcpy(s->last_pixels, Fp, sizeof Fp);
+    memcpy(F, Fp, sizeof Fp);
+    return TVG_OK;
+}
+
+/* Designated: fields the engine may add later keep their defaults. */
+const tvg__model tvg__model_fundamental = {.sample_size = 7,
+                                           .min_support = MIN_SUPPORT,
+                                           .degenerate = degenerate,
+                                           .solve = solve,
+                                           .residuals = residuals,
+                                           .fit = fit,
+                                           .refit = refit};
