@@ -71,6 +71,7 @@ static int run_config(const char *name, config_fn cfg, const double *sigmas, int
             for (m = 0; m < NM; m++) {
                 tvg_homography_options o;
                 tvg_homography_options_init(&o);
+                o.f0 = SIM_F0; /* the paper's f0 (the default chooses it from the data) */
                 if (METHODS[m].method == TVG_HOMOGRAPHY_FNS)
                     o.fns_init = METHODS[m].fns_init;
                 if (tvg_homography_estimate(q1, q2, SIM_N, METHODS[m].method, &o, H, NULL) !=

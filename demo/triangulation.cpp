@@ -15,6 +15,16 @@
 
 namespace {
 
+// The papers' f0 = 600 for every correction (the default chooses f0 from the data of each call).
+tvg_correct_options paper_options()
+{
+    tvg_correct_options o;
+    tvg_correct_options_init(&o);
+    o.f0 = SIM_STEREO_F0;
+    return o;
+}
+const tvg_correct_options PAPER = paper_options();
+
 const char *CFG_NAME[2] = {"lateral", "forward"};
 
 struct Noisy {
@@ -84,8 +94,8 @@ void fig3(const char *dir)
             double rms[4];
             std::vector<double> opt1, opt2, emin;
             for (int m = 0; m < 3; m++) {
-                tvg_correct_matches(F, d.p1.data(), d.p2.data(), n, m, nullptr, q1.data(),
-                                    q2.data(), e.data(), nullptr, nullptr);
+                tvg_correct_matches(F, d.p1.data(), d.p2.data(), n, m, &PAPER, q1.data(), q2.data(),
+                                    e.data(), nullptr, nullptr);
                 double sum = 0;
                 for (double v : e)
                     sum += v;
@@ -160,7 +170,7 @@ void fig4()
             };
             for (int m = 0; m < 4; m++) {
                 if (m < 3)
-                    tvg_triangulate_optimal(s.P1, s.P2, d.p1.data(), d.p2.data(), n, m, nullptr,
+                    tvg_triangulate_optimal(s.P1, s.P2, d.p1.data(), d.p2.data(), n, m, &PAPER,
                                             X.data(), nullptr, nullptr);
                 else
                     tvg_triangulate_dlt(s.P1, s.P2, d.p1.data(), d.p2.data(), n, X.data());
@@ -232,12 +242,12 @@ void fig5()
                 double o1[2], o2[2], a1[2], a2[2];
                 tvg_correct_result res;
                 tvg_correct_result_init(&res);
-                tvg_correct_matches(F, &d.p1[2 * i], &d.p2[2 * i], 1, TVG_CORRECT_OPTIMAL, nullptr,
+                tvg_correct_matches(F, &d.p1[2 * i], &d.p2[2 * i], 1, TVG_CORRECT_OPTIMAL, &PAPER,
                                     o1, o2, nullptr, nullptr, &res);
                 total += res.max_iterations;
                 maxit = std::max(maxit, (int)res.max_iterations);
                 tvg_correct_matches(F, &d.p1[2 * i], &d.p2[2 * i], 1, TVG_CORRECT_FIRST_ORDER,
-                                    nullptr, a1, a2, nullptr, nullptr, nullptr);
+                                    &PAPER, a1, a2, nullptr, nullptr, nullptr);
                 const double dd = std::sqrt(sq(a1[0] - o1[0]) + sq(a1[1] - o1[1]) +
                                             sq(a2[0] - o2[0]) + sq(a2[1] - o2[1]));
                 sum += dd * dd;
@@ -276,9 +286,9 @@ void epipoles()
     p1[8] = s.e1[0] + 1e-3, p1[9] = s.e1[1];
     std::vector<double> q1(12), q2(12), e(6), h1(12), h2(12), eh(6), c1, c2;
     std::vector<int> so(6), sh(6);
-    tvg_correct_matches(F, p1.data(), p2.data(), 6, TVG_CORRECT_OPTIMAL, nullptr, q1.data(),
+    tvg_correct_matches(F, p1.data(), p2.data(), 6, TVG_CORRECT_OPTIMAL, &PAPER, q1.data(),
                         q2.data(), e.data(), so.data(), nullptr);
-    tvg_correct_matches(F, p1.data(), p2.data(), 6, TVG_CORRECT_HARTLEY_STURM, nullptr, h1.data(),
+    tvg_correct_matches(F, p1.data(), p2.data(), 6, TVG_CORRECT_HARTLEY_STURM, &PAPER, h1.data(),
                         h2.data(), eh.data(), sh.data(), nullptr);
     cv_correct(F, p1, p2, c1, c2);
     std::printf("\nEpipole cases (forward motion; E in px^2; residual = |x2^T F x1| normalised)\n");

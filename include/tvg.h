@@ -20,8 +20,21 @@
  *  - F satisfies (x2, y2, 1) F (x1, y1, 1)^T = 0, the convention of OpenCV and Hartley-Zisserman
  *    (the paper uses the transpose; the library converts inside). Camera matrices P are 3x4 with
  *    x ~ P X. Homogeneous 3-D points are double[4] per point, unit norm, last coordinate >= 0.
- *  - f0 is the papers' scale constant in pixels (default 600, about the image size). Computations
- *    are done in f0-normalised coordinates (x/f0, y/f0, 1) and results returned in pixels.
+ *  - f0 is the papers' scale constant in pixels, about the image size. Computations are done in
+ *    f0-normalised coordinates (x/f0, y/f0, 1) and results returned in pixels. In the options
+ *    structs f0 = 0, the default since 0.2 (0.1: 600), means "chosen from the data of the call":
+ *    f0 = 2 max(r1, r2), r_k = sqrt(sum_i (x_i^2 + y_i^2) / (2n)) the RMS coordinate of image k
+ *    about its pixel origin (1 if both are 0). For points spread over a W x H image with the
+ *    origin at a corner that is 2 sqrt((W^2 + H^2) / 6), about the larger side (5900 for 6000 x
+ *    4000). Measured on HyperLS, whose accuracy depends on f0: within 2 % of the best fixed f0 on
+ *    600 px and 6000 x 4000 images, where the old 600 lost a factor 1.7 at 6000 x 4000; FNS, the
+ *    correction and the triangulation reach the same minima whatever f0. The automatic f0
+ *    depends on the points of each call: set f0 (to the image size) for results that must not
+ *    depend on how the points are split into calls, for the papers' f0 = 600, and for a small
+ *    patch far from the origin (the automatic f0 grows with the offset, and a patch small
+ *    against it does not determine H: TVG_EDEGENERATE). A negative or non-finite f0 is
+ *    TVG_EINVAL. tvg_homography_kcr and tvg_homography_error take f0 explicitly (> 0): their
+ *    measure is defined by it.
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
  *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released
  *    size gives TVG_ESIZE. Result structs follow the same rule; a NULL result means "not wanted".
@@ -129,7 +142,8 @@ enum tvg_homography_method {
 typedef struct tvg_homography_options {
     uint32_t struct_size; /* sizeof(tvg_homography_options), set by the init function */
     int32_t max_iter;     /* FNS iteration limit, >= 1; default 100 */
-    double f0;            /* scale constant in pixels, finite and > 0; default 600 */
+    double f0;            /* scale constant in pixels, finite and >= 0; default 0: chosen from
+                             the data (the rule above; 0.1's default was 600) */
     double tol;           /* FNS stops when ||h - h_prev|| < tol (unit h, signs aligned), >= 0;
                              default 1e-10 */
     int32_t fns_init;     /* the non-iterative method whose estimate starts FNS:
@@ -270,7 +284,8 @@ enum tvg_correct_method {
 typedef struct tvg_correct_options {
     uint32_t struct_size; /* sizeof(tvg_correct_options), set by the init function */
     int32_t max_iter;     /* OPTIMAL iteration limit per point, >= 1; default 100 */
-    double f0;            /* scale constant in pixels, finite and > 0; default 600 */
+    double f0;            /* scale constant in pixels, finite and >= 0; default 0: chosen from
+                             the data (the rule above; 0.1's default was 600) */
     double tol;           /* OPTIMAL stops when the corrected points move less than tol pixels in
                              an iteration, >= 0; default 1e-9 (a test on E alone stalls at
                              rounding) */

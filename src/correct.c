@@ -2,7 +2,9 @@
 /* Entry point of the correction of correspondences to the epipolar constraint. */
 #include "correction.h"
 #include "options.h"
+#include "scale.h"
 #include "tvg.h"
+#include "validate.h"
 
 int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n, int method,
                         const tvg_correct_options *opt, double *q1, double *q2, double *sq_err,
@@ -20,7 +22,11 @@ int tvg_correct_matches(const double F[9], const double *p1, const double *p2, s
     if (st == TVG_OK)
         st = tvg__correction_check_buffers(p1, p2, n, q1, q2, sq_err, point_status);
     if (st == TVG_OK)
-        st = tvg__correction_init(&c, F, p1, p2, n, method, &o);
+        st = tvg__check_points(p1, p2, n, 0, o.f0);
+    if (st != TVG_OK)
+        return st;
+    o.f0 = tvg__resolve_f0(o.f0, p1, p2, n);
+    st = tvg__correction_init(&c, F, p1, p2, n, method, &o);
     if (st != TVG_OK)
         return st;
     tvg__correction_run(&c, q1, q2, sq_err, point_status, &stats);

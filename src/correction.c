@@ -199,9 +199,6 @@ int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, 
 int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1, const double *p2,
                          size_t n, int method, const tvg__copt *o)
 {
-    const int st = tvg__check_points(p1, p2, n, 0, o->f0);
-    if (st != TVG_OK)
-        return st;
     c->o = *o;
     c->p1 = p1;
     c->p2 = p2;

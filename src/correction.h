@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Correction of correspondences to the epipolar constraint (src/correction.c), shared by
    tvg_correct_matches and tvg_triangulate_optimal. A call is split in two so that its two kinds
-   of failure stay apart: tvg__correction_init validates and prepares everything and returns the
+   of failure stay apart: tvg__correction_init validates F and prepares everything and returns the
    call's status (nothing written); tvg__correction_run then processes every point and cannot fail
    as a whole, reporting the points' statuses in tvg__point_stats. */
 #ifndef TVG_CORRECTION_H
@@ -34,8 +34,9 @@ int tvg__correct_method_ok(int method);
    other; q1, q2 may be p1, p2 exactly (in place). */
 int tvg__correction_check_buffers(const double *p1, const double *p2, size_t n, const double *q1,
                                   const double *q2, const double *sq_err, const int *point_status);
-/* Validates the points and F and prepares the call: TVG_OK, or TVG_EINVAL (points, F) or
-   TVG_ELAPACK; nothing is written but c. */
+/* Validates F and prepares the call for points the entry point has checked (tvg__check_points)
+   and an f0 it has resolved (> 0): TVG_OK, or TVG_EINVAL (F) or TVG_ELAPACK; nothing is written
+   but c. */
 int tvg__correction_init(tvg__correction *c, const double F[9], const double *p1, const double *p2,
                          size_t n, int method, const tvg__copt *o);
 /* Corrects every point: q1, q2 (2n doubles each, pixels; q = p for a point that failed), sq_err

@@ -7,6 +7,7 @@
 #include "homography_fit.h"
 #include "kcr.h"
 #include "options.h"
+#include "scale.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -26,6 +27,7 @@ int tvg_homography_estimate(const double *p1, const double *p2, size_t n, int me
         st = tvg__check_points(p1, p2, n, 4, o.f0);
     if (st != TVG_OK)
         return st;
+    o.f0 = tvg__resolve_f0(o.f0, p1, p2, n);
     st = tvg__homography_fit(p1, p2, n, method, &o, Hp, hn, &iters);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;

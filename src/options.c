@@ -13,7 +13,7 @@ void tvg_homography_options_init(tvg_homography_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->struct_size = (uint32_t)sizeof *opt;
     opt->max_iter = 100;
-    opt->f0 = 600.0;
+    opt->f0 = 0; /* automatic: chosen from the data by each call (src/scale.c) */
     opt->tol = 1e-10;
     opt->fns_init = TVG_HOMOGRAPHY_HYPERLS;
     opt->reserved = 0;
@@ -27,10 +27,11 @@ void tvg_homography_result_init(tvg_homography_result *res)
     res->struct_size = (uint32_t)sizeof *res;
 }
 
-/* The iteration options shared by the homography and correction structs. */
+/* The iteration options shared by the homography and correction structs; f0 == 0 is "automatic",
+   resolved by the entry points once the points are checked. */
 static int iteration_ok(int32_t max_iter, double f0, double tol)
 {
-    return max_iter >= 1 && isfinite(f0) && f0 > 0 && isfinite(tol) && tol >= 0;
+    return max_iter >= 1 && isfinite(f0) && f0 >= 0 && isfinite(tol) && tol >= 0;
 }
 
 static int fns_init_ok(int m)
@@ -80,7 +81,7 @@ void tvg_correct_options_init(tvg_correct_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->struct_size = (uint32_t)sizeof *opt;
     opt->max_iter = 100;
-    opt->f0 = 600.0;
+    opt->f0 = 0; /* automatic: chosen from the data by each call (src/scale.c) */
     opt->tol = 1e-9;
 }
 

@@ -4,6 +4,7 @@
 #include "consensus.h"
 #include "model_h.h"
 #include "options.h"
+#include "scale.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -26,6 +27,7 @@ int tvg_homography_robust(const double *p1, const double *p2, size_t n,
         st = tvg__check_points(p1, p2, n, 4, ctx.hopt.f0);
     if (st != TVG_OK)
         return st;
+    ctx.hopt.f0 = tvg__resolve_f0(ctx.hopt.f0, p1, p2, n);
     ctx.refine_method = o.refine_method;
     st = tvg__consensus_run(&tvg__model_homography, &ctx, p1, p2, n, ctx.hopt.f0, &o, H,
                             inlier_mask, &r);

@@ -1,25 +1,49 @@
 /* SPDX-License-Identifier: MIT */
-/* The scale constant f0 from the data. Provisional rule (to be settled by measurement): twice the
-   larger of the two images' RMS coordinate, so that x / f0 and y / f0 are of order 1/2 like the
-   papers' 600 px images with f0 = 600. */
+/* The scale constant f0 from the data: twice the larger of the two images' RMS coordinate about
+   the pixel origin (the rule of tvg.h). Measured on HyperLS, whose accuracy depends on f0 (FNS's
+   does not), over 1000 / 150-600 trials of 1 px noise (the scan of tests/check_f0.c):
+   - a 6000x4000 image (a plane seen by two cameras, 200 points): this rule gives 5600-5800 and
+     an error within 0.2 % of f0 = 6000 and within 1.2 % of the best f0 (8000-12000); the old
+     default 600 was 1.6-1.8 times worse;
+   - the paper's configuration A (600 px images): 1240, within 0.1 % of the best f0 (1000-1200),
+     2.8 % better than the paper's f0 = 600;
+   - 640x480: 640, within 1.2 % of the best (2000).
+   Error falls steeply below the best f0 and rises slowly above it, hence twice the RMS rather
+   than the RMS. The paper's configuration C, a 96 px patch seen under strong perspective, is the
+   exception: there HyperLS is most accurate at f0 near 100 px, below any point's distance from
+   the origin, and no rule from the coordinates' magnitude finds that (this rule gives 700, 2.3 %
+   above f0 = 600). */
+#include <float.h>
 #include <math.h>
 
 #include "scale.h"
 
+/* sqrt(sum p_i^2 / (2n)); one pass, and a second, scaled one only when the squares overflow
+   (coordinates beyond about 1e150). 0 for non-finite input, which the caller's checks refuse. */
 static double rms_coordinate(const double *p, size_t n)
 {
-    double s = 0;
+    double s = 0, m = 0;
     size_t i;
     for (i = 0; i < 2 * n; i++)
         s += p[i] * p[i];
-    return n ? sqrt(s / (2.0 * (double)n)) : 0;
+    if (s <= DBL_MAX)
+        return sqrt(s / (2.0 * (double)n));
+    for (i = 0; i < 2 * n; i++) {
+        const double a = fabs(p[i]);
+        if (!(a <= DBL_MAX))
+            return 0;
+        m = a > m ? a : m;
+    }
+    for (s = 0, i = 0; i < 2 * n; i++)
+        s += (p[i] / m) * (p[i] / m);
+    return m * sqrt(s / (2.0 * (double)n));
 }
 
 double tvg__auto_f0(const double *p1, const double *p2, size_t n)
 {
-    const double a = rms_coordinate(p1, n), b = rms_coordinate(p2, n);
+    const double a = n ? rms_coordinate(p1, n) : 0, b = n ? rms_coordinate(p2, n) : 0;
     const double f0 = 2 * (a > b ? a : b);
-    return f0 > 0 && isfinite(f0) ? f0 : 1.0;
+    return f0 > 0 && f0 <= DBL_MAX ? f0 : 1.0;
 }
 
 double tvg__resolve_f0(double f0, const double *p1, const double *p2, size_t n)

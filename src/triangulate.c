@@ -7,6 +7,7 @@
 #include "camera.h"
 #include "correction.h"
 #include "options.h"
+#include "scale.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -61,7 +62,11 @@ int tvg_triangulate_optimal(const double P1[12], const double P2[12], const doub
     if (st == TVG_OK)
         st = tvg__correction_check_buffers(p1, p2, n, NULL, NULL, sq_err, point_status);
     if (st == TVG_OK)
-        st = tvg__correction_init(&c, F, p1, p2, n, method, &o);
+        st = tvg__check_points(p1, p2, n, 0, o.f0);
+    if (st != TVG_OK)
+        return st;
+    o.f0 = tvg__resolve_f0(o.f0, p1, p2, n);
+    st = tvg__correction_init(&c, F, p1, p2, n, method, &o);
     if (st != TVG_OK)
         return st;
     q = malloc((4 * n + 1) * sizeof *q);

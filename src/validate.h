@@ -20,10 +20,12 @@
 int tvg__all_finite(const double *v, size_t count);
 /* 1 when the n points p lie on one line (or coincide) to rounding. */
 int tvg__collinear(const double *p, size_t n);
-/* 1 when all coordinates are finite with |x| <= TVG__MAX_COORD_F0 f0 (NaN fails). */
+/* 1 when all coordinates are finite with |x| <= TVG__MAX_COORD_F0 f0 (NaN fails). f0 == 0 (the
+   automatic f0, resolved after this check by tvg__resolve_f0): finite only, because the automatic
+   f0 satisfies the limit by construction (src/scale.h). */
 int tvg__coords_ok(const double *p, size_t count, double f0);
 /* The point lists of a call: TVG_EINVAL for NULL lists, n < n_min, n > TVG__MAX_POINTS, or a
-   coordinate that fails tvg__coords_ok; else TVG_OK. */
+   coordinate that fails tvg__coords_ok (f0 == 0: automatic, see there); else TVG_OK. */
 int tvg__check_points(const double *p1, const double *p2, size_t n, size_t n_min, double f0);
 
 #endif /* TVG_VALIDATE_H */

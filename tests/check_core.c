@@ -54,7 +54,7 @@ START_TEST(test_options_init)
         ck_assert_msg(o.struct_size == sizeof o, "fill %#x: struct_size %u", byte,
                       (unsigned)o.struct_size);
         ck_assert_msg(o.max_iter == 100, "fill %#x: max_iter %d", byte, (int)o.max_iter);
-        ck_assert_msg(o.f0 == 600.0, "fill %#x: f0 %g", byte, o.f0);
+        ck_assert_msg(o.f0 == 0, "fill %#x: f0 %g (0: automatic)", byte, o.f0);
         ck_assert_msg(o.tol == 1e-10, "fill %#x: tol %g", byte, o.tol);
         ck_assert_msg(o.fns_init == TVG_HOMOGRAPHY_HYPERLS, "fill %#x: fns_init %d", byte,
                       (int)o.fns_init);
@@ -83,7 +83,7 @@ START_TEST(test_correct_options_init)
         ck_assert_msg(o.struct_size == sizeof o, "fill %#x: struct_size %u", byte,
                       (unsigned)o.struct_size);
         ck_assert_msg(o.max_iter == 100, "fill %#x: max_iter %d", byte, (int)o.max_iter);
-        ck_assert_msg(o.f0 == 600.0, "fill %#x: f0 %g", byte, o.f0);
+        ck_assert_msg(o.f0 == 0, "fill %#x: f0 %g (0: automatic)", byte, o.f0);
         ck_assert_msg(o.tol == 1e-9, "fill %#x: tol %g", byte, o.tol);
         memset(&r, byte, sizeof r);
         tvg_correct_result_init(&r);

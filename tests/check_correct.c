@@ -695,9 +695,9 @@ static void t_unknown_method(tcall *c)
 {
     c->method = TVG_CORRECT_HARTLEY_STURM + 5;
 }
-static void t_f0_zero(tcall *c)
+static void t_f0_nan(tcall *c)
 {
-    c->o.f0 = 0;
+    c->o.f0 = NAN;
     c->opt = &c->o;
 }
 
@@ -719,7 +719,7 @@ static const struct {
     {"NaN point in image 1", t_nan_point, TVG_EINVAL, T_POINTS},
     {"-Inf point in image 2", t_inf_point, TVG_EINVAL, T_POINTS},
     {"unknown method (HARTLEY_STURM + 5)", t_unknown_method, TVG_EINVAL, T_OPTIMAL},
-    {"f0 = 0", t_f0_zero, TVG_EINVAL, T_OPTIMAL},
+    {"f0 = NaN", t_f0_nan, TVG_EINVAL, T_OPTIMAL},
 };
 #define N_TBAD ((int)(sizeof TBAD / sizeof TBAD[0]))
 

@@ -63,15 +63,20 @@ START_TEST(test_homography_megapixel_coordinates)
 }
 END_TEST
 
-/* Far from the origin with the default f0: the moments of LS, Taubin and HyperLS lose digits as
+/* Far from the origin. With f0 = 600 the moments of LS, Taubin and HyperLS lose digits as
    (x/f0)^6 grows (measured: 7e-12 at a 1e3 px offset, 2e-8 at 1e4, degenerate from 1e5); DLT
-   normalises and stays exact (its determinacy test uses centred points). Bound: 1e-6, or
-   TVG_EDEGENERATE. */
+   normalises and stays exact (its determinacy test uses centred points). The automatic f0 grows
+   with the offset, so that the 380 px patch looks ever smaller at that scale: every method, DLT
+   included, is exact up to 1e4 and TVG_EDEGENERATE from 1e5 (measured), which is why tvg.h says
+   to set f0 to the image size for points far from the origin. Bound: 1e-6, or TVG_EDEGENERATE. */
 START_TEST(test_homography_far_from_origin)
 {
     double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], Ht[9], H[9], T[9], tmp[9];
     double shift;
+    tvg_homography_options o;
     int i, m;
+    tvg_homography_options_init(&o);
+    o.f0 = _i == 0 ? SIM_F0 : 0;
     sim_config_A(p1, p2, Ht);
     for (shift = 1e3; shift <= 1e7; shift *= 10) {
         const double A[9] = {1, 0, shift, 0, 1, shift, 0, 0, 1};
@@ -83,10 +88,10 @@ START_TEST(test_homography_far_from_origin)
         mat3(Ht, Ai, tmp);
         mat3(A, tmp, T);
         for (m = 0; m < 6; m++)
-            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], NULL, H, NULL), H, T,
+            expect_bounded(tvg_homography_estimate(q1, q2, SIM_N, HMETHODS[m], &o, H, NULL), H, T,
                            600, 1e-6, "far from the origin", HMETHODS[m]);
-        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_DLT, NULL, H, NULL),
-                         TVG_OK);
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_DLT, &o, H, NULL),
+                         o.f0 > 0 || shift < 1e5 ? TVG_OK : TVG_EDEGENERATE);
     }
 }
 END_TEST
@@ -220,7 +225,8 @@ END_TEST
    without the coordinate check. Each entry point is first called on the valid data (TVG_OK), then
    with one coordinate of image 1, then of image 2, replaced; the outputs are separate buffers
    overlapping no input (tvg_correct_matches refuses overlap before it looks at coordinates), and
-   nothing may be written. */
+   nothing may be written. The limit is relative to f0, which is set to 600 here: the automatic
+   f0 grows with the coordinates and keeps every one within the limit (src/scale.h). */
 enum { ABS_ESTIMATE, ABS_KCR, ABS_ROBUST, ABS_CORRECT, ABS_DLT, ABS_OPTIMAL, ABS_N };
 static const char *const ABS_NAME[ABS_N] = {"tvg_homography_estimate", "tvg_homography_kcr",
                                             "tvg_homography_robust",   "tvg_correct_matches",
@@ -231,17 +237,22 @@ static const char *const ABS_NAME[ABS_N] = {"tvg_homography_estimate", "tvg_homo
 static int absurd_call(int entry, const double *p1, const double *p2, const double Ht[9],
                        const sim_stereo *s, const double F[9], double *out)
 {
+    tvg_homography_options ho;
+    tvg_correct_options co;
+    tvg_homography_options_init(&ho);
+    tvg_correct_options_init(&co);
+    ho.f0 = co.f0 = SIM_F0;
     switch (entry) {
     case ABS_ESTIMATE:
-        return tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, out, NULL);
+        return tvg_homography_estimate(p1, p2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, &ho, out, NULL);
     case ABS_KCR: return tvg_homography_kcr(p1, p2, SIM_N, Ht, SIM_F0, out, out + 1);
-    case ABS_ROBUST: return tvg_homography_robust(p1, p2, SIM_N, NULL, NULL, out, NULL, NULL);
+    case ABS_ROBUST: return tvg_homography_robust(p1, p2, SIM_N, NULL, &ho, out, NULL, NULL);
     case ABS_CORRECT:
-        return tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, out,
-                                   out + 2 * SIM_N, NULL, NULL, NULL);
+        return tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, &co, out, out + 2 * SIM_N,
+                                   NULL, NULL, NULL);
     case ABS_DLT: return tvg_triangulate_dlt(s->P1, s->P2, p1, p2, SIM_N, out);
     default:
-        return tvg_triangulate_optimal(s->P1, s->P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, out,
+        return tvg_triangulate_optimal(s->P1, s->P2, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, &co, out,
                                        NULL, NULL);
     }
 }
@@ -286,7 +297,7 @@ Suite *edges_suite(void)
     TCase *tc = tcase_create("edges");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_homography_megapixel_coordinates);
-    tcase_add_test(tc, test_homography_far_from_origin);
+    tcase_add_loop_test(tc, test_homography_far_from_origin, 0, 2); /* f0 600, automatic */
     tcase_add_test(tc, test_homography_nearly_collinear);
     tcase_add_test(tc, test_homography_nearly_coincident);
     tcase_add_test(tc, test_correct_megapixel_coordinates);

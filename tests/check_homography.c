@@ -36,14 +36,18 @@ static void random_geometry(sim_rng *r, size_t n, double *p1, double *p2, double
     }
 }
 
+/* f0: the options' f0 (0: automatic). */
 static void check_recovery(const double *p1, const double *p2, size_t n, const double Ht[9],
-                           const char *what)
+                           double f0, const char *what)
 {
     double ct[9], ch[9], H[9], err;
+    tvg_homography_options o;
     int m;
+    tvg_homography_options_init(&o);
+    o.f0 = f0;
     canon_h(Ht, ct);
     for (m = 0; m < NMETHODS; m++) {
-        const int st = tvg_homography_estimate(p1, p2, n, METHODS[m], NULL, H, NULL);
+        const int st = tvg_homography_estimate(p1, p2, n, METHODS[m], &o, H, NULL);
         ck_assert_msg(st == TVG_OK, "%s: method %d status %d", what, METHODS[m], st);
         canon_h(H, ch);
         ck_assert_msg(max_abs_diff(ch, ct, 9) <= 1e-9, "%s: method %d off by %g", what, METHODS[m],
@@ -57,9 +61,11 @@ START_TEST(test_noise_free_config_a_c)
 {
     double p1[2 * SIM_N], p2[2 * SIM_N], H[9];
     sim_config_A(p1, p2, H);
-    check_recovery(p1, p2, SIM_N, H, "config A");
+    check_recovery(p1, p2, SIM_N, H, SIM_F0, "config A");
+    check_recovery(p1, p2, SIM_N, H, 0, "config A, automatic f0");
     sim_config_C(p1, p2, H);
-    check_recovery(p1, p2, SIM_N, H, "config C");
+    check_recovery(p1, p2, SIM_N, H, SIM_F0, "config C");
+    check_recovery(p1, p2, SIM_N, H, 0, "config C, automatic f0");
 }
 END_TEST
 
@@ -73,7 +79,9 @@ START_TEST(test_noise_free_random)
     for (t = 0; t < 10; t++)
         for (k = 0; k < 5; k++) {
             random_geometry(&r, sizes[k], p1, p2, H);
-            check_recovery(p1, p2, sizes[k], H, "random");
+            /* At the papers' f0: the rounding of FNS's eigenproblem for n = 5 depends on f0
+               (measured 1.2e-9 - 3.8e-9 at the automatic f0 ~ 900, 4e-10 at 1200). */
+            check_recovery(p1, p2, sizes[k], H, SIM_F0, "random");
         }
 }
 END_TEST
@@ -143,8 +151,11 @@ START_TEST(test_hyperls_taubin_against_literal)
 {
     const double f0 = SIM_F0;
     double q1[2 * SIM_N], q2[2 * SIM_N], M[81], NT[81], G[81], C[81], N[81], h[9], H[9], hl[9];
+    tvg_homography_options o;
     sim_rng r;
     int i, m;
+    tvg_homography_options_init(&o);
+    o.f0 = f0; /* the f0 of the literal matrices */
     sim_seed(&r, 21);
     noisy_a(&r, q1, q2, 2.0);
     ref_m(q1, q2, SIM_N, f0, M);
@@ -161,7 +172,7 @@ START_TEST(test_hyperls_taubin_against_literal)
         for (i = 0; i < 81; i++)
             N[i] = NT[i] - (m == 1 ? C[i] / ((double)SIM_N * SIM_N) : 0.0);
         ck_assert_int_eq(tvg__sygv9_largest(N, M, h), TVG_OK);
-        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, method, NULL, H, NULL), TVG_OK);
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, method, &o, H, NULL), TVG_OK);
         tvg__h_to_normalised(H, f0, hl);
         for (i = 0; i < 9; i++)
             dot += h[i] * hl[i];
@@ -307,12 +318,15 @@ END_TEST
 START_TEST(test_residual_is_sampson_distance)
 {
     double q1[2 * SIM_N], q2[2 * SIM_N], p1[2 * SIM_N], p2[2 * SIM_N], H[9], hn[9];
+    tvg_homography_options o;
     tvg_homography_result res;
     sim_rng r;
     sim_seed(&r, 3);
     noisy_a(&r, q1, q2, 1.5);
+    tvg_homography_options_init(&o);
+    o.f0 = SIM_F0; /* the f0 of the reference distance */
     tvg_homography_result_init(&res);
-    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, NULL, H, &res),
+    ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_HYPERLS, &o, H, &res),
                      TVG_OK);
     tvg__h_to_normalised(H, SIM_F0, hn);
     ck_assert(fabs(res.residual_rms - sqrt(ref_fns_j(q1, q2, SIM_N, SIM_F0, hn) / SIM_N)) <
@@ -555,9 +569,9 @@ static void h_opt_size(hcall *c)
     c->o.struct_size = 8;
     c->opt = &c->o;
 }
-static void h_f0_zero(hcall *c)
+static void h_f0_negative(hcall *c)
 {
-    c->o.f0 = 0;
+    c->o.f0 = -1;
     c->opt = &c->o;
 }
 static void h_f0_nan(hcall *c)
@@ -631,7 +645,7 @@ static const struct {
     {"unknown method (ONESTEP + 1)", h_unknown_method, TVG_EINVAL},
     {"negative method (LS - 1)", h_negative_method, TVG_EINVAL},
     {"options struct_size 8", h_opt_size, TVG_ESIZE},
-    {"f0 = 0", h_f0_zero, TVG_EINVAL},
+    {"f0 = -1", h_f0_negative, TVG_EINVAL},
     {"f0 = NaN", h_f0_nan, TVG_EINVAL},
     {"f0 = Inf", h_f0_inf, TVG_EINVAL},
     {"max_iter = 0", h_max_iter_zero, TVG_EINVAL},

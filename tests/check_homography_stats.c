@@ -17,8 +17,11 @@ static void run(config_fn cfg, double sigma, const int *methods, int nm, double 
 {
     double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], Ht[9], H[9], err;
     double sum[8] = {0};
+    tvg_homography_options o;
     sim_rng r;
     int t, m;
+    tvg_homography_options_init(&o);
+    o.f0 = SIM_F0; /* the papers' figures are for f0 = 600 */
     cfg(p1, p2, Ht);
     ck_assert_int_eq(tvg_homography_kcr(p1, p2, SIM_N, Ht, SIM_F0, kcr, NULL), TVG_OK);
     *kcr *= sigma;
@@ -29,7 +32,7 @@ static void run(config_fn cfg, double sigma, const int *methods, int nm, double 
         sim_noise(&r, p1, q1, SIM_N, sigma);
         sim_noise(&r, p2, q2, SIM_N, sigma);
         for (m = 0; m < nm; m++) {
-            const int st = tvg_homography_estimate(q1, q2, SIM_N, methods[m], NULL, H, NULL);
+            const int st = tvg_homography_estimate(q1, q2, SIM_N, methods[m], &o, H, NULL);
             if (st != TVG_OK) {
                 nonconv[m]++;
                 continue;

@@ -12,6 +12,7 @@ int main(void)
     srunner_add_suite(sr, correct_suite());
     srunner_add_suite(sr, edges_suite());
     srunner_add_suite(sr, robust_suite());
+    srunner_add_suite(sr, f0_suite());
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);

@@ -222,9 +222,9 @@ static void r_opt_size(rcall *c)
     c->o.struct_size = 8;
     c->opt = &c->o;
 }
-static void r_hopt_f0_zero(rcall *c)
+static void r_hopt_f0_negative(rcall *c)
 {
-    c->ho.f0 = 0;
+    c->ho.f0 = -1;
     c->hopt = &c->ho;
 }
 static void r_res_size(rcall *c)
@@ -283,7 +283,7 @@ static const struct {
     {"refine_method = LS - 1", r_refine_negative, TVG_EINVAL},
     {"reserved = 1", r_reserved, TVG_EINVAL},
     {"options struct_size 8", r_opt_size, TVG_ESIZE},
-    {"homography options f0 = 0", r_hopt_f0_zero, TVG_EINVAL},
+    {"homography options f0 = -1", r_hopt_f0_negative, TVG_EINVAL},
     {"result struct_size 4", r_res_size, TVG_ESIZE},
     {"NaN point in image 1", r_nan_point, TVG_EINVAL},
     {"-Inf point in image 2", r_inf_point, TVG_EINVAL},

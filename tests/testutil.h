@@ -14,6 +14,7 @@ Suite *homography_stats_suite(void);
 Suite *correct_suite(void);
 Suite *edges_suite(void);
 Suite *robust_suite(void);
+Suite *f0_suite(void);
 
 /* ---- ref_homography.c: the literal 9x9 formulas of SPEC.md section 1, in pixels with f0 ----- */
 void ref_xi(const double p[4], double f0, double xi[3][9]);
