@@ -51,12 +51,14 @@ SHARED := $(B)/libtvg.so.$(VERSION)
 # Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
 # bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing),
-# opencv-doc (the real images of the panorama example), clang-format (make format, format-check).
+# opencv-doc (the real images of the panorama example), clang-format (make format, format-check),
+# python3-wheel (pip wheel of the bindings, offline), cmake (the CMake consumer of the staged
+# install), python3-dask and python3-distributed (examples/dask_triangulate.py and its test).
 OPENCV_DATA := /usr/share/doc/opencv-doc/examples/data
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc \
-                clang-format
+                clang-format python3-wheel cmake python3-dask python3-distributed
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:

@@ -25,14 +25,26 @@ ceres-check: $(CERES_BIN) ## the triangulation checked against Ceres (needs libc
 	$(RUN) $(CERES_BIN)
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
-# packages from make deps), run against the freshly built library.
+# packages from make deps), offline (--no-build-isolation --no-index: Debian's setuptools and
+# wheel build it). pip compiles libtvg into the package (setup.py), and the tests run against that
+# library, not build/'s: the package must stand alone. Then the wheel (pip wheel) is installed
+# into a second venv and the README's Python example run from outside the source tree.
 VENV := $(B)/venv
-python-test: all ## the Python bindings' pytest suite, in a venv over Debian's numpy and pytest
+WHEEL_DIR := $(B)/wheel
+python-test: ## the Python bindings' pytest suite, in a venv over Debian's numpy and pytest; the wheel and the README's example
 	test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
 	$(VENV)/bin/python -m pip install --quiet --no-build-isolation --no-deps --no-index \
 	  --force-reinstall ./bindings/python
-	cd $(B) && $(RUN) TVG_LIBRARY=$(abspath $(B))/libtvg.so.$(MAJOR) $(abspath $(VENV))/bin/python -m \
+	cd $(B) && env -u TVG_LIBRARY $(RUN) $(abspath $(VENV))/bin/python -m \
 	  pytest -q -p no:cacheprovider $(abspath bindings/python/tests)
+	rm -rf $(WHEEL_DIR) $(B)/wheel-venv && mkdir -p $(WHEEL_DIR)/run
+	$(VENV)/bin/python -m pip wheel --quiet --no-build-isolation --no-deps --no-index \
+	  -w $(WHEEL_DIR) ./bindings/python
+	/usr/bin/python3 -m venv --system-site-packages $(B)/wheel-venv
+	$(B)/wheel-venv/bin/python -m pip install --quiet --no-deps --no-index $(WHEEL_DIR)/tvg-*.whl
+	awk '/^```python$$/{f=1;next} /^```$$/{if(f){exit}} f' README.md > $(WHEEL_DIR)/run/readme.py
+	cd $(WHEEL_DIR)/run && env -u TVG_LIBRARY $(RUN) $(abspath $(B))/wheel-venv/bin/python readme.py
+	@echo "python-test: package, wheel ($$(cd $(WHEEL_DIR) && ls tvg-*.whl)) and README example ok"
 
 # Stage an install, then build and run the examples against it through pkg-config only.
 STAGE := $(abspath $(B)/stage)

@@ -53,7 +53,7 @@ def test_version_and_structs():
                          (_lib.correct_options, _lib.CorrectOptions),
                          (_lib.correct_result, _lib.CorrectResult)]:
         assert make().struct_size == ctypes.sizeof(struct)
-    assert _lib.homography_options().f0 == 600.0
+    assert _lib.homography_options().f0 == 0 and _lib.correct_options().f0 == 0  # automatic
 
 
 def test_every_exported_symbol_has_a_prototype():
@@ -233,9 +233,9 @@ def test_defaults_are_the_librarys():
     H_raw = np.empty((3, 3))
     assert _lib.lib.tvg_homography_robust(p1, q2, len(p1), None, None, H_raw, None, None) == 0
     assert np.array_equal(tvg.homography_robust(p1, q2)[0], H_raw)
-    f0 = _lib.homography_options().f0
-    assert tvg.homography_kcr(p1, p2, H) == tvg.homography_kcr(p1, p2, H, f0=f0)
-    assert tvg.homography_error(H_raw, H) == tvg.homography_error(H_raw, H, f0=f0)
+    # the error measure and the bound take f0 explicitly in C; None is the papers' 600
+    assert tvg.homography_kcr(p1, p2, H) == tvg.homography_kcr(p1, p2, H, f0=600.0)
+    assert tvg.homography_error(H_raw, H) == tvg.homography_error(H_raw, H, f0=600.0)
 
 
 def test_given_options_override_only_their_fields():
@@ -315,3 +315,107 @@ def test_points_processed_by_n_failed_not_by_status():
         assert api._points_processed(st, res)
     res.n_failed = 0
     assert api._points_processed(tvg.Status.OK, res)
+
+
+# ---- OpenCV's point layouts, the automatic f0, the packaged library, the documentation --------
+def opencv_layouts(p):
+    """The layouts cv2 accepts for the float64 (n, 2) points p, each holding the same values."""
+    p32 = p.astype(np.float32)
+    return {"float32 (n, 1, 2)": p32.reshape(-1, 1, 2), "float32 (1, n, 2)": p32.reshape(1, -1, 2),
+            "float32 (n, 2)": p32, "list of tuples": [tuple(map(float, q)) for q in p32],
+            "float64 (n, 1, 2) non-contiguous": np.asfortranarray(p32.astype(np.float64))
+            .reshape(-1, 1, 2)}
+
+
+def test_opencv_float32_gives_the_same_h():
+    p1, p2, _ = config_a()
+    rng = np.random.default_rng(7)
+    q1, q2 = p1 + rng.normal(0, 1, p1.shape), p2 + rng.normal(0, 1, p2.shape)
+    # the float64 (n, 2) reference holds exactly the float32 values
+    r1, r2 = q1.astype(np.float32).astype(np.float64), q2.astype(np.float32).astype(np.float64)
+    for method in ["hyperls", "fns", "dlt"]:
+        H = tvg.homography(r1, r2, method=method)
+        for (name, a), b in zip(opencv_layouts(q1).items(), opencv_layouts(q2).values()):
+            assert np.array_equal(tvg.homography(a, b, method=method), H), (method, name)
+    Hr, mask = tvg.homography_robust(r1, r2, seed=3)
+    a, b = q1.astype(np.float32).reshape(-1, 1, 2), q2.astype(np.float32).reshape(-1, 1, 2)
+    H2, mask2 = tvg.homography_robust(a, b, seed=3)
+    assert np.array_equal(Hr, H2) and np.array_equal(mask, mask2)
+    pi, qi = np.rint(p1).astype(np.int32), np.rint(p2).astype(np.int64)  # integer pixels
+    assert np.array_equal(tvg.homography(pi.reshape(-1, 1, 2), qi),
+                          tvg.homography(pi.astype(float), qi.astype(float)))
+
+
+def test_opencv_layouts_everywhere():
+    P1, P2, X, x1, x2 = stereo()
+    F = tvg.fundamental_from_cameras(P1, P2)
+    r1, r2 = x1.astype(np.float32).astype(np.float64), x2.astype(np.float32).astype(np.float64)
+    q1, q2, e = tvg.correct_matches(F, r1, r2)
+    Xr = tvg.triangulate(P1, P2, r1, r2)
+    Xd = tvg.triangulate(P1, P2, r1, r2, method="dlt")
+    p1, p2, H = config_a()
+    kcr = tvg.homography_kcr(p1, p2, H)
+    for (name, a), b in zip(opencv_layouts(x1).items(), opencv_layouts(x2).values()):
+        c1, c2, ce = tvg.correct_matches(F, a, b)
+        assert c1.shape == (len(x1), 2) and c1.dtype == np.float64, name
+        assert np.array_equal(c1, q1) and np.array_equal(c2, q2) and np.array_equal(ce, e), name
+        assert np.array_equal(tvg.triangulate(P1, P2, a, b), Xr), name
+        assert np.array_equal(tvg.triangulate(P1, P2, a, b, method="dlt"), Xd), name
+    assert tvg.homography_kcr(p1.reshape(1, -1, 2), list(map(tuple, p2)), H) == kcr
+    # an empty list is n = 0, valid for the correction
+    e1, e2, ee = tvg.correct_matches(F, [], np.zeros((0, 1, 2), np.float32))
+    assert e1.shape == (0, 2) and ee.shape == (0,)
+
+
+@pytest.mark.parametrize("bad", [np.zeros((5, 3)), np.zeros((2, 5, 2)), np.zeros(10),
+                                 np.zeros((5, 2), complex), np.zeros((5, 2), bool),
+                                 [(1, 2), (3,)], np.zeros((5, 2, 1))])
+def test_other_layouts_are_refused(bad):
+    p1, p2, _ = config_a()
+    with pytest.raises(ValueError, match="p1"):
+        tvg.homography(bad, p2[:5])
+
+
+def test_f0_none_is_automatic():
+    p1, p2, _ = config_a()
+    rng = np.random.default_rng(8)
+    q1, q2 = p1 + rng.normal(0, 1, p1.shape), p2 + rng.normal(0, 1, p2.shape)
+    H_raw = np.empty((3, 3))
+    assert _lib.lib.tvg_homography_estimate(q1, q2, len(q1), tvg.HomographyMethod.HYPERLS, None,
+                                            H_raw, None) == 0
+    assert np.array_equal(tvg.homography(q1, q2), H_raw)
+    assert np.array_equal(tvg.homography(q1, q2, f0=0), H_raw)
+    assert not np.array_equal(tvg.homography(q1, q2, f0=600), H_raw)  # HyperLS depends on f0
+    for bad in [-1.0, np.nan, np.inf]:
+        with pytest.raises(tvg.TvgError) as e:
+            tvg.homography(q1, q2, f0=bad)
+        assert e.value.status is tvg.Status.EINVAL
+
+
+def test_library_is_inside_the_package_and_tvg_library_overrides(tmp_path):
+    import os
+    import pathlib
+    import shutil
+    import sys
+    package = pathlib.Path(tvg.__file__).resolve().parent
+    if "TVG_LIBRARY" not in os.environ:
+        assert pathlib.Path(_lib.path).resolve().parent == package
+    copy = tmp_path / "libtvg-copy.so"
+    shutil.copy(_lib.path, copy)
+    env = dict(os.environ, TVG_LIBRARY=str(copy))
+    out = subprocess.run([sys.executable, "-c", "from tvg import _lib; print(_lib.path)"],
+                         env=env, capture_output=True, text=True, check=True, cwd=tmp_path)
+    assert out.stdout.strip() == str(copy)
+
+
+def test_documentation():
+    import inspect
+    import pydoc
+    text = pydoc.render_doc(tvg, renderer=pydoc.plaintext)
+    assert "Conventions" in text and "(n, 1, 2)" in text
+    for name in tvg.__all__:
+        f = getattr(tvg, name)
+        if inspect.isfunction(f):
+            doc = inspect.getdoc(f)
+            assert doc and "Returns" in doc or name == "version", name
+            assert "return" in f.__annotations__, name

@@ -78,6 +78,7 @@ class RobustResult(ctypes.Structure):
 
 
 def _candidates():
+    """TVG_LIBRARY alone when set; else the library built into this package, then the system's."""
     env = os.environ.get("TVG_LIBRARY")
     if env:
         yield env
@@ -107,7 +108,9 @@ def _load():
             raise OSError("tvg: %s has major version %d, these bindings need %d"
                           % (path, major, MAJOR))
         return lib, path
-    raise OSError("tvg: cannot load libtvg (set TVG_LIBRARY to its path): " + "; ".join(errors))
+    raise OSError("tvg: cannot load libtvg, which pip builds into the package (reinstall it: pip "
+                  "install ./bindings/python), or set TVG_LIBRARY to its path: "
+                  + "; ".join(errors))
 
 
 lib, path = _load()

@@ -1,8 +1,17 @@
 # SPDX-License-Identifier: MIT
-"""The Python API of tvg: numpy arrays in and out, TvgError on any status but TVG_OK."""
+"""The Python API of tvg: numpy arrays in and out, TvgError on any status but TVG_OK.
+
+Point lists are what OpenCV takes: (n, 2), (n, 1, 2) or (1, n, 2) arrays of any real dtype, or
+sequences of (x, y) pairs, in pixels; they are converted to C-contiguous float64 (n, 2) once, in
+_points. Outputs are float64 numpy arrays: points (n, 2), matrices (3, 3), 3-D points (n, 4).
+"""
+from __future__ import annotations
+
 import ctypes
+from typing import Optional, Tuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import _lib
 from ._lib import CorrectMethod, HomographyMethod, Status
@@ -11,6 +20,15 @@ from ._lib import CorrectMethod, HomographyMethod, Status
 OK, EINVAL, ESIZE = Status.OK, Status.EINVAL, Status.ESIZE
 EDEGENERATE, ENOCONVERGE, ELAPACK, ENOMEM = (Status.EDEGENERATE, Status.ENOCONVERGE,
                                              Status.ELAPACK, Status.ENOMEM)
+
+# The f0 of the papers (Niitsuma, Rangarajan and Kanatani; Kanatani, Sugaya and Niitsuma), the
+# scale of the error measure and of the KCR bound when none is given: those C functions take f0
+# explicitly and have no default of their own.
+PAPER_F0 = 600.0
+
+Array = NDArray[np.float64]
+HomographyMethodLike = Union[str, HomographyMethod]
+CorrectMethodLike = Union[str, CorrectMethod]
 
 
 def _names(kind):
@@ -23,10 +41,14 @@ CORRECT_METHODS = _names(CorrectMethod)
 
 
 class TvgError(Exception):
-    """A tvg status other than TVG_OK: .status holds the code (a Status member, or the int for a
-    code newer than these bindings), str() the tvg_strerror text."""
+    """A tvg status other than TVG_OK.
 
-    def __init__(self, status):
+    Attributes:
+        status: the code, a Status member (or the int of a code newer than these bindings).
+    str() is the library's tvg_strerror text.
+    """
+
+    def __init__(self, status: int):
         try:
             self.status = Status(status)
         except ValueError:
@@ -40,14 +62,33 @@ def _check(status):
 
 
 def _points(p, name):
-    a = np.ascontiguousarray(p, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 2:
-        raise ValueError("%s must have shape (n, 2), got %s" % (name, a.shape))
-    return a
+    """p as a C-contiguous float64 (n, 2) array: the one conversion of every point list.
+
+    Accepts what cv2 accepts: (n, 2), (n, 1, 2) and (1, n, 2) arrays of any real dtype (integers,
+    float32, float64, ...) and sequences of (x, y) pairs; an empty sequence is n = 0. Anything
+    else (other shapes, complex, bool, object arrays) raises ValueError naming the argument."""
+    try:
+        a = np.asarray(p)
+    except ValueError as e:  # ragged sequences
+        raise ValueError("%s must be a point array or a sequence of (x, y) pairs: %s"
+                         % (name, e)) from None
+    if a.dtype.kind not in "iuf":
+        raise ValueError("%s must hold real numbers, got dtype %s" % (name, a.dtype))
+    if a.size == 0 and a.ndim <= 2:
+        a = a.reshape(0, 2)
+    elif a.ndim == 3 and a.shape[2] == 2 and 1 in a.shape[:2]:
+        a = a.reshape(-1, 2)  # OpenCV's (n, 1, 2) and (1, n, 2)
+    elif a.ndim != 2 or a.shape[1] != 2:
+        raise ValueError("%s must have shape (n, 2), (n, 1, 2) or (1, n, 2), got %s"
+                         % (name, a.shape))
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def _matrix(m, shape, name):
-    a = np.ascontiguousarray(m, dtype=np.float64)
+    a = np.asarray(m)
+    if a.dtype.kind not in "iuf":
+        raise ValueError("%s must hold real numbers, got dtype %s" % (name, a.dtype))
+    a = np.ascontiguousarray(a, dtype=np.float64)
     if a.shape != shape:
         raise ValueError("%s must have shape %s, got %s" % (name, shape, a.shape))
     return a
@@ -68,7 +109,8 @@ def _method(kind, method):
 def _pair(p1, p2):
     a, b = _points(p1, "p1"), _points(p2, "p2")
     if a.shape != b.shape:
-        raise ValueError("p1 and p2 must have the same shape, got %s and %s" % (a.shape, b.shape))
+        raise ValueError("p1 and p2 must hold the same number of points, got %d and %d"
+                         % (a.shape[0], b.shape[0]))
     return a, b
 
 
@@ -86,21 +128,41 @@ def _optional_method(kind, method):
     return None if method is None else _method(kind, method)
 
 
-def _f0(f0):
-    """f0 as given, else the default of tvg_homography_options_init (the functions taking f0 as
-    an argument have no options struct)."""
-    return _lib.homography_options().f0 if f0 is None else f0
+def _measure_f0(f0):
+    """f0 of the error measure and the KCR bound, which the C functions take explicitly."""
+    return PAPER_F0 if f0 is None else f0
 
 
-def version():
+def version() -> str:
+    """The library's version string, "major.minor.patch" (tvg_version_string)."""
     return _lib.lib.tvg_version_string().decode()
 
 
-def homography(p1, p2, method="hyperls", f0=None, max_iter=None, tol=None, fns_init=None,
-               full_output=False):
-    """H (3, 3), (x2, y2, 1) ~ H (x1, y1, 1), unit norm, H[2, 2] >= 0, from (n, 2) point arrays.
-    Options left None take the library's defaults. With full_output, returns (H, iterations,
-    residual_rms)."""
+def homography(p1: ArrayLike, p2: ArrayLike, method: HomographyMethodLike = "hyperls",
+               f0: Optional[float] = None, max_iter: Optional[int] = None,
+               tol: Optional[float] = None, fns_init: Optional[HomographyMethodLike] = None,
+               full_output: bool = False) -> Union[Array, Tuple[Array, int, float]]:
+    """Homography H of n >= 4 correspondences (tvg_homography_estimate).
+
+    Args:
+        p1, p2: points in image 1 and image 2, pixels: (n, 2), (n, 1, 2) or (1, n, 2) arrays of
+            any real dtype, or sequences of (x, y) pairs.
+        method: "hyperls" (default: no iterations, the fastest good answer), "onestep"
+            (HyperLS + one FNS step: the KCR bound at a fixed cost), "fns" (maximum likelihood,
+            iterative), "ls", "taubin", "dlt", or a HomographyMethod.
+        f0: scale constant, pixels; None or 0: chosen from the data (tvg.h gives the rule).
+        max_iter, tol: FNS's iteration limit and stopping tolerance (None: the library's).
+        fns_init: the method that starts FNS (None: HyperLS).
+        full_output: also return FNS's iterations and the RMS Sampson residual.
+
+    Returns:
+        H, (3, 3) float64 with (x2, y2, 1) ~ H (x1, y1, 1), unit Frobenius norm, H[2, 2] >= 0
+        (OpenCV's convention); with full_output, (H, iterations, residual_rms in pixels).
+
+    Raises:
+        ValueError: shapes, dtypes or method names. TvgError: a status, e.g. EINVAL for n < 4
+        or NaN, EDEGENERATE for collinear points.
+    """
     a, b = _pair(p1, p2)
     opt = _options(_lib.homography_options, f0=f0, max_iter=max_iter, tol=tol,
                    fns_init=_optional_method(HomographyMethod, fns_init))
@@ -112,10 +174,27 @@ def homography(p1, p2, method="hyperls", f0=None, max_iter=None, tol=None, fns_i
     return (H, res.iterations, res.residual_rms) if full_output else H
 
 
-def homography_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None,
-                      refine=None, f0=None, full_output=False):
-    """Robust H (3, 3) and the inlier mask (n,) bool; with full_output also (trials, n_inliers,
-    inlier_rms). Options left None take the library's defaults."""
+def homography_robust(p1: ArrayLike, p2: ArrayLike, threshold: Optional[float] = None,
+                      confidence: Optional[float] = None, max_trials: Optional[int] = None,
+                      seed: Optional[int] = None, refine: Optional[HomographyMethodLike] = None,
+                      f0: Optional[float] = None, full_output: bool = False
+                      ) -> Union[Tuple[Array, NDArray[np.bool_]],
+                                 Tuple[Array, NDArray[np.bool_], Tuple[int, int, float]]]:
+    """Homography of matches with outliers by sample consensus (tvg_homography_robust).
+
+    Args:
+        p1, p2: n >= 4 matches, pixels, shapes as for homography().
+        threshold: inlier threshold, pixels of Sampson distance (None: 3.0).
+        confidence, max_trials, seed: the consensus's stopping rule and its random seed (None:
+            the library's 0.999, 2000, 0). The same seed gives the same result.
+        refine: the refit of the inliers (None: "fns").
+        f0: scale constant of the refit, pixels; None or 0: chosen from the data.
+        full_output: also return (trials, n_inliers, inlier_rms in pixels).
+
+    Returns:
+        (H, mask): H (3, 3) float64 as homography(), mask (n,) bool, True for the inliers; with
+        full_output, (H, mask, (trials, n_inliers, inlier_rms)).
+    """
     a, b = _pair(p1, p2)
     opt = _options(_lib.robust_options, threshold=threshold, confidence=confidence,
                    max_trials=max_trials, seed=seed,
@@ -132,35 +211,76 @@ def homography_robust(p1, p2, threshold=None, confidence=None, max_trials=None, 
     return H, mask.astype(bool)
 
 
-def homography_kcr(p1, p2, H, f0=None, cov=False):
-    """KCR bound per unit pixel sigma for TRUE points and TRUE H (float); with cov, also the 9x9
-    bound covariance per unit sigma^2."""
+def homography_kcr(p1: ArrayLike, p2: ArrayLike, H: ArrayLike, f0: Optional[float] = None,
+                   cov: bool = False) -> Union[float, Tuple[float, Array]]:
+    """KCR lower bound on the error of any unbiased estimate of H (tvg_homography_kcr).
+
+    Args:
+        p1, p2: the TRUE (noise-free) points, pixels, n >= 4, shapes as for homography().
+        H: the TRUE homography, (3, 3).
+        f0: the scale of the measure, pixels (None: 600, the papers'); compare with
+            homography_error() at the same f0.
+        cov: also return the bound's covariance.
+
+    Returns:
+        The RMS bound per unit pixel sigma (float): multiply by sigma for the bound on
+        homography_error(); with cov, (rms, V) with V (9, 9) per unit sigma^2, in unit
+        f0-normalised coordinates of h.
+    """
     a, b = _pair(p1, p2)
     Hm = _matrix(H, (3, 3), "H")
     rms = ctypes.c_double()
     c = np.empty((9, 9)) if cov else None
-    st = _lib.lib.tvg_homography_kcr(a, b, a.shape[0], Hm, _f0(f0), ctypes.byref(rms),
+    st = _lib.lib.tvg_homography_kcr(a, b, a.shape[0], Hm, _measure_f0(f0), ctypes.byref(rms),
                                      c.ctypes.data_as(_lib._d) if cov else None)
     _check(st)
     return (rms.value, c) if cov else rms.value
 
 
-def homography_error(H, H_true, f0=None):
-    """The paper's error measure (eq. 45) between an estimate and the truth."""
+def homography_error(H: ArrayLike, H_true: ArrayLike, f0: Optional[float] = None) -> float:
+    """The paper's error measure (eq. 45) between an estimate and the truth.
+
+    Args:
+        H, H_true: (3, 3) homographies (any scale and sign).
+        f0: the scale of the measure, pixels (None: 600, the papers').
+
+    Returns:
+        ||(I - hb hb^T) h|| for the unit f0-normalised 9-vectors h of H and hb of H_true
+        (dimensionless).
+    """
     err = ctypes.c_double()
     _check(_lib.lib.tvg_homography_error(_matrix(H, (3, 3), "H"),
-                                         _matrix(H_true, (3, 3), "H_true"), _f0(f0),
+                                         _matrix(H_true, (3, 3), "H_true"), _measure_f0(f0),
                                          ctypes.byref(err)))
     return err.value
 
 
-def correct_matches(F, p1, p2, method="optimal", f0=None, max_iter=None, tol=None,
-                    full_output=False):
-    """Moves each pair the least distance onto x2^T F x1 = 0; options left None take the
-    library's defaults. Returns (q1, q2, sq_err). Raises TvgError if the call failed (bad F,
-    options, ...) or, unless full_output, if any point failed; with full_output, when the points
-    were processed, returns (q1, q2, sq_err, status): each point's status, a failed point's q
-    being its p."""
+def correct_matches(F: ArrayLike, p1: ArrayLike, p2: ArrayLike,
+                    method: CorrectMethodLike = "optimal", f0: Optional[float] = None,
+                    max_iter: Optional[int] = None, tol: Optional[float] = None,
+                    full_output: bool = False
+                    ) -> Union[Tuple[Array, Array, Array], Tuple[Array, Array, Array, NDArray]]:
+    """Moves each pair the least distance onto x2^T F x1 = 0 (tvg_correct_matches).
+
+    Args:
+        F: (3, 3) fundamental matrix of rank 2, (x2, y2, 1) F (x1, y1, 1)^T = 0.
+        p1, p2: n >= 0 matches, pixels, shapes as for homography().
+        method: "optimal" (default: the exact minimum of the reprojection error),
+            "first_order" (one pass), "hartley_sturm" (the sextic), or a CorrectMethod.
+        f0: scale constant, pixels; None or 0: chosen from the data. The corrected points do
+            not depend on it beyond rounding.
+        max_iter, tol: OPTIMAL's iteration limit and tolerance in pixels (None: the library's).
+        full_output: return the points' statuses instead of raising when only points failed.
+
+    Returns:
+        (q1, q2, sq_err): corrected points, float64 (n, 2) each, pixels, and the squared
+        distance moved per pair, (n,) pixels^2. With full_output, (q1, q2, sq_err, status),
+        status (n,) int: each point's tvg status (a failed point keeps q = p).
+
+    Raises:
+        TvgError: the call failed (bad F or options: nothing computed), or, unless full_output,
+        a point failed.
+    """
     Fm = _matrix(F, (3, 3), "F")
     a, b = _pair(p1, p2)
     n = a.shape[0]
@@ -185,22 +305,41 @@ def _points_processed(st, res):
     return st == OK or res.n_failed > 0
 
 
-def fundamental_from_cameras(P1, P2):
+def fundamental_from_cameras(P1: ArrayLike, P2: ArrayLike) -> Array:
+    """The fundamental matrix of two cameras (tvg_fundamental_from_cameras).
+
+    Args:
+        P1, P2: (3, 4) camera matrices, x ~ P X.
+
+    Returns:
+        F, (3, 3) float64, rank 2, unit Frobenius norm, with (x2, y2, 1) F (x1, y1, 1)^T = 0.
+    """
     F = np.empty((3, 3))
     _check(_lib.lib.tvg_fundamental_from_cameras(_matrix(P1, (3, 4), "P1"),
                                                  _matrix(P2, (3, 4), "P2"), F))
     return F
 
 
-def triangulate(P1, P2, p1, p2, method="optimal", f0=None):
-    """Homogeneous 3-D points (n, 4), unit norm, last coordinate >= 0. method: "dlt" or one of
-    the correction methods ("optimal", "first_order", "hartley_sturm"). f0 None is the library's
-    default."""
+def triangulate(P1: ArrayLike, P2: ArrayLike, p1: ArrayLike, p2: ArrayLike,
+                method: Union[str, CorrectMethod] = "optimal",
+                f0: Optional[float] = None) -> Array:
+    """3-D points from two views (tvg_triangulate_optimal, or tvg_triangulate_dlt).
+
+    Args:
+        P1, P2: (3, 4) camera matrices, x ~ P X.
+        p1, p2: n >= 0 matches, pixels, shapes as for homography().
+        method: "optimal" (default: the pairs corrected to the exact reprojection-error minimum,
+            then triangulated), "first_order", "hartley_sturm", or "dlt" (linear, uncorrected).
+        f0: scale constant of the correction, pixels; None or 0: chosen from the data.
+
+    Returns:
+        X, (n, 4) float64 homogeneous points, unit norm, last coordinate >= 0.
+    """
     A, B = _matrix(P1, (3, 4), "P1"), _matrix(P2, (3, 4), "P2")
     a, b = _pair(p1, p2)
     n = a.shape[0]
     X = np.empty((n, 4))
-    if method == "dlt":
+    if isinstance(method, str) and method == "dlt":
         _check(_lib.lib.tvg_triangulate_dlt(A, B, a, b, n, X))
         return X
     opt = _options(_lib.correct_options, f0=f0)
