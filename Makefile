@@ -131,9 +131,9 @@ check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(SHARED) ## quick loop: the Check suites,
 	bash tests/check_exports.sh $(SHARED)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test: deps ## everything: deps, check, regen-check, format-check, ceres-check, install-check, python-test, abi-check, sanitizers, valgrind, fuzz replay (CI)
+test: deps ## everything: deps, check, regen-check, format-check, ceres-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay (CI)
 	$(MAKE) check regen-check format-check ceres-check
-	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay
+	$(MAKE) install-check cmake-check python-test dask-check abi-check sanitize tsan valgrind fuzz-replay
 
 help: ## this list
 	@echo "make TARGET (the default is all):"
