@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: ceres-check python-test install-check sanitize asan ubsan tsan valgrind
+.PHONY: ceres-check python-test dask-check install-check sanitize asan ubsan tsan valgrind
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/threads.c
@@ -45,6 +45,21 @@ python-test: ## the Python bindings' pytest suite, in a venv over Debian's numpy
 	awk '/^```python$$/{f=1;next} /^```$$/{if(f){exit}} f' README.md > $(WHEEL_DIR)/run/readme.py
 	cd $(WHEEL_DIR)/run && env -u TVG_LIBRARY $(RUN) $(abspath $(B))/wheel-venv/bin/python readme.py
 	@echo "python-test: package, wheel ($$(cd $(WHEEL_DIR) && ls tvg-*.whl)) and README example ok"
+
+# examples/dask_triangulate.py on a small input: one call, blocks in one thread, blocks in two
+# threads and blocks on two Dask workers (a LocalCluster, Debian's python3-distributed) must give
+# bit-identical points; and with the automatic f0 the blockwise results must differ from the
+# single call's, so that the comparison is seen to fail when it should.
+dask-check: ## examples/dask_triangulate.py: threads and Dask workers bit-identical to one process
+	test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/python -c 'import tvg' 2>/dev/null || $(VENV)/bin/python -m pip install --quiet \
+	  --no-build-isolation --no-deps --no-index ./bindings/python
+	cd $(B) && env -u TVG_LIBRARY $(RUN) $(abspath $(VENV))/bin/python \
+	  $(abspath examples/dask_triangulate.py) -n 20000 --block 2000 --workers 2 --threads 2 --check
+	cd $(B) && ! env -u TVG_LIBRARY $(RUN) $(abspath $(VENV))/bin/python \
+	  $(abspath examples/dask_triangulate.py) -n 20000 --block 2000 --f0 0 --no-dask --check \
+	  > /dev/null 2>&1
+	@echo "dask-check: threads and Dask workers bit-identical to one process (and the check can fail)"
 
 # Stage an install, then build and run the examples against it through pkg-config only.
 STAGE := $(abspath $(B)/stage)
