@@ -1,17 +1,17 @@
 /* SPDX-License-Identifier: MIT */
 /* The scale constant f0 from the data: twice the larger of the two images' RMS coordinate about
    the pixel origin (the rule of tvg.h). Measured on HyperLS, whose accuracy depends on f0 (FNS's
-   does not), over 1000 / 150-600 trials of 1 px noise (the scan of tests/check_f0.c):
-   - a 6000x4000 image (a plane seen by two cameras, 200 points): this rule gives 5600-5800 and
-     an error within 0.2 % of f0 = 6000 and within 1.2 % of the best f0 (8000-12000); the old
-     default 600 was 1.6-1.8 times worse;
-   - the paper's configuration A (600 px images): 1240, within 0.1 % of the best f0 (1000-1200),
-     2.8 % better than the paper's f0 = 600;
-   - 640x480: 640, within 1.2 % of the best (2000).
-   Error falls steeply below the best f0 and rises slowly above it, hence twice the RMS rather
-   than the RMS. The paper's configuration C, a 96 px patch seen under strong perspective, is the
-   exception: there HyperLS is most accurate at f0 near 100 px, below any point's distance from
-   the origin, and no rule from the coordinates' magnitude finds that (this rule gives 700, 2.3 %
+   does not), with 1 px noise and the same noise for every f0 (tests/check_f0.c prints its scan):
+   - a 6000x4000 camera (a plane, 200 points, 150 trials): the rule gives about 5700, E within
+     0.2 % of f0 = 6000 and 0.9 % of the best of 17 fixed f0 (19200); the old default 600 is 1.72
+     times the best. Two other 6000x4000 scenes scanned the same way: within 0.1 % and 0.2 % of
+     f0 = 6000, 0.3 % and 2.5 % of the best (the error still falls slowly beyond f0 = 24000);
+   - the paper's configuration A (600 px images): about 1240, equal to the best (1200) and 3 %
+     better than the paper's f0 = 600; a 640x480 camera: 640, within 1.2 % of the best (2000).
+   The error falls steeply below the best f0 and rises slowly above it, hence twice the RMS
+   rather than the RMS. The paper's configuration C, a 96 px patch seen under strong perspective,
+   is the exception: there HyperLS is most accurate near f0 = 100 px, below any point's distance
+   from the origin, which no rule from the coordinates' magnitude finds (this rule gives 700, 2.3 %
    above f0 = 600). */
 #include <float.h>
 #include <math.h>

@@ -34,8 +34,8 @@ static size_t camera_scene(sim_rng *r, size_t n, double *p1, double *p2, double 
     const double K[9] = {CAM_F, 0, CAM_W / 2, 0, CAM_F, CAM_H / 2, 0, 0, 1};
     /* plane n^T X = d with n = (-0.2, 0, 1), d = 10: H = K R (I - C n^T / d) K^-1 */
     const double nv[3] = {-0.2, 0, 1}, d = 10;
-    const double Ki[9] = {1 / CAM_F, 0, -CAM_W / 2 / CAM_F, 0, 1 / CAM_F, -CAM_H / 2 / CAM_F,
-                          0, 0, 1};
+    const double Ki[9] = {1 / CAM_F, 0, -CAM_W / 2 / CAM_F, 0, 1 / CAM_F, -CAM_H / 2 / CAM_F, 0,
+                          0,         1};
     double P2[12], A[9], B[9], KR[9];
     size_t k = 0;
     int i, j, l;
@@ -82,7 +82,7 @@ static size_t camera_scene(sim_rng *r, size_t n, double *p1, double *p2, double 
 }
 
 /* The fixed f0 scanned: 150 px to 24000 px, geometric steps of about 1.4. */
-static const double SCAN[] = {150,  212,  300,  424,  600,   849,   1200,  1697, 2400,
+static const double SCAN[] = {150,  212,  300,  424,  600,  849,   1200,  1697, 2400,
                               3394, 4800, 6000, 6788, 9600, 13576, 19200, 24000};
 #define NSCAN (sizeof SCAN / sizeof SCAN[0])
 
@@ -163,8 +163,8 @@ END_TEST
    exactly, for every method; with f0 fixed they would not (HyperLS depends on x / f0). */
 START_TEST(test_auto_f0_scale_equivariant)
 {
-    double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], s1[2 * SIM_N],
-        s2[2 * SIM_N], Ht[9], H[9], Hs[9], Hb[9], c[9], cs[9];
+    double p1[2 * SIM_N], p2[2 * SIM_N], q1[2 * SIM_N], q2[2 * SIM_N], s1[2 * SIM_N], s2[2 * SIM_N],
+        Ht[9], H[9], Hs[9], Hb[9], c[9], cs[9];
     sim_rng r;
     int i, m;
     sim_config_A(p1, p2, Ht);
