@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""tvg: two-view geometry at the accuracy limit (ctypes bindings of the tvg C library).
+"""Two-view geometry at the accuracy limit: ctypes bindings of the tvg C library.
 
 Homographies by HyperLS, FNS and the other estimators of Niitsuma, Rangarajan and Kanatani, with
 their KCR lower bound; correction of matches to the epipolar constraint and triangulation by

@@ -17,7 +17,9 @@ MAJOR = 0
 
 
 class Status(enum.IntEnum):
-    """enum tvg_status: TVG_OK, TVG_EINVAL, ..."""
+    """Status codes (enum tvg_status): TvgError.status holds one. OK = 0; EINVAL bad input (NULL,
+    n too small, NaN/Inf, unknown method, bad option); ESIZE struct_size too small; EDEGENERATE
+    the data do not determine the answer; ENOCONVERGE iteration limit; ELAPACK; ENOMEM."""
     OK = 0
     EINVAL = 1
     ESIZE = 2
@@ -28,7 +30,8 @@ class Status(enum.IntEnum):
 
 
 class HomographyMethod(enum.IntEnum):
-    """enum tvg_homography_method: TVG_HOMOGRAPHY_LS, ..."""
+    """Homography estimators (enum tvg_homography_method); functions also take the lower-case
+    names: "ls", "dlt", "taubin", "hyperls" (the default), "fns", "onestep"."""
     LS = 0
     DLT = 1
     TAUBIN = 2
@@ -38,7 +41,8 @@ class HomographyMethod(enum.IntEnum):
 
 
 class CorrectMethod(enum.IntEnum):
-    """enum tvg_correct_method: TVG_CORRECT_OPTIMAL, ..."""
+    """Correction methods (enum tvg_correct_method); functions also take the lower-case names:
+    "optimal" (the default), "first_order", "hartley_sturm"."""
     OPTIMAL = 0
     FIRST_ORDER = 1
     HARTLEY_STURM = 2
