@@ -27,14 +27,15 @@
  *    about its pixel origin (1 if both are 0). For points spread over a W x H image with the
  *    origin at a corner that is 2 sqrt((W^2 + H^2) / 6), about the larger side (5900 for 6000 x
  *    4000). Measured on HyperLS, whose accuracy depends on f0: within 2 % of the best fixed f0 on
- *    600 px and 6000 x 4000 images, where the old 600 lost a factor 1.7 at 6000 x 4000; FNS, the
- *    correction and the triangulation reach the same minima whatever f0. The automatic f0
- *    depends on the points of each call: set f0 (to the image size) for results that must not
- *    depend on how the points are split into calls, for the papers' f0 = 600, and for a small
- *    patch far from the origin (the automatic f0 grows with the offset, and a patch small
- *    against it does not determine H: TVG_EDEGENERATE). A negative or non-finite f0 is
- *    TVG_EINVAL. tvg_homography_kcr and tvg_homography_error take f0 explicitly (> 0): their
- *    measure is defined by it.
+ *    the paper's 600 px configuration A and on a 6000 x 4000 camera, where the old 600 lost a
+ *    factor 1.7 (not on a small patch under strong perspective, the paper's configuration C,
+ *    where a smaller f0 is better); FNS, the correction and the triangulation reach the same
+ *    minima whatever f0. The automatic f0 depends on the points of each call: set f0 (to the
+ *    image size) for results that must not depend on how the points are split into calls, for
+ *    the papers' f0 = 600, and for a small patch far from the origin (the automatic f0 grows
+ *    with the offset, and a patch small against it does not determine H: TVG_EDEGENERATE). A
+ *    negative or non-finite f0 is TVG_EINVAL. tvg_homography_kcr and tvg_homography_error take
+ *    f0 explicitly (> 0): their measure is defined by it.
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
  *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released
  *    size gives TVG_ESIZE. Result structs follow the same rule; a NULL result means "not wanted".
