@@ -141,7 +141,7 @@ help: ## this list
 	@echo "Variables: PREFIX=$(PREFIX) DESTDIR= LIBDIR INCLUDEDIR PKGCONFIGDIR (install);"
 	@echo "  CC CXX CFLAGS CXXFLAGS CPPFLAGS LDFLAGS; FUZZ_CC=$(FUZZ_CC) FUZZ_SECONDS=$(FUZZ_SECONDS) (fuzz)"
 
-clean: ## remove build/
-	rm -rf $(B)
+clean: ## remove build/ (and the Python package's setuptools build directory)
+	rm -rf $(B) bindings/python/build bindings/python/tvg.egg-info
 
 -include $(wildcard $(ALL_OBJ:.o=.d) $(addsuffix .d,$(PROGRAMS)))
