@@ -34,7 +34,8 @@
  *    image size) for results that must not depend on how the points are split into calls, for
  *    the papers' f0 = 600, and for a small patch far from the origin (the automatic f0 grows
  *    with the offset, and a patch small against it does not determine H: TVG_EDEGENERATE). A
- *    negative or non-finite f0 is TVG_EINVAL. tvg_homography_kcr and tvg_homography_error take
+ *    negative or non-finite f0 is TVG_EINVAL, and so are, with the automatic f0, coordinates
+ *    beyond about 1e154 px (their squares overflow). tvg_homography_kcr and tvg_homography_error take
  *    f0 explicitly (> 0): their measure is defined by it.
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
  *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released
@@ -51,16 +52,24 @@
  *  - Per-point functions (tvg_correct_matches, tvg_triangulate_optimal) process every point once
  *    the call is accepted. A point that cannot be done gets its own status in point_status and
  *    q = p; the call then writes every output and returns the first point's status (TVG_OK if
- *    none failed). Point statuses are TVG_EDEGENERATE (HARTLEY_STURM: a point at its epipole),
- *    TVG_ENOCONVERGE and TVG_ELAPACK. The same value can also be a call-level failure; to tell
+ *    none failed). Point statuses are TVG_EDEGENERATE (HARTLEY_STURM: a point at its epipole) and
+ *    TVG_ENOCONVERGE (an iteration limit); no per-point work calls LAPACK, so TVG_ELAPACK is only
+ *    ever call-level. The same value can also be a call-level failure; to tell
  *    them apart, pass a result struct (tvg_correct_result_init sets n_failed = 0): it is written
  *    exactly when the points were processed, so a failed call leaves n_failed == 0 and failed
  *    points make it > 0. point_status is likewise written only when the points were processed.
  *
  * Threads: all functions are reentrant; concurrent calls are safe if they do not share output
- * buffers. There is no global or static mutable state. The LAPACK/BLAS backend may run its own
- * threads, and must itself be safe for concurrent calls: reference LAPACK, ATLAS and the threaded
- * OpenBLAS are; Debian's serial OpenBLAS (built without locking) is not.
+ * buffers, and give bit-identical results to serial calls, on any LAPACK/BLAS backend. There is
+ * no global mutable state but one guard for the backend: the first LAPACK call of the process
+ * looks up (once, through pthread_once and dlsym) whether the LAPACK/BLAS it runs on is an
+ * OpenBLAS other than its pthreads build (openblas_get_parallel() != 1: the serial build, which
+ * claims its work buffers without a lock, and, as a precaution, the OpenMP build); with such a backend the
+ * library's LAPACK calls take turns on one process-wide mutex, with any other (reference LAPACK,
+ * ATLAS, the pthreads OpenBLAS) there is no lock. The mutex orders only this library's calls:
+ * a program whose threads also call such an OpenBLAS, directly or through another library, while
+ * tvg runs must serialise those calls itself.
+ * The LAPACK/BLAS backend may run its own threads.
  */
 #ifndef TVG_H
 #define TVG_H
@@ -254,9 +263,15 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
 /**
  * Robust homography: sample consensus over minimal 4-point samples (samples with three collinear
  * points in either image, or whose orientations disagree between the images, are rejected),
- * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, each
- * new best model locally refined; then the inliers are refitted with refine_method and
- * re-evaluated, until the inlier set is stable.
+ * scored by MSAC on the Sampson distance at half the threshold, bad models rejected early by a
+ * sequential probability ratio test, with the trial count adapted to the confidence; near-best
+ * samples are locally refined. Then the correspondences within threshold of the best model are
+ * refitted with refine_method and re-evaluated until that set is stable.
+ *
+ * The returned H is the refine_method fit of exactly the returned inliers (for FNS: the same
+ * minimum as tvg_homography_estimate on them, to its tolerance hopt->tol), and the returned
+ * inliers are the correspondences within threshold of H (should the set still change after 8
+ * refits: of the previous refit). res->inlier_rms is their RMS Sampson distance from H.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 4.
  * @param[in]  opt    robust options, or NULL for the defaults.
@@ -266,7 +281,8 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
  * @param[out] res    details, or NULL.
  * @return TVG_OK; TVG_EINVAL (NULL, n < 4, NaN/Inf, bad options); TVG_ESIZE; TVG_EDEGENERATE when
  *         no model is supported by at least 8 correspondences (no inliers, all-degenerate data);
- *         TVG_ENOMEM. Deterministic for a given seed; no global state. Thread-safe. Since 0.1.
+ *         TVG_ENOMEM. Deterministic for a given seed (the seed also sets the order in which the
+ *         points are scored); no global state. Thread-safe. Since 0.1.
  */
 TVG_API int tvg_homography_robust(const double *p1, const double *p2, size_t n,
                                   const tvg_robust_options *opt, const tvg_homography_options *hopt,
@@ -287,9 +303,11 @@ typedef struct tvg_correct_options {
     int32_t max_iter;     /* OPTIMAL iteration limit per point, >= 1; default 100 */
     double f0;            /* scale constant in pixels, finite and >= 0; default 0: chosen from
                              the data (the rule above; 0.1's default was 600) */
-    double tol;           /* OPTIMAL stops when the corrected points move less than tol pixels in
-                             an iteration, >= 0; default 1e-9 (a test on E alone stalls at
-                             rounding) */
+    double tol;           /* OPTIMAL stops a point when its step, and the step extrapolated at
+                             the observed linear rate of convergence, are below tol pixels (then
+                             it is within about tol of the minimum), or when the step is rounding
+                             of its coordinates (tol = 0: iterate to rounding); >= 0; default
+                             1e-11 (a test on E alone stalls at rounding) */
 } tvg_correct_options;
 
 /** Fill opt with the defaults and set opt->struct_size. Since 0.1. */
@@ -301,7 +319,7 @@ typedef struct tvg_correct_result {
     int32_t max_iterations; /* the largest iteration count over the points (OPTIMAL; 1 for
                                FIRST_ORDER, 0 for HARTLEY_STURM) */
     uint64_t n_failed;      /* points whose status is not TVG_OK */
-    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 20
+    uint64_t n_exact;       /* OPTIMAL: points whose iteration was slow (still moving after 30
                                passes: grossly mismatched pairs in flat minima) and that were
                                finished exactly by the sextic method */
 } tvg_correct_result;
@@ -326,12 +344,21 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  * @return TVG_OK when every point was corrected. A point that cannot be corrected keeps q = p
  *         (sq_err 0) and its status says why: TVG_EDEGENERATE (HARTLEY_STURM: a point at its
  *         epipole, where the method's rotation is undefined; OPTIMAL has no such singularity),
- *         TVG_ENOCONVERGE, TVG_ELAPACK; the call then returns the first such status, having still
+ *         TVG_ENOCONVERGE (the sextic's root finder, a companion-matrix QR iteration, reached its
+ *         limit: not seen in tests); the call then returns the first such status, having still
  *         processed every point. Before any point is processed: TVG_EINVAL for NULL F/p1/p2/q1/q2,
  *         NaN/Inf in F or the points, an F that is zero, of rank 1 or of rank 3 (its smallest
  *         singular value above 1e-10 of its largest, taken on the f0-normalised F
  *         diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown method, bad
  *         options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is written.
+ * @note Precision (OPTIMAL, FIRST_ORDER), wherever the epipoles are (near, 1e8 px away or at
+ *       infinity): OPTIMAL's pairs are on the constraint to rounding, a normalised residual
+ *       |x2^T Fn x1| / (|Fn| |x1| |x2|) of a few 1e-16, with x = (qx / f0, qy / f0, 1),
+ *       Fn = diag(f0, f0, 1) F diag(f0, f0, 1), Euclidean and Frobenius norms; FIRST_ORDER is its
+ *       exact one-pass formula to about 1e-13 px (tests/check_precision.c measures both against
+ *       a long-double evaluation). Each point's result depends on its own data only (not on
+ *       the other points of the call) and is bit-identical whether the SSE2 or the AVX2 code
+ *       runs (chosen at run time on x86; no FMA).
  * @note Thread-safe. Since 0.1.
  */
 TVG_API int tvg_correct_matches(const double F[9], const double *p1, const double *p2, size_t n,
@@ -378,6 +405,124 @@ TVG_API int tvg_triangulate_optimal(const double P1[12], const double P2[12], co
  *         centres equal so that F vanishes). Thread-safe. Since 0.1.
  */
 TVG_API int tvg_fundamental_from_cameras(const double P1[12], const double P2[12], double F[9]);
+
+/* ---- fundamental matrix ----------------------------------------------------------------------- */
+/* F from n >= 8 correspondences, (x2, y2, 1) F (x1, y1, 1)^T = 0. The estimators work on the
+   unit f0-normalised theta = vec(D F D) / |.| (row-major, D = diag(f0, f0, 1)), for which each
+   correspondence gives one constraint (xi, theta) = 0, xi = u2 (x) u1, u = (x / f0, y / f0, 1).
+   Every returned F has rank 2 exactly (its smallest singular value at most 1e-12 of its largest),
+   unit Frobenius norm, and the sign that makes its entry of largest magnitude positive. */
+enum tvg_fundamental_method {
+    TVG_FUNDAMENTAL_8POINT = 0,  /* Hartley-normalised 8-point (centroid, mean distance sqrt(2)),
+                                    rank 2 by zeroing the smallest singular value: the usual
+                                    baseline, the algorithm of OpenCV's FM_8POINT */
+    TVG_FUNDAMENTAL_LS = 1,      /* algebraic least squares, then the optimal rank-2 correction */
+    TVG_FUNDAMENTAL_TAUBIN = 2,  /* Taubin, then the optimal rank-2 correction */
+    TVG_FUNDAMENTAL_HYPERLS = 3, /* HyperLS for one constraint, then the optimal rank-2
+                                    correction: no iterations */
+    TVG_FUNDAMENTAL_ML = 4       /* maximum likelihood: the minimum of the Sampson cost J over all
+                                    rank-2 F (Newton / Levenberg-Marquardt on the orthonormal
+                                    representation; several starts for near-planar pairs) */
+};
+
+/** Options of tvg_fundamental_estimate. Fill with tvg_fundamental_options_init(). */
+typedef struct tvg_fundamental_options {
+    uint32_t struct_size; /* sizeof(tvg_fundamental_options), set by the init function */
+    int32_t max_iter;     /* ML iteration limit per start, >= 1; default 100 */
+    double f0;            /* scale constant in pixels, finite and >= 0; 0 (the default) = chosen
+                             from the data: currently twice the larger of the two images' RMS
+                             coordinate, so that x / f0 is of order 1/2 */
+    double tol;           /* ML stops when the decrease of J that a Newton step still promises
+                             is below tol J (near the minimum: the remaining gap), >= 0; default
+                             1e-10 */
+} tvg_fundamental_options;
+
+/** Fill opt with the defaults and set opt->struct_size. Thread-safe. Since 0.2. */
+TVG_API void tvg_fundamental_options_init(tvg_fundamental_options *opt);
+
+/** Optional details of a tvg_fundamental_estimate call. */
+typedef struct tvg_fundamental_result {
+    uint32_t struct_size; /* sizeof(tvg_fundamental_result), set by the init function */
+    int32_t iterations;   /* ML: iterations summed over the starts; 0 for the non-iterative
+                             methods */
+    double residual_rms;  /* RMS Sampson distance of the correspondences from F, pixels */
+    double cost;          /* J = the sum of the squared Sampson distances, pixels^2 (the Sampson
+                             distance of a pair: |x2^T F x1| / sqrt((F x1)_1^2 + (F x1)_2^2 +
+                             (F^T x2)_1^2 + (F^T x2)_2^2), the first-order distance of both points
+                             to the nearest pair that satisfies F exactly) */
+} tvg_fundamental_result;
+
+/** Fill res with zeros and set res->struct_size. Thread-safe. Since 0.2. */
+TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
+
+/**
+ * Estimate the fundamental matrix of n correspondences p1[i] <-> p2[i].
+ *
+ * @param[in]  p1, p2  n points each, interleaved x, y, pixels; finite.
+ * @param[in]  n       number of correspondences, >= 8.
+ * @param[in]  method  a tvg_fundamental_method.
+ * @param[in]  opt     options, or NULL for the defaults.
+ * @param[out] F       9 doubles, row-major, (x2, y2, 1) F (x1, y1, 1)^T = 0: rank 2, unit
+ *                     Frobenius norm, entry of largest magnitude positive.
+ * @param[out] res     details, or NULL.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, an unknown method, a bad option);
+ *         TVG_ESIZE; TVG_EDEGENERATE when the points do not determine F: fewer than 8 distinct
+ *         points, all points on one plane (related by one homography), or any other critical
+ *         configuration, judged by the second smallest eigenvalue of the 8-point's moment matrix
+ *         (Hartley-normalised) against 1e-12 of its largest, the same test for every method;
+ *         TVG_ENOCONVERGE (ML only: the start that gave the lowest J reached max_iter; F and res
+ *         hold its last iterate); TVG_ELAPACK; TVG_ENOMEM. Nothing is written on any other status.
+ * @note 8POINT equals OpenCV's findFundamentalMat(FM_8POINT) on float32-representable input
+ *       (OpenCV rounds the points to float32; this does not). The optimal rank-2 correction
+ *       (Kanatani's a-posteriori correction) moves the unconstrained estimate along the
+ *       covariance of its first-order error until det F = 0. ML minimises
+ *       J = sum (xi, theta)^2 / (theta, V0[xi] theta) over F = U diag(cos phi, sin phi, 0) V^T
+ *       (Bartoli and Sturm, "Nonlinear estimation of the fundamental matrix with minimal
+ *       parameters", PAMI 2004) with the exact Hessian, from HyperLS + the correction. J has
+ *       several minima when the pairs are nearly explained by one homography (the third
+ *       smallest eigenvalue of the 8-point matrix below 25x the smallest): then it also starts
+ *       from HyperLS + SVD truncation, the 8-point estimate and the two best F of a grid of
+ *       epipoles, and returns the lowest minimum found. That search is not exhaustive: in a
+ *       nearly planar scene at sigma >= 1 px a lower minimum of J can exist. Thread-safe.
+ *       Since 0.2.
+ */
+TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
+                                     const tvg_fundamental_options *opt, double *TVG_RESTRICT F,
+                                     tvg_fundamental_result *TVG_RESTRICT res);
+
+/**
+ * KCR lower bound of F with the rank constraint, for the TRUE points and the TRUE F.
+ *
+ * V = (Q Mbar Q)^-_7 / f0^2 with Mbar = sum xi xi^T / (theta, V0[xi] theta) over the true data,
+ * Q = I - theta theta^T - g g^T (g: the cofactor vector of theta, the gradient of det, made
+ * orthogonal to theta and unit), and ^-_7 the pseudo-inverse of rank 7. Any unbiased estimator of
+ * the unit f0-normalised theta = vec(D F D) / |.| has covariance >= sigma^2 V for iid pixel noise
+ * of standard deviation sigma on every coordinate of both images.
+ *
+ * @param[in]  p1, p2  the TRUE points, n each, interleaved, pixels.
+ * @param[in]  n       >= 8.
+ * @param[in]  F       the TRUE F, pixels, any nonzero scale, rank 2.
+ * @param[in]  f0      scale constant, pixels, finite and > 0 (the error measure depends on it).
+ * @param[out] rms     sqrt(tr V): the bound on the RMS of tvg_fundamental_error per unit sigma.
+ * @param[out] cov     81 doubles (row-major 9x9) or NULL: V, per unit sigma^2.
+ * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F/rms, n < 8, NaN/Inf, f0 <= 0, F zero);
+ *         TVG_EDEGENERATE (the points do not determine F: Q Mbar Q of rank < 7); TVG_ELAPACK.
+ *         Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_kcr(const double *p1, const double *p2, size_t n, const double F[9],
+                                double f0, double *TVG_RESTRICT rms, double *TVG_RESTRICT cov);
+
+/**
+ * Error measure of an estimate F against the truth: err = ||(I - tb tb^T) t|| for the unit
+ * f0-normalised t = vec(D F D) / |.| and tb of F_true (the sign of t does not matter).
+ *
+ * @param[in]  F, F_true  9 doubles each, pixels, any nonzero scale.
+ * @param[in]  f0         > 0.
+ * @param[out] err        the error, >= 0.
+ * @return TVG_OK or TVG_EINVAL (NULL, NaN/Inf, zero matrix, f0 <= 0). Thread-safe. Since 0.2.
+ */
+TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], double f0,
+                                  double *err);
 
 #ifdef __cplusplus
 }

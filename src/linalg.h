@@ -23,22 +23,23 @@ static inline double *tvg__align64(void *p)
     return (double *)(((uintptr_t)p + 63) & ~(uintptr_t)63);
 }
 
+/* 1 when the LAPACK/BLAS this process runs on is not safe for concurrent calls (an OpenBLAS
+   other than its pthreads build) and the calls below therefore hold one process-wide mutex. */
+int tvg__lapack_serialised(void);
 /* All eigenpairs of a symmetric 9x9 matrix: w ascending, eigenvector j in Z[9*j .. 9*j+8]. */
 int tvg__sym9_eig(const double A[81], double w[9], double Z[81]);
 /* The unit eigenvector of the smallest eigenvalue of a symmetric 9x9 matrix (lambda may be
    NULL). */
 int tvg__sym9_smallest(const double A[81], double *lambda, double z[9]);
-/* N h = mu M h with M positive definite (dsygv): unit h of the largest |mu|. TVG_ELAPACK when M
-   is not positive definite to rounding, so that the caller can fall back to dggev. */
+/* N h = mu M h with M positive definite (dsygv's reduction: dpotrf, dsygst, then one eigenpair):
+   unit h of the largest |mu|. TVG_ELAPACK when M is not positive definite to rounding, so that the
+   caller can fall back to dggev. */
 int tvg__sygv9_largest(const double N[81], const double M[81], double h[9]);
 /* M h = lambda N h by the QZ algorithm (dggev): unit h of the smallest |lambda|. */
 int tvg__ggev9_smallest(const double M[81], const double N[81], double h[9]);
 /* Unit right singular vector of the smallest singular value of the m x 9 column-major A; *ratio
    gets the second smallest singular value over the largest (how well h is determined). */
 int tvg__svd_smallest_right9(double *A, size_t m, double h[9], double *ratio);
-/* Real parts of the roots of sum_k a[k] t^k (degree deg >= 1, a[deg] != 0): the eigenvalues of
-   the companion matrix, balanced (dgebal) and reduced by the QR algorithm (dhseqr). */
-int tvg__poly_roots(const double *a, int deg, double *re, double *im);
 /* Singular values (descending) and right singular vectors (rows of vt, row-major) of the m x k
    row-major A, m, k <= 4. */
 int tvg__svd_small(const double *A, int m, int k, double *s, double *vt);

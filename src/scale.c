@@ -18,25 +18,16 @@
 
 #include "scale.h"
 
-/* sqrt(sum p_i^2 / (2n)); one pass, and a second, scaled one only when the squares overflow
-   (coordinates beyond about 1e150). 0 for non-finite input, which the caller's checks refuse. */
+/* sqrt(sum p_i^2 / (2n)), or infinity when the squares overflow (coordinates beyond about 1e154)
+   or are not finite: tvg__auto_f0 then falls back to 1, against which tvg__check_points refuses
+   such coordinates (TVG_EINVAL), as it does for a fixed f0. */
 static double rms_coordinate(const double *p, size_t n)
 {
-    double s = 0, m = 0;
+    double s = 0;
     size_t i;
     for (i = 0; i < 2 * n; i++)
         s += p[i] * p[i];
-    if (s <= DBL_MAX)
-        return sqrt(s / (2.0 * (double)n));
-    for (i = 0; i < 2 * n; i++) {
-        const double a = fabs(p[i]);
-        if (!(a <= DBL_MAX))
-            return 0;
-        m = a > m ? a : m;
-    }
-    for (s = 0, i = 0; i < 2 * n; i++)
-        s += (p[i] / m) * (p[i] / m);
-    return m * sqrt(s / (2.0 * (double)n));
+    return sqrt(s / (2.0 * (double)n));
 }
 
 double tvg__auto_f0(const double *p1, const double *p2, size_t n)

@@ -84,7 +84,7 @@ START_TEST(test_correct_options_init)
                       (unsigned)o.struct_size);
         ck_assert_msg(o.max_iter == 100, "fill %#x: max_iter %d", byte, (int)o.max_iter);
         ck_assert_msg(o.f0 == 0, "fill %#x: f0 %g (0: automatic)", byte, o.f0);
-        ck_assert_msg(o.tol == 1e-9, "fill %#x: tol %g", byte, o.tol);
+        ck_assert_msg(o.tol == 1e-11, "fill %#x: tol %g", byte, o.tol);
         memset(&r, byte, sizeof r);
         tvg_correct_result_init(&r);
         ck_assert_msg(r.struct_size == sizeof r, "fill %#x: result struct_size %u", byte,
@@ -134,6 +134,9 @@ END_TEST
 START_TEST(test_concurrent_calls_bit_identical)
 {
     ck_assert_int_eq(tvg_test_threads(4), 0);
+    /* LAPACK calls of two threads overlapping as often as they can (the serial OpenBLAS got some
+       of these wrong before src/linalg.c serialised its calls; make backends-check runs more) */
+    ck_assert_int_eq(tvg_test_threads_hammer(2, 2000), 0);
 }
 END_TEST
 

@@ -419,3 +419,17 @@ def test_documentation():
             doc = inspect.getdoc(f)
             assert doc and "Returns" in doc or name == "version", name
             assert "return" in f.__annotations__, name
+
+
+def test_opencv_layouts_fundamental():
+    P1, P2, _, _, _ = stereo()
+    rng = np.random.default_rng(9)
+    X = np.c_[rng.uniform(-1.2, 1.2, (60, 2)), rng.uniform(8, 12, 60), np.ones(60)]
+    x1, x2 = X @ P1.T, X @ P2.T
+    p1 = x1[:, :2] / x1[:, 2:] + rng.normal(0, 0.5, (60, 2))
+    p2 = x2[:, :2] / x2[:, 2:] + rng.normal(0, 0.5, (60, 2))
+    r1, r2 = p1.astype(np.float32).astype(np.float64), p2.astype(np.float32).astype(np.float64)
+    for method in ["8point", "hyperls", "ml"]:
+        F = tvg.fundamental(r1, r2, method=method)
+        for (name, a), b in zip(opencv_layouts(p1).items(), opencv_layouts(p2).values()):
+            assert np.array_equal(tvg.fundamental(a, b, method=method), F), (method, name)

@@ -10,6 +10,7 @@ Kanatani, Sugaya and Niitsuma (the exact minimum of the reprojection error).
     H, mask = tvg.homography_robust(p1, p2, threshold=3.0, seed=0)
     q1, q2, sq_err = tvg.correct_matches(F, p1, p2)        # the exact reprojection-error minimum
     X = tvg.triangulate(P1, P2, p1, p2)                    # (n, 4) homogeneous 3-D points
+    F = tvg.fundamental(p1, p2, method="ml")               # rank 2, at the accuracy bound
 
 Conventions:
     Points are pixels, in any layout cv2 takes: (n, 2), (n, 1, 2) or (1, n, 2) arrays of any real
@@ -32,6 +33,8 @@ from importlib import metadata
 from .api import (CORRECT_METHODS, HOMOGRAPHY_METHODS, PAPER_F0, CorrectMethod, HomographyMethod,
                   Status, TvgError, correct_matches, fundamental_from_cameras, homography,
                   homography_error, homography_kcr, homography_robust, triangulate, version)
+from .api import FUNDAMENTAL_METHODS, FundamentalMethod, fundamental, fundamental_error, \
+    fundamental_kcr
 
 
 def _installed_version():
@@ -48,4 +51,5 @@ __version__ = _installed_version()
 __all__ = ["TvgError", "Status", "HomographyMethod", "CorrectMethod", "homography",
            "homography_robust", "homography_kcr", "homography_error", "correct_matches",
            "fundamental_from_cameras", "triangulate", "version", "HOMOGRAPHY_METHODS",
-           "CORRECT_METHODS", "PAPER_F0", "__version__"]
+           "CORRECT_METHODS", "PAPER_F0", "__version__", "FundamentalMethod",
+           "FUNDAMENTAL_METHODS", "fundamental", "fundamental_kcr", "fundamental_error"]

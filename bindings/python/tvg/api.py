@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _lib
-from ._lib import CorrectMethod, HomographyMethod, Status
+from ._lib import CorrectMethod, FundamentalMethod, HomographyMethod, Status
 
 # The module-level names of the statuses, kept for code written before Status.
 OK, EINVAL, ESIZE = Status.OK, Status.EINVAL, Status.ESIZE
@@ -38,6 +38,8 @@ def _names(kind):
 
 HOMOGRAPHY_METHODS = _names(HomographyMethod)
 CORRECT_METHODS = _names(CorrectMethod)
+# "8point" is the lower-case suffix of TVG_FUNDAMENTAL_8POINT; "eightpoint" is accepted too.
+FUNDAMENTAL_METHODS = dict(_names(FundamentalMethod), **{"8point": FundamentalMethod.EIGHTPOINT})
 
 
 class TvgError(Exception):
@@ -99,7 +101,7 @@ def _method(kind, method):
     member of the other method enum would be: an IntEnum compares equal to any int."""
     if isinstance(method, kind):
         return method
-    table = _names(kind)
+    table = FUNDAMENTAL_METHODS if kind is FundamentalMethod else _names(kind)
     if isinstance(method, str) and method in table:
         return table[method]
     raise ValueError("unknown method %r; a %s or one of %s"
@@ -346,3 +348,70 @@ def triangulate(P1: ArrayLike, P2: ArrayLike, p1: ArrayLike, p2: ArrayLike,
     _check(_lib.lib.tvg_triangulate_optimal(A, B, a, b, n, _method(CorrectMethod, method),
                                             ctypes.byref(opt), X, None, None))
     return X
+
+
+def fundamental(p1: ArrayLike, p2: ArrayLike, method: Union[str, FundamentalMethod] = "ml",
+                f0: Optional[float] = None, max_iter: Optional[int] = None,
+                tol: Optional[float] = None, full_output: bool = False
+                ) -> Union[Array, Tuple[Array, int, float, float]]:
+    """Fundamental matrix of n >= 8 correspondences (tvg_fundamental_estimate).
+
+    Args:
+        p1, p2: points in image 1 and image 2, pixels, shapes as for homography().
+        method: "ml" (default: maximum likelihood), "hyperls", "taubin", "ls", "8point", or a
+            FundamentalMethod.
+        f0: scale constant, pixels; None or 0: chosen from the data.
+        max_iter, tol: ML's iteration limit and tolerance (None: the library's).
+        full_output: also return (iterations, residual_rms in pixels, cost in pixels^2).
+
+    Returns:
+        F, (3, 3) float64 with (x2, y2, 1) F (x1, y1, 1)^T = 0: rank 2, unit norm, entry of
+        largest magnitude positive; with full_output, (F, iterations, residual_rms, cost).
+    """
+    a, b = _pair(p1, p2)
+    opt = _options(_lib.fundamental_options, f0=f0, max_iter=max_iter, tol=tol)
+    res = _lib.fundamental_result()
+    F = np.empty((3, 3))
+    _check(_lib.lib.tvg_fundamental_estimate(a, b, a.shape[0], _method(FundamentalMethod, method),
+                                             ctypes.byref(opt), F, ctypes.byref(res)))
+    return (F, res.iterations, res.residual_rms, res.cost) if full_output else F
+
+
+def fundamental_kcr(p1: ArrayLike, p2: ArrayLike, F: ArrayLike, f0: float,
+                    cov: bool = False) -> Union[float, Tuple[float, Array]]:
+    """KCR lower bound of F with the rank constraint (tvg_fundamental_kcr).
+
+    Args:
+        p1, p2: the TRUE points, pixels, shapes as for homography().
+        F: the TRUE fundamental matrix, (3, 3).
+        f0: the scale of the measure, pixels, > 0 (required: it defines the measure).
+        cov: also return the bound's covariance.
+
+    Returns:
+        The RMS bound per unit pixel sigma (float); with cov, (rms, V), V (9, 9) per unit
+        sigma^2.
+    """
+    a, b = _pair(p1, p2)
+    Fm = _matrix(F, (3, 3), "F")
+    rms = ctypes.c_double()
+    c = np.empty((9, 9)) if cov else None
+    _check(_lib.lib.tvg_fundamental_kcr(a, b, a.shape[0], Fm, float(f0), ctypes.byref(rms),
+                                        c.ctypes.data_as(_lib._d) if cov else None))
+    return (rms.value, c) if cov else rms.value
+
+
+def fundamental_error(F: ArrayLike, F_true: ArrayLike, f0: float) -> float:
+    """The error measure of F against the truth (tvg_fundamental_error).
+
+    Args:
+        F, F_true: (3, 3) fundamental matrices (any scale and sign).
+        f0: the scale of the measure, pixels, > 0.
+
+    Returns:
+        ||(I - tb tb^T) t|| for the unit f0-normalised 9-vectors t of F and tb of F_true.
+    """
+    err = ctypes.c_double()
+    _check(_lib.lib.tvg_fundamental_error(_matrix(F, (3, 3), "F"),
+                                          _matrix(F_true, (3, 3), "F_true"), float(f0),
+                                          ctypes.byref(err)))
+    return err.value
