@@ -71,12 +71,15 @@ SHARED := $(B)/libtvg.so.$(VERSION)
 # Debian packages: the compiler, LAPACK/BLAS, Check, OpenCV (bench, demo), Ceres (tests of the
 # triangulation), gnuplot (the demo's PNG plots), Debian's Python with numpy, pytest and venv (the
 # bindings' tests), abigail-tools (the ABI check), valgrind, clang with libFuzzer (fuzzing),
-# opencv-doc (the real images of the panorama example), clang-format (make format, format-check).
+# opencv-doc (the real images of the panorama example), clang-format (make format, format-check),
+# python3-wheel (pip wheel of the bindings, offline), cmake (the CMake consumer of the staged
+# install), python3-dask and python3-distributed (examples/dask_triangulate.py and its test).
 OPENCV_DATA := /usr/share/doc/opencv-doc/examples/data
 DEB_PACKAGES := build-essential pkg-config liblapacke-dev liblapack3 libblas3 check libopencv-dev \
                 libceres-dev gnuplot-nox python3-numpy python3-pytest python3-venv \
                 python3-setuptools abigail-tools valgrind clang libclang-rt-14-dev opencv-doc \
-                clang-format libatlas3-base libopenblas0-pthread libopenblas0-serial
+                clang-format libatlas3-base libopenblas0-pthread libopenblas0-serial \
+                python3-wheel cmake python3-dask python3-distributed
 
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
@@ -161,9 +164,9 @@ check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(SHARED) ## quick loop: the Check suites,
 	bash tests/check_exports.sh $(SHARED)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, install-check, python-test, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
+test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
 	$(MAKE) check regen-check format-check ceres-check fundamental-check
-	$(MAKE) install-check python-test abi-check sanitize tsan valgrind fuzz-replay backends-check
+	$(MAKE) install-check cmake-check python-test dask-check abi-check sanitize tsan valgrind fuzz-replay backends-check
 
 help: ## this list
 	@echo "make TARGET (the default is all):"
@@ -172,7 +175,7 @@ help: ## this list
 	@echo "  CC CXX CFLAGS CXXFLAGS CPPFLAGS LDFLAGS; FUZZ_CC=$(FUZZ_CC) FUZZ_SECONDS=$(FUZZ_SECONDS) (fuzz);"
 	@echo "  LAPACK_BACKEND=$(or $(LAPACK_BACKEND),) (empty: the system default; or one of $(BACKENDS))"
 
-clean: ## remove build/
-	rm -rf $(B)
+clean: ## remove build/ (and the Python package's setuptools build directory)
+	rm -rf $(B) bindings/python/build bindings/python/tvg.egg-info
 
 -include $(wildcard $(ALL_OBJ:.o=.d) $(addsuffix .d,$(PROGRAMS)))

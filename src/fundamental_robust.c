@@ -28,7 +28,7 @@ int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
     if (st == TVG_OK)
         st = tvg__robust_result_check(res);
     if (st == TVG_OK)
-        st = tvg__check_points(p1, p2, n, N_MIN, ctx.fopt.f0 > 0 ? ctx.fopt.f0 : 1.0);
+        st = tvg__check_points(p1, p2, n, N_MIN, ctx.fopt.f0);
     if (st != TVG_OK)
         return st;
     ctx.fopt.f0 = tvg__resolve_f0(ctx.fopt.f0, p1, p2, n);

@@ -19,6 +19,7 @@ int main(void)
     srunner_add_suite(sr, fundamental_suite());
     srunner_add_suite(sr, fundamental_stats_suite());
     srunner_add_suite(sr, roots_suite());
+    srunner_add_suite(sr, f0_suite());
     srunner_run_all(sr, CK_NORMAL);
     failed = srunner_ntests_failed(sr);
     srunner_free(sr);

@@ -550,9 +550,9 @@ static void r_opt_size_below_0_1(rcall *c)
     c->o.struct_size = (uint32_t)offsetof(tvg_robust_options, quality) - 1;
     c->opt = &c->o;
 }
-static void r_hopt_f0_zero(rcall *c)
+static void r_hopt_f0_negative(rcall *c)
 {
-    c->ho.f0 = 0;
+    c->ho.f0 = -1;
     c->hopt = &c->ho;
 }
 static void r_res_size(rcall *c)
@@ -615,7 +615,7 @@ static const struct {
     {"-Inf quality", r_inf_quality, TVG_EINVAL},
     {"options of 0.1's size: quality not read", r_opt_size_0_1, TVG_OK},
     {"options struct_size one below 0.1's", r_opt_size_below_0_1, TVG_ESIZE},
-    {"homography options f0 = 0", r_hopt_f0_zero, TVG_EINVAL},
+    {"homography options f0 = -1", r_hopt_f0_negative, TVG_EINVAL},
     {"result struct_size 4", r_res_size, TVG_ESIZE},
     {"NaN point in image 1", r_nan_point, TVG_EINVAL},
     {"-Inf point in image 2", r_inf_point, TVG_EINVAL},
