@@ -35,7 +35,7 @@
  *    the papers' f0 = 600, and for a small patch far from the origin (the automatic f0 grows
  *    with the offset, and a patch small against it does not determine H: TVG_EDEGENERATE). A
  *    negative or non-finite f0 is TVG_EINVAL, and so are, with the automatic f0, coordinates
- *    beyond about 1e154 px (their squares overflow). tvg_homography_kcr and tvg_homography_error take
+ *    beyond 1e140 px (where sums of their squares could overflow). tvg_homography_kcr and tvg_homography_error take
  *    f0 explicitly (> 0): their measure is defined by it.
  *  - Options structs start with uint32_t struct_size; *_options_init() fills the defaults and sets
  *    struct_size = sizeof. NULL options mean the defaults. A struct_size below the first released

@@ -19,8 +19,8 @@
 #include "scale.h"
 
 /* sqrt(sum p_i^2 / (2n)), or infinity when the squares overflow (coordinates beyond about 1e154)
-   or are not finite: tvg__auto_f0 then falls back to 1, against which tvg__check_points refuses
-   such coordinates (TVG_EINVAL), as it does for a fixed f0. */
+   or are not finite: tvg__auto_f0 then falls back to 1 (the entry points never see this: they refuse
+   coordinates beyond TVG__MAX_COORD_AUTO before f0 is chosen). */
 static double rms_coordinate(const double *p, size_t n)
 {
     double s = 0;

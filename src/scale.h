@@ -7,8 +7,8 @@
 
 /* f0 for n correspondences p1, p2 (interleaved pixels): twice the larger of the two images' RMS
    coordinate, the rule documented in tvg.h; 1 when that is 0 (every point at the origin, n = 0)
-   or not finite (non-finite input, or coordinates whose squares overflow, beyond about 1e154 px,
-   which tvg__check_points then refuses). Always positive and finite.
+   or not finite (non-finite input, or coordinates whose squares overflow, beyond about 1e154 px;
+   tvg__check_points refuses coordinates beyond 1e140 px before f0 is chosen). Always positive and finite.
    Every coordinate is then within sqrt(n) f0 of the origin, so that the limit of
    tvg__check_points (TVG__MAX_COORD_F0 f0) holds for any n a call accepts. */
 double tvg__auto_f0(const double *p1, const double *p2, size_t n);

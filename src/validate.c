@@ -1,5 +1,4 @@
 /* SPDX-License-Identifier: MIT */
-#include <float.h>
 #include <math.h>
 
 #include "tvg.h"
@@ -48,7 +47,7 @@ int tvg__collinear(const double *p, size_t n)
 
 int tvg__coords_ok(const double *p, size_t count, double f0)
 {
-    const double lim = f0 > 0 ? TVG__MAX_COORD_F0 * f0 : DBL_MAX;
+    const double lim = f0 > 0 ? TVG__MAX_COORD_F0 * f0 : TVG__MAX_COORD_AUTO;
     size_t i;
     for (i = 0; i < count; i++)
         if (!(fabs(p[i]) <= lim))
