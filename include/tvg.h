@@ -106,10 +106,10 @@ extern "C" {
 
 /* ---- version ---------------------------------------------------------------------------------- */
 #define TVG_VERSION_MAJOR 0
-#define TVG_VERSION_MINOR 1
+#define TVG_VERSION_MINOR 2
 #define TVG_VERSION_PATCH 0
 #define TVG_VERSION_NUMBER (TVG_VERSION_MAJOR * 10000 + TVG_VERSION_MINOR * 100 + TVG_VERSION_PATCH)
-#define TVG_VERSION_STRING "0.1.0"
+#define TVG_VERSION_STRING "0.2.0"
 
 /** Runtime version, major*10000 + minor*100 + patch. Thread-safe. Since 0.1. */
 TVG_API unsigned tvg_version_number(void);
