@@ -140,19 +140,19 @@ void tvg__fmoments_first(const tvg__fmoments *m, double M[81], double S1[9], dou
 static void expand(const tvg__fmoments *m, double e42[81 * 9], double e24[9 * 81])
 {
     static const int EX[3] = {1, 0, 0}, EY[3] = {0, 1, 0};
-    int a, b, i, k, l, p, j, q;
+    static const int M2[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_j u_q, b = 3 j + q */
+    int a, b, i, k, l, p;
     for (i = 0, a = 0; i < 3; i++)
         for (k = 0; k < 3; k++)
             for (l = 0; l < 3; l++)
                 for (p = 0; p < 3; p++, a++) {
                     const int m4 = mono(EX[i] + EX[k] + EX[l] + EX[p],
                                         EY[i] + EY[k] + EY[l] + EY[p]);
-                    for (j = 0, b = 0; j < 3; j++)
-                        for (q = 0; q < 3; q++, b++) {
-                            const int m2 = mono(EX[j] + EX[q], EY[j] + EY[q]);
-                            e42[9 * a + b] = m->t42[TVG__FMONO2 * m4 + m2];
-                            e24[81 * b + a] = m->t24[TVG__FMONO4 * m2 + m4];
-                        }
+                    const double *r42 = m->t42 + TVG__FMONO2 * m4, *c24 = m->t24 + m4;
+                    for (b = 0; b < 9; b++) {
+                        e42[9 * a + b] = r42[M2[b]];
+                        e24[81 * b + a] = c24[TVG__FMONO4 * M2[b]];
+                    }
                 }
 }
 
@@ -160,10 +160,10 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
                            const double A1[9], double C[81])
 {
     double e42[81 * 9], e24[9 * 81], X[81], D1[9], D2[9];
-    int i, j, p, q, k, l, r;
+    int i, j, p, q, k, l;
     expand(m, e42, e24);
     /* X = sum w xi^T, w = V0 G xi: w_ij = [j < 2] u2_i (u2^T Y)_j + [i < 2] (Y u1)_i u1_j for the
-       3x3 Y of G xi. */
+       3x3 Y of G xi. The innermost sums are written out term by term, in the loops' order. */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (p = 0; p < 3; p++)
@@ -171,16 +171,22 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
                     double v = 0;
                     if (j < 2) /* G[(k j), (l r)] u2_i u2_k u2_l u2_p u1_r u1_q */
                         for (k = 0; k < 3; k++)
-                            for (l = 0; l < 3; l++)
-                                for (r = 0; r < 3; r++)
-                                    v += G[9 * (3 * k + j) + 3 * l + r] *
-                                         e42[9 * (27 * i + 9 * k + 3 * l + p) + 3 * r + q];
+                            for (l = 0; l < 3; l++) {
+                                const double *g = G + 9 * (3 * k + j) + 3 * l;
+                                const double *e = e42 + 9 * (27 * i + 9 * k + 3 * l + p) + q;
+                                v += g[0] * e[0];
+                                v += g[1] * e[3];
+                                v += g[2] * e[6];
+                            }
                     if (i < 2) /* G[(i k), (l r)] u2_l u2_p u1_k u1_j u1_r u1_q */
                         for (k = 0; k < 3; k++)
-                            for (l = 0; l < 3; l++)
-                                for (r = 0; r < 3; r++)
-                                    v += G[9 * (3 * i + k) + 3 * l + r] *
-                                         e24[81 * (3 * l + p) + 27 * k + 9 * j + 3 * r + q];
+                            for (l = 0; l < 3; l++) {
+                                const double *g = G + 9 * (3 * i + k) + 3 * l;
+                                const double *e = e24 + 81 * (3 * l + p) + 27 * k + 9 * j + q;
+                                v += g[0] * e[0];
+                                v += g[1] * e[3];
+                                v += g[2] * e[6];
+                            }
                     X[9 * (3 * i + j) + 3 * p + q] = v;
                 }
     /* D2 = sum (xi, G xi) u2 u2^T, D1 = sum (xi, G xi) u1 u1^T. */
@@ -189,30 +195,44 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
             double v2 = 0, v1 = 0;
             for (k = 0; k < 3; k++) /* G[(k l), (p r)] */
                 for (l = 0; l < 3; l++)
-                    for (p = 0; p < 3; p++)
-                        for (r = 0; r < 3; r++) {
-                            const double g = G[27 * k + 9 * l + 3 * p + r];
-                            v2 += g * e42[9 * (27 * k + 9 * p + 3 * i + j) + 3 * l + r];
-                            v1 += g * e24[81 * (3 * k + p) + 27 * l + 9 * r + 3 * i + j];
-                        }
+                    for (p = 0; p < 3; p++) {
+                        const double *g = G + 27 * k + 9 * l + 3 * p;
+                        const double *e2 = e42 + 9 * (27 * k + 9 * p + 3 * i + j) + 3 * l;
+                        const double *e1 = e24 + 81 * (3 * k + p) + 27 * l + 3 * i + j;
+                        v2 += g[0] * e2[0];
+                        v1 += g[0] * e1[0];
+                        v2 += g[1] * e2[1];
+                        v1 += g[1] * e1[9];
+                        v2 += g[2] * e2[2];
+                        v1 += g[2] * e1[18];
+                    }
             D2[3 * i + j] = v2;
             D1[3 * i + j] = v1;
         }
-    /* C = sum (u2^T A2 u2 + u1^T A1 u1) xi xi^T + X + X^T + (D2 (x) P + P (x) D1). */
+    /* C = sum (u2^T A2 u2 + u1^T A1 u1) xi xi^T + X + X^T + (D2 (x) P + P (x) D1): exactly
+       symmetric (the moments and D1, D2 are symmetric in their indices and each sum runs in the
+       same order for (row, col) and (col, row)), so the upper triangle is computed and mirrored. */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (p = 0; p < 3; p++)
                 for (q = 0; q < 3; q++) {
                     const int row = 3 * i + j, col = 3 * p + q;
-                    double v = X[9 * row + col] + X[9 * col + row];
-                    for (k = 0; k < 3; k++)
-                        for (l = 0; l < 3; l++)
-                            v += A2[3 * k + l] * e42[9 * (27 * k + 9 * l + 3 * i + p) + 3 * j + q] +
-                                 A1[3 * k + l] * e24[81 * (3 * i + p) + 27 * k + 9 * l + 3 * j + q];
+                    double v;
+                    if (col < row)
+                        continue;
+                    v = X[9 * row + col] + X[9 * col + row];
+                    for (k = 0; k < 3; k++) {
+                        const double *a2 = A2 + 3 * k, *a1 = A1 + 3 * k;
+                        const double *e2 = e42 + 9 * (27 * k + 3 * i + p) + 3 * j + q;
+                        const double *e1 = e24 + 81 * (3 * i + p) + 27 * k + 3 * j + q;
+                        v += a2[0] * e2[0] + a1[0] * e1[0];
+                        v += a2[1] * e2[81] + a1[1] * e1[9];
+                        v += a2[2] * e2[162] + a1[2] * e1[18];
+                    }
                     if (j == q && j < 2)
                         v += D2[3 * i + p];
                     if (i == p && i < 2)
                         v += D1[3 * j + q];
-                    C[9 * row + col] = v;
+                    C[9 * row + col] = C[9 * col + row] = v;
                 }
 }
