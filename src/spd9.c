@@ -5,26 +5,38 @@
 #include <math.h>
 #include <string.h>
 
+#include "simd.h"
 #include "spd9.h"
 
 #define INVERSE_STEPS 100
 #define INVERSE_TOL 1e-15
 
+/* s - sum_{k < len} a[k * stride] x[k], subtracted in increasing k as the plain loop would, three
+   terms per step: the solves' inner loops are short and their control costs as much as the
+   arithmetic. */
+TVG__INLINE double minus_dot(double s, const double *a, int stride, const double *x, int len)
+{
+    int k;
+    for (k = 0; k + 3 <= len; k += 3) {
+        s -= a[k * stride] * x[k];
+        s -= a[(k + 1) * stride] * x[k + 1];
+        s -= a[(k + 2) * stride] * x[k + 2];
+    }
+    for (; k < len; k++)
+        s -= a[k * stride] * x[k];
+    return s;
+}
+
 int tvg__spd9_cholesky(const double A[81], double L[81])
 {
-    int i, j, k;
+    int i, j;
     for (j = 0; j < 9; j++) {
-        double d = A[10 * j];
-        for (k = 0; k < j; k++)
-            d -= L[9 * j + k] * L[9 * j + k];
+        const double d = minus_dot(A[10 * j], L + 9 * j, 1, L + 9 * j, j);
         if (!(d > 0) || !isfinite(d))
             return 0;
         L[10 * j] = sqrt(d);
         for (i = j + 1; i < 9; i++) {
-            double s = A[9 * i + j];
-            for (k = 0; k < j; k++)
-                s -= L[9 * i + k] * L[9 * j + k];
-            L[9 * i + j] = s / L[10 * j];
+            L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) / L[10 * j];
             L[9 * j + i] = 0;
         }
     }
@@ -34,19 +46,11 @@ int tvg__spd9_cholesky(const double A[81], double L[81])
 void tvg__spd9_solve(const double L[81], const double b[9], double x[9])
 {
     double y[9];
-    int i, k;
-    for (i = 0; i < 9; i++) { /* L y = b, then L^T x = y */
-        double s = b[i];
-        for (k = 0; k < i; k++)
-            s -= L[9 * i + k] * y[k];
-        y[i] = s / L[10 * i];
-    }
-    for (i = 8; i >= 0; i--) {
-        double s = y[i];
-        for (k = i + 1; k < 9; k++)
-            s -= L[9 * k + i] * x[k];
-        x[i] = s / L[10 * i];
-    }
+    int i;
+    for (i = 0; i < 9; i++) /* L y = b, then L^T x = y */
+        y[i] = minus_dot(b[i], L + 9 * i, 1, y, i) / L[10 * i];
+    for (i = 8; i >= 0; i--)
+        x[i] = minus_dot(y[i], L + 9 * (i + 1) + i, 9, x + i + 1, 8 - i) / L[10 * i];
 }
 
 static double norm9(const double v[9])
