@@ -8,6 +8,7 @@
    (SPEC section 8); this does not. J has local minima in near-planar scenes, so it is run from
    several starts and the lowest minimum is kept. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fml.h"
@@ -195,8 +196,8 @@ static void add_block_zz(double H[81], const double *z)
    seen in the shallow scene), where the residual term matters. Pairs at both epipoles (g = 0)
    contribute nothing. One pass over the pairs; u1, u2 have third entry 1, which the explicit
    products use. */
-static double cost(const double *p1, const double *p2, size_t n, double f0, const double t[9],
-                   double *H, double g9[9])
+static double cost(const double *p1, const double *p2, const double *q, size_t n, double f0,
+                   const double t[9], double *H, double g9[9])
 {
     double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9];
     size_t a;
@@ -206,8 +207,9 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
         memset(g9, 0, 9 * sizeof *g9);
     }
     for (a = 0; a < n; a++) {
-        const double x1 = p1[2 * a] / f0, y1 = p1[2 * a + 1] / f0;
-        const double x2 = p2[2 * a] / f0, y2 = p2[2 * a + 1] / f0;
+        const double x1 = q ? q[4 * a] : p1[2 * a] / f0, y1 = q ? q[4 * a + 1] : p1[2 * a + 1] / f0;
+        const double x2 = q ? q[4 * a + 2] : p2[2 * a] / f0;
+        const double y2 = q ? q[4 * a + 3] : p2[2 * a + 1] / f0;
         const double a0 = t[0] * x1 + t[1] * y1 + t[2], a1 = t[3] * x1 + t[4] * y1 + t[5];
         const double a2 = t[6] * x1 + t[7] * y1 + t[8];
         const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
@@ -271,29 +273,36 @@ static double cost(const double *p1, const double *p2, size_t n, double f0, cons
     return J;
 }
 
+/* sum_i a_i b_i from 0 in increasing i, as the plain loop adds them, written out. */
+TVG__INLINE double dot9(const double *a, const double *b)
+{
+    double s = 0;
+    s += a[0] * b[0];
+    s += a[1] * b[1];
+    s += a[2] * b[2];
+    s += a[3] * b[3];
+    s += a[4] * b[4];
+    s += a[5] * b[5];
+    s += a[6] * b[6];
+    s += a[7] * b[7];
+    s += a[8] * b[8];
+    return s;
+}
+
 /* A = B H B^T and b = B g in the seven parameters. */
 static void project_normal(double B[NP][9], const double H[81], const double g[9],
                            double A[NP * NP], double b[NP])
 {
     double HB[NP][9];
-    int k, l, i, j;
+    int k, l, i;
     for (k = 0; k < NP; k++) {
-        b[k] = 0;
-        for (i = 0; i < 9; i++) {
-            double s = 0;
-            for (j = 0; j < 9; j++)
-                s += H[9 * i + j] * B[k][j];
-            HB[k][i] = s;
-            b[k] += B[k][i] * g[i];
-        }
+        for (i = 0; i < 9; i++)
+            HB[k][i] = dot9(H + 9 * i, B[k]);
+        b[k] = dot9(B[k], g);
     }
     for (k = 0; k < NP; k++)
-        for (l = 0; l < NP; l++) {
-            double s = 0;
-            for (i = 0; i < 9; i++)
-                s += B[k][i] * HB[l][i];
-            A[NP * k + l] = s;
-        }
+        for (l = 0; l < NP; l++)
+            A[NP * k + l] = dot9(B[k], HB[l]);
 }
 
 /* x = -(A + lambda diag(A))^-1 b by Cholesky; 0 when the damped matrix is not positive definite. */
@@ -435,8 +444,9 @@ static double newton_decrement(const lm_state *s)
 /* One start: TVG_OK once the Newton step promises a decrease of J below tol J (near a
    nondegenerate minimum Newton's method converges quadratically and the promise is the remaining
    gap), or no step of any damping decreases J; TVG_ENOCONVERGE at max_iter. */
-static int lm_from(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                   double tol, const double start[9], double t[9], double *J, int *iters)
+static int lm_from(const double *p1, const double *p2, const double *q, size_t n, double f0,
+                   int max_iter, double tol, const double start[9], double t[9], double *J,
+                   int *iters)
 {
     lm_state s, trial;
     double lambda = LAMBDA_START, d[NP], tt[9];
@@ -444,7 +454,7 @@ static int lm_from(const double *p1, const double *p2, size_t n, double f0, int 
     if (st != TVG_OK)
         return st;
     orth_theta(&s.o, tt);
-    s.J = cost(p1, p2, n, f0, tt, s.H, s.g);
+    s.J = cost(p1, p2, q, n, f0, tt, s.H, s.g);
     linearise(&s);
     st = TVG_ENOCONVERGE;
     for (it = 0; it < max_iter; it++) {
@@ -459,7 +469,7 @@ static int lm_from(const double *p1, const double *p2, size_t n, double f0, int 
             break;
         orth_step(&s.o, d, &trial.o);
         orth_theta(&trial.o, tt);
-        trial.J = cost(p1, p2, n, f0, tt, trial.H, trial.g);
+        trial.J = cost(p1, p2, q, n, f0, tt, trial.H, trial.g);
         if (trial.J < s.J) {
             s = trial;
             linearise(&s);
@@ -475,15 +485,35 @@ static int lm_from(const double *p1, const double *p2, size_t n, double f0, int 
     return st;
 }
 
+/* The normalised pairs (x1, y1, x2, y2) / f0, four doubles a pair, for the cost's passes: the
+   same quotients each pass would form, divided once. NULL when there is no memory for them (the
+   passes then divide). */
+static double *normalised_pairs(const double *p1, const double *p2, size_t n, double f0,
+                                double *small, size_t small_pairs)
+{
+    double *q = n <= small_pairs ? small : malloc(4 * n * sizeof *q);
+    size_t a;
+    if (!q)
+        return NULL;
+    for (a = 0; a < n; a++) {
+        q[4 * a] = p1[2 * a] / f0, q[4 * a + 1] = p1[2 * a + 1] / f0;
+        q[4 * a + 2] = p2[2 * a] / f0, q[4 * a + 3] = p2[2 * a + 1] / f0;
+    }
+    return q;
+}
+
+#define SMALL_PAIRS 256
+
 int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
                         double tol, const double *starts, int count, double t[9], int *iterations)
 {
-    double best = HUGE_VAL;
+    double best = HUGE_VAL, small[4 * SMALL_PAIRS];
+    double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
     int k, total = 0, best_st = TVG_ELAPACK;
     for (k = 0; k < count; k++) {
-        double tk[9], J;
+        double tk[9], J = HUGE_VAL; /* a start that fails early sets no J */
         int it = 0;
-        const int st = lm_from(p1, p2, n, f0, max_iter, tol, starts + 9 * k, tk, &J, &it);
+        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, tk, &J, &it);
         total += it;
         if (st == TVG_ELAPACK)
             continue;
@@ -493,6 +523,8 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
             memcpy(t, tk, sizeof tk);
         }
     }
+    if (q != small)
+        free(q);
     *iterations = total;
     return best_st;
 }
