@@ -349,22 +349,26 @@ typedef struct lm_state {
     double J, H[81], g[9], A[NP * NP], b[NP];
 } lm_state;
 
-static void cross_matrix(int axis, double K[9])
-{
-    memset(K, 0, 9 * sizeof *K);
-    K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
-    K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
-}
+/* [e_a]x, and (K_a K_b + K_b K_a) / 2 = (e_a e_b^T + e_b e_a^T) / 2 - [a = b] I at 3 a + b: the
+   values that products of the [e_a]x give exactly, as constants. */
+static const double CROSS[3][9] = {{0, 0, 0, 0, 0, -1, 0, 1, 0},
+                                   {0, 0, 1, 0, 0, 0, -1, 0, 0},
+                                   {0, -1, 0, 1, 0, 0, 0, 0, 0}};
+static const double CROSS_SYM[9][9] = {
+    {0, 0, 0, 0, -1, 0, 0, 0, -1},   {0, 0.5, 0, 0.5, 0, 0, 0, 0, 0},
+    {0, 0, 0.5, 0, 0, 0, 0.5, 0, 0}, {0, 0.5, 0, 0.5, 0, 0, 0, 0, 0},
+    {-1, 0, 0, 0, 0, 0, 0, 0, -1},   {0, 0, 0, 0, 0, 0.5, 0, 0.5, 0},
+    {0, 0, 0.5, 0, 0, 0, 0.5, 0, 0}, {0, 0, 0, 0, 0, 0.5, 0, 0.5, 0},
+    {-1, 0, 0, 0, -1, 0, 0, 0, 0}};
 
 /* X = the second derivative of theta in the parameters k <= l at the current point, in the frame
    of U and V (theta'' = U X V^T): R(a) = I + [a]x + [a]x^2 / 2 + ..., so that two rotations of
    one side give the symmetrised product of their generators. */
 static void second_derivative(int k, int l, const double S[9], const double dS[9], double X[9])
 {
-    double Kk[9], Kl[9], P[9], Q[9];
+    const double *Kk = CROSS[k % 3], *Kl = CROSS[l % 3];
+    double P[9];
     int i;
-    cross_matrix(k % 3, Kk);
-    cross_matrix(l % 3, Kl);
     if (l == 6) {
         if (k == 6)
             for (i = 0; i < 9; i++)
@@ -385,14 +389,10 @@ static void second_derivative(int k, int l, const double S[9], const double dS[9
             X[i] = -X[i];
         return;
     }
-    mul3(Kk, Kl, P);
-    mul3(Kl, Kk, Q);
-    for (i = 0; i < 9; i++)
-        P[i] = 0.5 * (P[i] + Q[i]);
     if (k < 3)
-        mul3(P, S, X);
+        mul3(CROSS_SYM[3 * (k % 3) + l % 3], S, X);
     else
-        mul3(S, P, X);
+        mul3(S, CROSS_SYM[3 * (k % 3) + l % 3], X);
 }
 
 /* C_kl = (g9, d^2 theta / dp_k dp_l): the curvature of the representation against the gradient,
