@@ -63,6 +63,24 @@ def test_fundamental_robust_general_scene():
     assert np.array_equal(F, F2) and np.array_equal(mask, mask2)
 
 
+def test_fundamental_robust_with_qualities():
+    """PROSAC order from qualities: informative ones (the true matches first) need fewer
+    samples than uniform sampling and give F as accurate; a NaN quality is refused."""
+    rng = np.random.default_rng(2)
+    p1, p2, t1, t2, _, _, _, _ = scene(rng, 0, 120, 180)
+    quality = np.r_[rng.uniform(1, 2, 120), rng.uniform(0, 1.5, 180)]
+    F, mask, (trials, _, _) = tvg.fundamental_robust(p1, p2, threshold=1.0, seed=0,
+                                                     quality=quality, full_output=True)
+    _, _, (trials_uniform, _, _) = tvg.fundamental_robust(p1, p2, threshold=1.0, seed=0,
+                                                          full_output=True)
+    assert trials < trials_uniform
+    assert np.sqrt(np.mean(sampson(F, t1, t2)**2)) < 0.25
+    assert mask[:120].mean() > 0.9 and mask[120:].mean() < 0.05
+    quality[5] = np.nan
+    with pytest.raises(tvg.TvgError):
+        tvg.fundamental_robust(p1, p2, threshold=1.0, quality=quality)
+
+
 def test_fundamental_robust_threshold_none_is_the_c_default():
     # None leaves tvg_robust_options_init's threshold (3 px): the same call as threshold=3.0
     rng = np.random.default_rng(4)

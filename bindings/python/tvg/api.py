@@ -367,19 +367,43 @@ def triangulate(P1: ArrayLike, P2: ArrayLike, p1: ArrayLike, p2: ArrayLike,
 
 
 # ---- robust fundamental matrix and relative pose (tvg 0.2) ----
-def fundamental_robust(p1, p2, threshold=None, confidence=None, max_trials=None, seed=None, f0=None,
-                       max_iter=None, full_output=False):
-    """Robust F (3, 3), (x2, y2, 1) F (x1, y1, 1)^T = 0, rank 2, unit norm, and the inlier mask
-    (n,) bool, from (n, 2) point arrays (n >= 8); threshold in pixels of Sampson distance. None
-    is the C library's default, that of tvg_robust_options_init: 3 px, chosen for homographies;
-    pass about 1 px for SIFT matches (threshold=1.0, as in the documented example). Raises
-    TvgError(EDEGENERATE) when the data do not decide F (a dominant plane without parallax, or two
-    epipoles with comparable support: see tvg.h). With full_output also (trials, n_inliers,
-    inlier_rms). Options left None take the library's defaults (f0 None: chosen from the
-    data)."""
+def fundamental_robust(p1: ArrayLike, p2: ArrayLike, threshold: Optional[float] = None,
+                       confidence: Optional[float] = None, max_trials: Optional[int] = None,
+                       seed: Optional[int] = None, f0: Optional[float] = None,
+                       max_iter: Optional[int] = None, full_output: bool = False,
+                       quality: Optional[ArrayLike] = None
+                       ) -> Union[Tuple[Array, NDArray[np.bool_]],
+                                  Tuple[Array, NDArray[np.bool_], Tuple[int, int, float]]]:
+    """Fundamental matrix of matches with outliers by sample consensus (tvg_fundamental_robust).
+
+    Args:
+        p1, p2: n >= 8 matches, pixels, shapes as for homography().
+        threshold: inlier threshold, pixels of Sampson distance (None: the C default of
+            tvg_robust_options_init, 3 px, chosen for homographies; about 1 px suits SIFT
+            matches).
+        confidence, max_trials, seed: the consensus's stopping rule and its random seed (None:
+            the library's). The same seed gives the same result.
+        f0: scale constant of the ML refit, pixels; None or 0: chosen from the data.
+        max_iter: the ML refit's iteration limit (None: the library's).
+        full_output: also return (trials, n_inliers, inlier_rms in pixels).
+        quality: n match qualities, higher = more likely an inlier, for PROSAC's sampling order
+            (only their order matters); None: uniform sampling.
+
+    Returns:
+        (F, mask): F (3, 3) float64 with (x2, y2, 1) F (x1, y1, 1)^T = 0, rank 2, unit norm;
+        mask (n,) bool, True for the inliers; with full_output, (F, mask, (trials, n_inliers,
+        inlier_rms)).
+
+    Raises:
+        TvgError: status EDEGENERATE when the data do not decide F (a dominant plane without
+            parallax, or two epipoles with comparable support; the rule is in tvg.h).
+    """
     a, b = _pair(p1, p2)
+    q = _quality(quality, a.shape[0])
     opt = _options(_lib.robust_options, threshold=threshold, confidence=confidence,
                    max_trials=max_trials, seed=seed)
+    if q is not None:
+        opt.quality = q.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     fopt = _options(_lib.fundamental_options, f0=f0, max_iter=max_iter)
     res = _lib.robust_result()
     F = np.empty((3, 3))
@@ -393,11 +417,24 @@ def fundamental_robust(p1, p2, threshold=None, confidence=None, max_trials=None,
     return F, mask.astype(bool)
 
 
-def relative_pose(F, K1, K2, p1, p2, full_output=False):
-    """(E, R, t) of calibrated cameras from F and the camera matrices K1, K2 (3, 3): E (3, 3) =
-    [t]x R / sqrt(2), R (3, 3) a rotation, t (3,) unit, with P1 = K1 [I | 0], P2 = K2 [R | t] the
-    decomposition that puts the most of the (optimally corrected) matches p1, p2 in front of both
-    cameras. With full_output also that count."""
+def relative_pose(F: ArrayLike, K1: ArrayLike, K2: ArrayLike, p1: ArrayLike, p2: ArrayLike,
+                  full_output: bool = False
+                  ) -> Union[Tuple[Array, Array, Array], Tuple[Array, Array, Array, int]]:
+    """Relative pose of two calibrated cameras from F (tvg_relative_pose).
+
+    Args:
+        F: (3, 3) fundamental matrix, (x2, y2, 1) F (x1, y1, 1)^T = 0.
+        K1, K2: (3, 3) camera matrices of images 1 and 2, pixels.
+        p1, p2: n matches, pixels, shapes as for homography(): they choose, of the four
+            decompositions, the one with the most (optimally corrected) matches in front of both
+            cameras.
+        full_output: also return that count.
+
+    Returns:
+        (E, R, t): E (3, 3) = [t]x R / sqrt(2), R (3, 3) a rotation, t (3,) a unit vector, with
+        P1 = K1 [I | 0] and P2 = K2 [R | t] ready for triangulate(); with full_output,
+        (E, R, t, n_front).
+    """
     a, b = _pair(p1, p2)
     E, R, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
     n_front = ctypes.c_size_t(0)
