@@ -51,8 +51,9 @@ int tvg__essential(const double F[9], const double K1[9], const double K2[9], do
         return st;
     if (!(s[1] > RANK2_TOL * s[0]))
         return TVG_EDEGENERATE;
-    /* V's columns are the right singular vectors; U's first two are E v_i / s_i, the third their
-       cross product, so that U is a rotation; V's third is flipped to make V one too */
+    /* V's columns are the right singular vectors; U's first two are E v_i / s_i (the second made
+       orthogonal to the first), the third their cross product, so that U is a rotation; V's third
+       is flipped to make V one too */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             V[3 * i + j] = vt[3 * j + i];
@@ -63,6 +64,11 @@ int tvg__essential(const double F[9], const double K1[9], const double K2[9], do
         double u[3];
         for (i = 0; i < 3; i++)
             u[i] = (E[3 * i] * V[j] + E[3 * i + 1] * V[3 + j] + E[3 * i + 2] * V[6 + j]) / s[j];
+        if (j == 1) { /* E v_2 / s_2 carries errors of eps s_1 / s_2 along u_1: remove them */
+            const double d = u[0] * U[0] + u[1] * U[3] + u[2] * U[6];
+            for (i = 0; i < 3; i++)
+                u[i] -= d * U[3 * i];
+        }
         tvg__unit_norm(u, 3);
         for (i = 0; i < 3; i++)
             U[3 * i + j] = u[i];
