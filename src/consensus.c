@@ -538,7 +538,8 @@ static int in_best_basin(const tvg__consensus *c, const score *sc)
         return 0;
     for (i = 0; i < c->n; i++)
         shared += c->mask[i] & c->best_mask[i] & 1;
-    return (double)shared >= SAME_BASIN * (double)sc->count;
+    const double same = c->model->same_basin > 0 ? c->model->same_basin : SAME_BASIN;
+    return (double)shared >= same * (double)sc->count;
 }
 
 /* Scores a model of a sample and, when its MSAC gain (n T^2 - cost: what its inliers save over
@@ -577,8 +578,9 @@ static void consider(tvg__consensus *c, const double *m)
 
 static int search(tvg__consensus *c)
 {
+    const double factor = c->model->trials_factor > 0 ? c->model->trials_factor : 1.0;
     int trial;
-    for (trial = 0; trial < c->max_trials && trial < c->need; trial++) {
+    for (trial = 0; trial < c->max_trials && trial < factor * c->need; trial++) {
         double s1[2 * TVG__SAMPLE_MAX], s2[2 * TVG__SAMPLE_MAX];
         double models[TVG__SOLUTIONS_MAX * TVG__MODEL_MAX];
         int k, count;

@@ -56,6 +56,12 @@ typedef struct tvg__model {
     /* ---- optional, added in 0.2 (0 or NULL: the default stated) ---- */
     /* mean number of models solve returns per sample, for the SPRT; 0 means 1 */
     double models_per_sample;
+    /* factor on the trials the confidence needs; 0 means 1 */
+    double trials_factor;
+    /* a sample whose inliers at the scoring threshold are at least this share of the best
+       model's is not refined (unless it is the best sample yet); 0 means the engine's
+       SAME_BASIN, above 1 refines every near-best sample */
+    double same_basin;
 } tvg__model;
 
 /* The state of one call. Models read it; only the engine writes it. */

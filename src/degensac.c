@@ -548,7 +548,11 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
         d->verdict = TVG__DG_AMBIGUOUS;
         return TVG_OK;
     }
-    if (consensus_support(d, x1, x2, m, F, t * t) >= d->n_support) {
+    /* the parallax's F replaces the consensus's only with clearly more off-plane support (the
+       rule of the rival): on aloe (8801 SIFT matches, 77 % inliers), seeds 3 and 5, a
+       replacement by a few more off-plane matches cost 26 % and 42 % more at the scoring
+       threshold than the consensus's model, and the refit from it ended 10-23 px off the true F */
+    if (!clearly_more(d->n_support, consensus_support(d, x1, x2, m, F, t * t))) {
         d->verdict = TVG__DG_AGREE;
         return TVG_OK;
     }

@@ -22,6 +22,14 @@
 /* Two points of a sample closer than this (squared, relative to the points' mean squared spread)
    coincide: the seven constraints are then dependent. */
 #define SAMPLE_COINCIDE 1e-12
+/* The search of F is three times as long as the confidence needs, and refines every near-best
+   sample, also those whose inliers are mostly the best model's: at 77 % inliers (aloe) the right
+   basin and a tilted one share most inliers, and with the engine's defaults the search of seeds 0
+   and 3 ended in the tilted basin (MSAC cost 2626 and 2749 against 2362-2377 in units of the
+   squared scoring threshold, the final fits 16.7 and 22.7 px off the true F). With both, every
+   seed's settled basin cost 2358-2366. */
+#define TRIALS_FACTOR 3.0
+#define SAME_BASIN_F 2.0
 
 static int coincide(const double *s, double scale2)
 {
@@ -211,4 +219,6 @@ const tvg__model tvg__model_fundamental = {.sample_size = 7,
                                            .solve = solve,
                                            .residuals = residuals,
                                            .fit = fit,
-                                           .refit = refit};
+                                           .refit = refit,
+                                           .trials_factor = TRIALS_FACTOR,
+                                           .same_basin = SAME_BASIN_F};

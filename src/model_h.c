@@ -299,5 +299,5 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     return TVG_OK;
 }
 
-const tvg__model tvg__model_homography = {4,         MIN_SUPPORT, degenerate, solve,
-                                          residuals, fit,         refit,      1.0};
+const tvg__model tvg__model_homography = {4,   MIN_SUPPORT, degenerate, solve, residuals,
+                                          fit, refit,       1.0,        0,     0};
