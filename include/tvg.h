@@ -524,8 +524,10 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
 /**
  * Robust fundamental matrix: sample consensus over minimal 7-point samples (the cubic
  * det(F1 + a F2) = 0 of the sample's two-dimensional null space: one to three F per sample),
- * scored by MSAC on the Sampson distance with the trial count adapted to the confidence, near-best
- * models locally refined by the 8-point algorithm on their inliers; then the inliers are refitted
+ * scored by MSAC on the Sampson distance with three times the trial count the confidence needs,
+ * every near-best model locally refined by the 8-point algorithm on its inliers (also those whose
+ * inliers are mostly the best model's: at a high inlier ratio a slightly tilted basin shares most
+ * inliers with the right one); then the inliers are refitted
  * by maximum likelihood (the cost of TVG_FUNDAMENTAL_ML, minimised from the consensus's model and
  * then from each previous fit, not from that method's own starts) and re-evaluated until the
  * inlier set is stable.
@@ -551,8 +553,9 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  *  - TVG_EDEGENERATE when S < 10 (nothing off the plane supports any F: a planar scene, a pure
  *    rotation), or when the rival is comparable: R >= S / 2, or S - R < 3 sqrt(S + R) (the two
  *    counts not apart by three standard deviations of their difference). Otherwise the consensus
- *    stands if its F has at least S off-plane matches within t (counted the same way), and is
- *    replaced by the matches within t of [e2]x H if not; the refit follows, from the matches
+ *    stands unless S is clearly more than the C off-plane matches within t of its F (counted the
+ *    same way): S - C >= 3 sqrt(S + C), the rule of the rival; then it is replaced by the matches
+ *    within t of [e2]x H. The refit follows, from the matches
  *    within t of that model.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
