@@ -13,25 +13,12 @@
 #include "small.h"
 #include "tvg.h"
 
-static void cofactor(const double t[9], double c[9])
-{
-    c[0] = t[4] * t[8] - t[5] * t[7];
-    c[1] = t[5] * t[6] - t[3] * t[8];
-    c[2] = t[3] * t[7] - t[4] * t[6];
-    c[3] = t[2] * t[7] - t[1] * t[8];
-    c[4] = t[0] * t[8] - t[2] * t[6];
-    c[5] = t[1] * t[6] - t[0] * t[7];
-    c[6] = t[1] * t[5] - t[2] * t[4];
-    c[7] = t[2] * t[3] - t[0] * t[5];
-    c[8] = t[0] * t[4] - t[1] * t[3];
-}
-
 /* The unit normal g of det = 0 orthogonal to theta; 0 when theta has rank < 2 (g vanishes). */
 static int det_normal(const double t[9], double g[9])
 {
     double d = 0;
     int i;
-    cofactor(t, g);
+    tvg__cofactor3(t, g);
     for (i = 0; i < 9; i++)
         d += g[i] * t[i];
     for (i = 0; i < 9; i++)

@@ -471,21 +471,6 @@ static double v0_form(const double t[9], const double u1[3], const double u2[3])
     return a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
 }
 
-/* The cofactor vector: c_ij = the cofactor of entry ij, so that (c, t) = 3 det and c is the
-   gradient of det. */
-static void cofactor(const double t[9], double c[9])
-{
-    c[0] = t[4] * t[8] - t[5] * t[7];
-    c[1] = t[5] * t[6] - t[3] * t[8];
-    c[2] = t[3] * t[7] - t[4] * t[6];
-    c[3] = t[2] * t[7] - t[1] * t[8];
-    c[4] = t[0] * t[8] - t[2] * t[6];
-    c[5] = t[1] * t[6] - t[0] * t[7];
-    c[6] = t[1] * t[5] - t[2] * t[4];
-    c[7] = t[2] * t[3] - t[0] * t[5];
-    c[8] = t[0] * t[4] - t[1] * t[3];
-}
-
 /* B = P A P, P = I - t t^T (t unit). */
 static void project_both(const double A[81], const double t[9], double B[81])
 {
@@ -566,7 +551,7 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
         project_both(G, t, V);
         for (k = 0; k < RANK2_MAX_STEPS; k++) {
             double c[9], Vc[9], det3 = 0, cVc = 0;
-            cofactor(t, c);
+            tvg__cofactor3(t, c);
             for (i = 0; i < 9; i++) {
                 double s = 0;
                 for (j = 0; j < 9; j++)

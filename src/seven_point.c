@@ -201,19 +201,6 @@ static void q_column(const double v[9 * NPTS], const double vv[NPTS], int col, d
 }
 
 /* ---- the cubic det(F1 + a F2) ------------------------------------------------------------------ */
-static void cofactors(const double a[9], double c[9])
-{
-    c[0] = a[4] * a[8] - a[5] * a[7];
-    c[1] = a[5] * a[6] - a[3] * a[8];
-    c[2] = a[3] * a[7] - a[4] * a[6];
-    c[3] = a[2] * a[7] - a[1] * a[8];
-    c[4] = a[0] * a[8] - a[2] * a[6];
-    c[5] = a[1] * a[6] - a[0] * a[7];
-    c[6] = a[1] * a[5] - a[2] * a[4];
-    c[7] = a[2] * a[3] - a[0] * a[5];
-    c[8] = a[0] * a[4] - a[1] * a[3];
-}
-
 static double dot9(const double *a, const double *b)
 {
     double s = 0;
@@ -228,8 +215,8 @@ static double dot9(const double *a, const double *b)
 static void det_cubic(const double A[9], const double B[9], double c[4])
 {
     double cA[9], cB[9];
-    cofactors(A, cA);
-    cofactors(B, cB);
+    tvg__cofactor3(A, cA);
+    tvg__cofactor3(B, cB);
     c[0] = dot9(cA, A) / 3;
     c[1] = dot9(cA, B);
     c[2] = dot9(cB, A);

@@ -1,10 +1,14 @@
 /* SPDX-License-Identifier: MIT */
-/* Small dense linear algebra without LAPACK (src/small.c): 3x3 inverse, the rank-2
+/* Small dense linear algebra without LAPACK (src/small.c): 3x3 cofactors and inverse, the rank-2
    pseudo-inverse of a symmetric 3x3 matrix, the null vector of a 4x4 system, the pseudo-inverse of
    a symmetric 9x9 matrix from its eigenpairs, and the two scalings every module uses. Row-major
    unless stated. */
 #ifndef TVG_SMALL_H
 #define TVG_SMALL_H
+
+/* The cofactor matrix c of a (row-major): c_ij = the cofactor of entry ij, so that
+   (c, a) = 3 det a and c is the gradient of det at a; det(a + b) expands in it. */
+void tvg__cofactor3(const double a[9], double c[9]);
 
 /* inv = a^-1: returns 1, or 0 when det(a) is zero (inv untouched) or not finite. */
 int tvg__inv3(const double a[9], double inv[9]);
