@@ -212,21 +212,22 @@ double grid_error(const double *H, const double *Ht, cv::Size size)
     return sum / 400;
 }
 
-int tvg_run(const Data &d, uint64_t seed, double *H, unsigned char *mask)
+int tvg_run(const Data &d, uint64_t seed, double *H, unsigned char *mask, double threshold = 3.0)
 {
     tvg_robust_options o;
     tvg_robust_options_init(&o);
     o.seed = seed;
+    o.threshold = threshold;
     return tvg_homography_robust(d.p1.data(), d.p2.data(),
                                  d.truth.empty() ? d.p1.size() / 2 : d.truth.size(), &o, nullptr, H,
                                  mask, nullptr);
 }
 
 void cv_run(const std::vector<cv::Point2d> &a, const std::vector<cv::Point2d> &b, int method,
-            double *H, std::vector<unsigned char> *mask)
+            double *H, std::vector<unsigned char> *mask, double threshold = 3.0)
 {
     cv::Mat m;
-    const cv::Mat Hc = cv::findHomography(a, b, method, 3.0, m);
+    const cv::Mat Hc = cv::findHomography(a, b, method, threshold, m);
     if (Hc.empty()) {
         std::fill(H, H + 9, 0.0);
         mask->assign(a.size(), 0);
@@ -300,6 +301,41 @@ void bench_graf(const Data &d, cv::Size size)
                 t.median_us(jm), t.median_us(jm) / tr, grid_error(Hm, d.Ht, size), in_m);
 }
 
+// Squared Sampson distance of (x1, x2) from H: the first-order geometric distance the robust
+// estimator thresholds, r^T (J J^T)^-1 r for the two residuals r of x2 ~ H x1 (inhomogeneous)
+// and their Jacobian J in (x, y, u, v).
+double sampson_h(const double *H, const double *x1, const double *x2)
+{
+    const double x = x1[0], y = x1[1], u = x2[0], v = x2[1];
+    const double h1 = H[0] * x + H[1] * y + H[2], h2 = H[3] * x + H[4] * y + H[5],
+                 h3 = H[6] * x + H[7] * y + H[8];
+    const double r1 = h1 - u * h3, r2 = h2 - v * h3;
+    const double a1 = H[0] - u * H[6], b1 = H[1] - u * H[7];
+    const double a2 = H[3] - v * H[6], b2 = H[4] - v * H[7];
+    const double c11 = a1 * a1 + b1 * b1 + h3 * h3, c22 = a2 * a2 + b2 * b2 + h3 * h3,
+                 c12 = a1 * a2 + b1 * b2;
+    const double det = c11 * c22 - c12 * c12;
+    return (c22 * r1 * r1 - 2 * c12 * r1 * r2 + c11 * r2 * r2) / det;
+}
+
+// FNS fitted to the true inliers (all of them, or those within threshold px of the true H), and
+// the square of its transfer RMS.
+double fns_true_rms2(const Data &d, double threshold)
+{
+    std::vector<double> g1, g2;
+    for (size_t i = 0; i < d.truth.size(); i++)
+        if (d.truth[i] && (threshold <= 0 ||
+                           sampson_h(d.Ht, &d.p1[2 * i], &d.p2[2 * i]) < threshold * threshold)) {
+            g1.insert(g1.end(), {d.p1[2 * i], d.p1[2 * i + 1]});
+            g2.insert(g2.end(), {d.p2[2 * i], d.p2[2 * i + 1]});
+        }
+    double H[9];
+    tvg_homography_estimate(g1.data(), g2.data(), g1.size() / 2, TVG_HOMOGRAPHY_FNS, nullptr, H,
+                            nullptr);
+    const double e = transfer_rms(H, d);
+    return e * e;
+}
+
 struct Accuracy {
     double rms = 0, recall = 0, precision = 0;
 };
@@ -318,22 +354,23 @@ void score(const double *H, const unsigned char *mask, const Data &d, Accuracy *
     a->precision += tp + fp ? (double)tp / (double)(tp + fp) / reps : 0;
 }
 
-void bench_synthetic(double sigma)
+void bench_synthetic(double sigma, double threshold)
 {
     static const int percents[] = {10, 30, 50, 60, 70};
     const size_t n = 1000;
     const int sets = 5; // data sets per outlier fraction: accuracy over all, time on the first
-    std::printf("synthetic plane, %zu matches, sigma = %.2f px in both images, threshold 3 px; "
+    std::printf("synthetic plane, %zu matches, sigma = %.2f px in both images, threshold %.0f px; "
                 "accuracy over %d data sets x seeds 0-10 (tvg)\n",
-                n, sigma, sets);
+                n, sigma, threshold, sets);
     std::printf("  RMS: over the true inliers of |H x - H_true x| at their true positions, px; "
-                "FNS(true): FNS fitted to exactly the true inliers\n");
-    std::printf("  %-4s %9s %9s %9s %6s %6s | %7s %7s %7s %7s %8s | %6s %6s\n", "out", "tvg us",
-                "RANSAC us", "MAGSAC us", "tvg/R", "tvg/M", "RMS tvg", "RANSAC", "MAGSAC",
-                "FNS(tr)", "tvg/FNS", "recall", "prec");
+                "FNS(true): FNS fitted to exactly the true inliers;\n  FNS(t): FNS fitted to the "
+                "true inliers within the threshold (Sampson distance) of the true H\n");
+    std::printf("  %-4s %9s %9s %9s %6s %6s | %7s %7s %7s %7s %8s %7s %8s | %6s %6s\n", "out",
+                "tvg us", "RANSAC us", "MAGSAC us", "tvg/R", "tvg/M", "RMS tvg", "RANSAC", "MAGSAC",
+                "FNS(tr)", "tvg/FNS", "FNS(t)", "tvg/FNSt", "recall", "prec");
     for (int pc : percents) {
         Accuracy at, ar, am;
-        double fns2 = 0;
+        double fns2 = 0, fnst2 = 0;
         std::vector<Data> data;
         for (int s = 0; s < sets; s++)
             data.push_back(
@@ -341,41 +378,34 @@ void bench_synthetic(double sigma)
         std::vector<unsigned char> mask(n), cmask;
         double H[9];
         for (const Data &d : data) {
-            std::vector<double> g1, g2;
-            for (size_t i = 0; i < n; i++)
-                if (d.truth[i]) {
-                    g1.insert(g1.end(), {d.p1[2 * i], d.p1[2 * i + 1]});
-                    g2.insert(g2.end(), {d.p2[2 * i], d.p2[2 * i + 1]});
-                }
-            tvg_homography_estimate(g1.data(), g2.data(), g1.size() / 2, TVG_HOMOGRAPHY_FNS,
-                                    nullptr, H, nullptr);
-            const double e = transfer_rms(H, d);
-            fns2 += e * e / sets;
+            fns2 += fns_true_rms2(d, 0) / sets;
+            fnst2 += fns_true_rms2(d, threshold) / sets;
             for (int s = 0; s < SEEDS; s++) {
-                if (tvg_run(d, (uint64_t)s, H, mask.data()) != TVG_OK)
+                if (tvg_run(d, (uint64_t)s, H, mask.data(), threshold) != TVG_OK)
                     std::fill(mask.begin(), mask.end(), 0);
                 score(H, mask.data(), d, &at, sets * SEEDS);
             }
             const auto a = points(d.p1), b = points(d.p2);
-            cv_run(a, b, cv::RANSAC, H, &cmask);
+            cv_run(a, b, cv::RANSAC, H, &cmask, threshold);
             score(H, cmask.data(), d, &ar, sets);
-            cv_run(a, b, cv::USAC_MAGSAC, H, &cmask);
+            cv_run(a, b, cv::USAC_MAGSAC, H, &cmask, threshold);
             score(H, cmask.data(), d, &am, sets);
         }
         const Data &d = data[0];
         const auto a = points(d.p1), b = points(d.p2);
         Timer t;
         long call = 0;
-        const size_t jt = t.add([&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data()); });
-        const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, H, &cmask); });
-        const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, H, &cmask); });
+        const size_t jt = t.add(
+            [&] { tvg_run(d, (uint64_t)(call++ % SEEDS), H, mask.data(), threshold); });
+        const size_t jr = t.add([&] { cv_run(a, b, cv::RANSAC, H, &cmask, threshold); });
+        const size_t jm = t.add([&] { cv_run(a, b, cv::USAC_MAGSAC, H, &cmask, threshold); });
         t.run(15);
         const double tt = t.median_us(jt), tr = t.median_us(jr), tm = t.median_us(jm);
-        std::printf("  %3d%% %9.1f %9.1f %9.1f %6.2f %6.2f | %7.3f %7.3f %7.3f %7.3f %8.3f | "
-                    "%6.4f %6.4f\n",
+        std::printf("  %3d%% %9.1f %9.1f %9.1f %6.2f %6.2f | %7.3f %7.3f %7.3f %7.3f %8.3f %7.3f "
+                    "%8.3f | %6.4f %6.4f\n",
                     pc, tt, tr, tm, tt / tr, tt / tm, std::sqrt(at.rms), std::sqrt(ar.rms),
-                    std::sqrt(am.rms), std::sqrt(fns2), std::sqrt(at.rms / fns2), at.recall,
-                    at.precision);
+                    std::sqrt(am.rms), std::sqrt(fns2), std::sqrt(at.rms / fns2), std::sqrt(fnst2),
+                    std::sqrt(at.rms / fnst2), at.recall, at.precision);
     }
 }
 
@@ -564,9 +594,11 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "bench_robust: no graf1.png, graf3.png, H1to3p.xml in %s\n",
                      dir.c_str());
     std::printf("\n");
-    bench_synthetic(1.0);
+    bench_synthetic(1.0, 3.0);
     std::printf("\n");
-    bench_synthetic(0.75);
+    bench_synthetic(1.0, 4.0);
+    std::printf("\n");
+    bench_synthetic(0.75, 3.0);
     std::printf("\n");
     bench_prosac();
     return have_graf ? 0 : 1;
