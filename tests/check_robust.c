@@ -182,11 +182,12 @@ static int gather_flagged(const double *p1, const double *p2, const unsigned cha
    threshold could reach a recall of 0.99, and FNS on the true inliers within 3 px of the true H
    is itself 1.00-1.09x FNS on all of them (make bench).
    The identity with the FNS fit is checked at sigma = 0.75 px only: at sigma = 1 px the returned
-   H is up to 1.03e-8 (eq. 46, f0 = 600) from tvg_homography_estimate's FNS on the same points,
-   also with tol = 1e-13 and the same f0 in both (5.6e-9), where FNS on the points in reverse
-   order agrees to 7e-14. Both runs stop on a step below tol, so the likely cause is a slowly
-   contracting direction of the FNS iteration, along which a step below tol leaves the iterate up
-   to 1e-8 from the fixed point; a stopping rule on the fixed-point residual would settle it. */
+   H is up to 1.03e-8 (eq. 46, f0 = 600) from tvg_homography_estimate's FNS on the same points.
+   The cause is open: FNS on those points from HyperLS and from LS agrees to 1e-13 (tol 1e-13),
+   in reverse order to 7e-14, but FNS's minimum moves by up to 1e-7 between f0 = 600 and the
+   automatic f0 (the rank-2 weights are not scale-invariant), and the robust refit runs with the
+   automatic f0 of all the matches; with f0 = 1000 and tol 1e-13 in both calls the gap was still
+   5.6e-9. */
 START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inliers)
 {
     static const double fractions[] = {0.1, 0.3, 0.6};
