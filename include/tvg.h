@@ -281,7 +281,9 @@ TVG_API void tvg_robust_result_init(tvg_robust_result *res);
  * refitted with refine_method and re-evaluated until that set is stable.
  *
  * The returned H is the refine_method fit of exactly the returned inliers (for FNS: the same
- * minimum as tvg_homography_estimate on them, to its tolerance hopt->tol), and the returned
+ * minimum as tvg_homography_estimate on them with the same f0, to its tolerance hopt->tol; with
+ * hopt->f0 = 0 this call takes the automatic f0 of all n correspondences, and FNS's minimum moves
+ * slightly with f0: by up to about 1e-8 in the error of tvg_homography_error), and the returned
  * inliers are the correspondences within threshold of H (should the set still change after 8
  * refits: of the previous refit). res->inlier_rms is their RMS Sampson distance from H.
  *

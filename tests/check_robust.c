@@ -173,7 +173,7 @@ static int gather_flagged(const double *p1, const double *p2, const unsigned cha
 }
 
 /* The returned H is the FNS fit of exactly the returned inliers (the same minimum as
-   tvg_homography_estimate on them, to FNS's tolerance), and it is as accurate as FNS fitted to
+   tvg_homography_estimate on them with the same f0, to 1e-11), and it is as accurate as FNS fitted to
    the true inliers: RMS over the true inliers of the error at their true positions within 1.10
    of it, recall and precision >= 0.99, at sigma = 0.75 px with the default 3 px threshold and at
    sigma = 1 px with a 4 px threshold. Both make the threshold 4 sigma of the Sampson distance
@@ -181,13 +181,11 @@ static int gather_flagged(const double *p1, const double *p2, const unsigned cha
    sigma = 1 px and 3 px, 1 - exp(-4.5) = 1.1 % lie outside, no mask of the points within the
    threshold could reach a recall of 0.99, and FNS on the true inliers within 3 px of the true H
    is itself 1.00-1.09x FNS on all of them (make bench).
-   The identity with the FNS fit is checked at sigma = 0.75 px only: at sigma = 1 px the returned
-   H is up to 1.03e-8 (eq. 46, f0 = 600) from tvg_homography_estimate's FNS on the same points.
-   The cause is open: FNS on those points from HyperLS and from LS agrees to 1e-13 (tol 1e-13),
-   in reverse order to 7e-14, but FNS's minimum moves by up to 1e-7 between f0 = 600 and the
-   automatic f0 (the rank-2 weights are not scale-invariant), and the robust refit runs with the
-   automatic f0 of all the matches; with f0 = 1000 and tol 1e-13 in both calls the gap was still
-   5.6e-9. */
+   Both calls get the same f0 (1000 px): FNS's minimum depends on f0 (its rank-2 weights are not
+   scale-invariant; between f0 = 600 and the automatic f0 it moves by up to 1e-7 in eq. 46), and
+   with f0 = 0 the robust call takes the automatic f0 of all the matches where
+   tvg_homography_estimate on the inliers takes that of the inliers (with f0 = 0 in both they
+   differ by up to 1.03e-8). With one f0 they agree to 1.4e-13. */
 START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inliers)
 {
     static const double fractions[] = {0.1, 0.3, 0.6};
@@ -196,10 +194,13 @@ START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inl
     static unsigned char truth[NB], mask[NB];
     double Ht[9], H[9], Hm[9], Hf[9], err;
     tvg_robust_options o;
+    tvg_homography_options ho;
     sim_rng r;
     int c, k, set, seed, i, m;
     sim_seed(&r, 2027);
     tvg_robust_options_init(&o);
+    tvg_homography_options_init(&ho);
+    ho.f0 = 1000;
     for (c = 0; c < 2; c++)
         for (k = 0; k < 3; k++) {
             double e_rob = 0, e_fns = 0, tp = 0, fp = 0, fn = 0;
@@ -212,7 +213,7 @@ START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inl
                 for (seed = 0; seed < 3; seed++) {
                     o.seed = (uint64_t)(10 * set + seed);
                     o.threshold = thresholds[c];
-                    ck_assert_int_eq(tvg_homography_robust(p1, p2, NB, &o, NULL, H, mask, NULL),
+                    ck_assert_int_eq(tvg_homography_robust(p1, p2, NB, &o, &ho, H, mask, NULL),
                                      TVG_OK);
                     for (i = 0; i < NB; i++) {
                         tp += mask[i] && truth[i];
@@ -221,11 +222,10 @@ START_TEST(test_h_is_the_refit_of_its_inliers_and_as_good_as_fns_on_the_true_inl
                     }
                     m = gather_flagged(p1, p2, mask, g1, g2);
                     ck_assert_int_eq(tvg_homography_estimate(g1, g2, (size_t)m, TVG_HOMOGRAPHY_FNS,
-                                                             NULL, Hm, NULL),
+                                                             &ho, Hm, NULL),
                                      TVG_OK);
                     ck_assert_int_eq(tvg_homography_error(H, Hm, 600, &err), TVG_OK);
-                    ck_assert_msg(c > 0 || err < 1e-8, "H is %g from the FNS fit of its inliers",
-                                  err);
+                    ck_assert_msg(err < 1e-11, "H is %g from the FNS fit of its inliers", err);
                     e_rob += transfer_sq(H, Ht, t1, truth, &m);
                     e_fns += transfer_sq(Hf, Ht, t1, truth, &m);
                 }
