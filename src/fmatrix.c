@@ -23,6 +23,11 @@
 #define M_SINGULAR 1e-24
 #define GEN_MAX_STEPS 100
 #define GEN_TOL 1e-15
+/* Inverse iteration stops once a step moves the eigenvector by at most EIG_TOL; the 8-point
+   matrix's only serves as a start and for the determinacy test, which an error e in it changes
+   by e^2 relative (see eight_point_clear), so CLEAR_TOL suffices there. */
+#define EIG_TOL 1e-15
+#define CLEAR_TOL 1e-6
 
 int tvg__fundamental_method_ok(int m)
 {
@@ -157,7 +162,7 @@ static int eight_point_clear(const double A[81], double planar, double z[9])
         z[i] = 1.0 / 3.0;
         c += A[10 * i];
     }
-    if (!tvg__spd9_smallest(A, L, z, &lambda))
+    if (!tvg__spd9_smallest(A, L, CLEAR_TOL, z, &lambda))
         return 0;
     tau = fmax(TVG__F_DETERMINED * c, planar * lambda);
     for (i = 0; i < 9; i++)
@@ -264,14 +269,16 @@ static int eight_point_start(const double *p1, const double *p2, size_t n, doubl
 
 /* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
 
-static void normalised_pair(const double *p1, const double *p2, size_t a, double f0, double u1[3],
+/* The pair a divided by f0 (as a product with s = 1 / f0: four divisions a pair would cost as
+   much as the rest of a pass) and its xi = u2 (x) u1. */
+static void normalised_pair(const double *p1, const double *p2, size_t a, double s, double u1[3],
                             double u2[3], double xi[9])
 {
     int i, j;
-    u1[0] = p1[2 * a] / f0;
-    u1[1] = p1[2 * a + 1] / f0;
-    u2[0] = p2[2 * a] / f0;
-    u2[1] = p2[2 * a + 1] / f0;
+    u1[0] = p1[2 * a] * s;
+    u1[1] = p1[2 * a + 1] * s;
+    u2[0] = p2[2 * a] * s;
+    u2[1] = p2[2 * a + 1] * s;
     u1[2] = u2[2] = 1;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
@@ -321,7 +328,7 @@ static void first_moments(const double *p1, const double *p2, size_t n, double f
     memset(S2, 0, 9 * sizeof *S2);
     for (a = 0; a < n; a++) {
         double u1[3], u2[3];
-        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
+        normalised_pair(p1, p2, a, 1.0 / f0, u1, u2, xi + 9 * nb);
         add_outer_upper(S1, u1, 1, 3);
         add_outer_upper(S2, u2, 1, 3);
         if (++nb == TVG__BLOCK) {
@@ -409,7 +416,7 @@ static int moments_by_cholesky(const double M[81], const double start[9], int me
     if (!tvg__spd9_cholesky(M, L))
         return 0;
     memcpy(z, start, 9 * sizeof *z);
-    if (!tvg__spd9_smallest(M, L, z, &lambda))
+    if (!tvg__spd9_smallest(M, L, EIG_TOL, z, &lambda))
         return 0;
     for (i = 0; i < 9; i++)
         trace += M[10 * i];
@@ -492,17 +499,19 @@ void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, d
                                  const double t[9], double Mw[81])
 {
     double xi[TVG__BLOCK * 9], wxi[TVG__BLOCK * 9];
+    const double s = 1.0 / f0;
     size_t a;
     int nb = 0, i;
     memset(Mw, 0, 81 * sizeof *Mw);
     for (a = 0; a < n; a++) {
         double u1[3], u2[3], g;
-        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
+        normalised_pair(p1, p2, a, s, u1, u2, xi + 9 * nb);
         g = v0_form(t, u1, u2);
         if (!(g > 0))
             continue;
+        g = 1.0 / g;
         for (i = 0; i < 9; i++)
-            wxi[9 * nb + i] = xi[9 * nb + i] / g;
+            wxi[9 * nb + i] = xi[9 * nb + i] * g;
         if (++nb == TVG__BLOCK) {
             tvg__add_products9(Mw, wxi, xi, nb);
             nb = 0;
@@ -522,7 +531,7 @@ static int weighted_pinv(const double Mw[81], const double t[9], double G[81], i
     double L[81], z[9], lambda, w[9], Z[81];
     int st;
     memcpy(z, t, sizeof z);
-    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, z, &lambda) &&
+    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, EIG_TOL, z, &lambda) &&
         tvg__spd9_pinv_deflated(Mw, z, lambda, G)) {
         *has_g = 1;
         return TVG_OK;

@@ -9,7 +9,6 @@
 #include "spd9.h"
 
 #define INVERSE_STEPS 100
-#define INVERSE_TOL 1e-15
 
 /* s - sum_{k < len} a[k * stride] x[k], subtracted in increasing k as the plain loop would, three
    terms per step: the solves' inner loops are short and their control costs as much as the
@@ -32,25 +31,28 @@ int tvg__spd9_cholesky(const double A[81], double L[81])
     int i, j;
     for (j = 0; j < 9; j++) {
         const double d = minus_dot(A[10 * j], L + 9 * j, 1, L + 9 * j, j);
+        double r;
         if (!(d > 0) || !isfinite(d))
             return 0;
-        L[10 * j] = sqrt(d);
-        for (i = j + 1; i < 9; i++) {
-            L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) / L[10 * j];
-            L[9 * j + i] = 0;
-        }
+        r = 1.0 / sqrt(d);
+        L[10 * j] = r;
+        for (i = j + 1; i < 9; i++)
+            L[9 * j + i] = L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) * r;
     }
     return 1;
 }
 
+/* The solves multiply by the stored reciprocals of the diagonal (a division is several times a
+   multiplication's latency, on the critical path of every row) and read L^T by rows from the
+   upper triangle. */
 void tvg__spd9_solve(const double L[81], const double b[9], double x[9])
 {
     double y[9];
     int i;
     for (i = 0; i < 9; i++) /* L y = b, then L^T x = y */
-        y[i] = minus_dot(b[i], L + 9 * i, 1, y, i) / L[10 * i];
+        y[i] = minus_dot(b[i], L + 9 * i, 1, y, i) * L[10 * i];
     for (i = 8; i >= 0; i--)
-        x[i] = minus_dot(y[i], L + 9 * (i + 1) + i, 9, x + i + 1, 8 - i) / L[10 * i];
+        x[i] = minus_dot(y[i], L + 10 * i + 1, 1, x + i + 1, 8 - i) * L[10 * i];
 }
 
 static double norm9(const double v[9])
@@ -62,7 +64,8 @@ static double norm9(const double v[9])
     return sqrt(s);
 }
 
-int tvg__spd9_smallest(const double A[81], const double L[81], double z[9], double *lambda)
+int tvg__spd9_smallest(const double A[81], const double L[81], double tol, double z[9],
+                       double *lambda)
 {
     int it, i, j, done = 0;
     for (it = 0; it < INVERSE_STEPS && !done; it++) {
@@ -80,7 +83,7 @@ int tvg__spd9_smallest(const double A[81], const double L[81], double z[9], doub
             d2 += (v - z[i]) * (v - z[i]);
             z[i] = v;
         }
-        done = d2 <= INVERSE_TOL * INVERSE_TOL;
+        done = d2 <= tol * tol;
     }
     *lambda = 0;
     for (i = 0; i < 9; i++) {
@@ -90,6 +93,30 @@ int tvg__spd9_smallest(const double A[81], const double L[81], double z[9], doub
         *lambda += z[i] * s;
     }
     return done;
+}
+
+/* B^-1 = L^-T L^-1 from the triangular inverse R = L^-1 (lower, row-major): each entry a sum of
+   products, exactly symmetric, where nine solves would cost twice the arithmetic. */
+static void inverse_from_factor(const double L[81], double G[81])
+{
+    double R[81];
+    int i, j, k;
+    for (j = 0; j < 9; j++) { /* column j of R: L R e_j = e_j by forward substitution */
+        R[10 * j] = L[10 * j];
+        for (i = j + 1; i < 9; i++) {
+            double s = 0;
+            for (k = j; k < i; k++)
+                s -= L[9 * i + k] * R[9 * k + j];
+            R[9 * i + j] = s * L[10 * i];
+        }
+    }
+    for (i = 0; i < 9; i++)
+        for (j = i; j < 9; j++) { /* G_ij = sum_{k >= j} R_ki R_kj */
+            double s = 0;
+            for (k = j; k < 9; k++)
+                s += R[9 * k + i] * R[9 * k + j];
+            G[9 * i + j] = G[9 * j + i] = s;
+        }
 }
 
 int tvg__spd9_pinv_deflated(const double A[81], const double z[9], double lambda, double G[81])
@@ -103,16 +130,9 @@ int tvg__spd9_pinv_deflated(const double A[81], const double z[9], double lambda
             B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j];
     if (!tvg__spd9_cholesky(B, L))
         return 0;
-    for (j = 0; j < 9; j++) { /* column j of B^-1; B^-1 is symmetric, so rows = columns */
-        double e[9] = {0};
-        e[j] = 1;
-        tvg__spd9_solve(L, e, G + 9 * j);
-    }
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < 9; j++)
-            G[9 * i + j] -= z[i] * z[j] / (c + lambda);
+    inverse_from_factor(L, G);
     for (i = 0; i < 9; i++) /* exactly symmetric, as the eigen-decomposition's */
-        for (j = i + 1; j < 9; j++)
-            G[9 * i + j] = G[9 * j + i] = 0.5 * (G[9 * i + j] + G[9 * j + i]);
+        for (j = i; j < 9; j++)
+            G[9 * i + j] = G[9 * j + i] = G[9 * i + j] - z[i] * z[j] / (c + lambda);
     return 1;
 }

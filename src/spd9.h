@@ -5,8 +5,9 @@
 #ifndef TVG_SPD9_H
 #define TVG_SPD9_H
 
-/* L (lower, row-major 9x9) with A = L L^T. 1, or 0 when A is not numerically positive definite
-   (L then undefined). */
+/* The factor L (lower) of A = L L^T, stored for the solves: row-major 9x9 with L's strictly
+   lower part below the diagonal, its transpose above, and the reciprocals 1 / L_jj on it. 1, or
+   0 when A is not numerically positive definite (L then undefined). */
 int tvg__spd9_cholesky(const double A[81], double L[81]);
 
 /* x = A^-1 b for the factor L of A (x may be b). */
@@ -15,8 +16,9 @@ void tvg__spd9_solve(const double L[81], const double b[9], double x[9]);
 /* The unit eigenvector z of the smallest eigenvalue of A = L L^T by inverse iteration from the
    unit z (in place, sign kept towards the start), and that eigenvalue (*lambda, the Rayleigh
    quotient). Converges at the ratio of the two smallest eigenvalues per step; 1 once a step
-   moves z by at most 1e-15, 0 when it did not within 100 steps. */
-int tvg__spd9_smallest(const double A[81], const double L[81], double z[9], double *lambda);
+   moves z by at most tol, 0 when it did not within 100 steps. */
+int tvg__spd9_smallest(const double A[81], const double L[81], double tol, double z[9],
+                       double *lambda);
 
 /* G = the pseudo-inverse of A without its smallest eigenpair (lambda, z unit):
    (A + c z z^T)^-1 - z z^T / (c + lambda) with c = tr A, which equals
