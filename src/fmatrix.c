@@ -205,6 +205,35 @@ static int svd_truncate(double t[9])
     return TVG_OK;
 }
 
+/* svd_truncate for t of rank 2 to rounding without the SVD: t's cofactor matrix is then
+   s1 s2 u3 v3^T up to rounding, so its row of largest norm is v3 with the accuracy of the SVD's
+   (eps s1 / s2 either way). 0 where that row is not clearly nonzero (s2 small): the SVD then. */
+#define NULL_ROW_MIN 1e-6
+static int null_row_truncate(double t[9])
+{
+    double c[9], tv[3], best = 0, r;
+    int i, j, k = 0;
+    tvg__cofactor3(t, c);
+    for (i = 0; i < 3; i++) {
+        r = c[3 * i] * c[3 * i] + c[3 * i + 1] * c[3 * i + 1] + c[3 * i + 2] * c[3 * i + 2];
+        if (r > best) {
+            best = r;
+            k = i;
+        }
+    }
+    if (!(best >= NULL_ROW_MIN * NULL_ROW_MIN) || !isfinite(best))
+        return 0;
+    r = 1.0 / sqrt(best);
+    for (i = 0; i < 3; i++)
+        c[i] = c[3 * k + i] * r;
+    for (i = 0; i < 3; i++)
+        tv[i] = t[3 * i] * c[0] + t[3 * i + 1] * c[1] + t[3 * i + 2] * c[2];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] -= tv[i] * c[j];
+    return 1;
+}
+
 /* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
    then F = T2^T F T1; w gets the eigenvalues of A (ascending). */
 /* F = T2^T G T1: the pixel F of G for the Hartley-normalised points. */
@@ -551,7 +580,7 @@ static int weighted_pinv(const double Mw[81], const double t[9], double G[81], i
 static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
 {
     double Mw[81], G[81], V[81], Vn[81];
-    int st, k, i, j, has_g;
+    int st, k, i, j, has_g, rank2 = 0;
     tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
     st = weighted_pinv(Mw, t, G, &has_g);
     if (st != TVG_OK)
@@ -569,7 +598,8 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
                 det3 += c[i] * t[i];
                 cVc += c[i] * s;
             }
-            if (fabs(det3) <= RANK2_DET_TOL || !(cVc > 0))
+            rank2 = fabs(det3) <= RANK2_DET_TOL;
+            if (rank2 || !(cVc > 0))
                 break;
             for (i = 0; i < 9; i++)
                 t[i] -= det3 * Vc[i] / (3 * cVc);
@@ -579,9 +609,11 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
             memcpy(V, Vn, sizeof V);
         }
     }
-    st = svd_truncate(t);
-    if (st != TVG_OK)
-        return st;
+    if (!rank2 || !null_row_truncate(t)) {
+        st = svd_truncate(t);
+        if (st != TVG_OK)
+            return st;
+    }
     return tvg__unit_norm(t, 9) > 0 ? TVG_OK : TVG_EDEGENERATE;
 }
 
