@@ -135,104 +135,125 @@ void tvg__fmoments_first(const tvg__fmoments *m, double M[81], double S1[9], dou
         }
 }
 
-/* The tables by index: e42[27 i + 9 k + 3 l + p][3 j + q] = sum u2_i u2_k u2_l u2_p u1_j u1_q,
-   e24[3 i + p][27 j + 9 k + 3 l + q] = sum u2_i u2_p u1_j u1_k u1_l u1_q. */
-static void expand(const tvg__fmoments *m, double e42[81 * 9], double e24[9 * 81])
+/* The bracket works in monomial space: every sum it needs is an entry of t42 or t24 whose
+   monomials are sums of exponents, so G and A2, A1 are first folded onto the monomials their
+   indices multiply to (the pair (k, l) of u's indices onto the degree-2 monomial u_k u_l), and
+   each sum that is symmetric in a pair of indices is formed once for the pair. */
+static const int M2[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_i u_p at 3 i + p */
+
+/* add[6 mu + nu] = the monomial of degree <= 4 that the product of the degree-2 ones mu, nu is. */
+static void monomial_products(int add[36])
 {
-    static const int EX[3] = {1, 0, 0}, EY[3] = {0, 1, 0};
-    static const int M2[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_j u_q, b = 3 j + q */
-    int a, b, i, k, l, p;
-    for (i = 0, a = 0; i < 3; i++)
+    static const int EA[6] = {0, 1, 0, 2, 1, 0}, EB[6] = {0, 0, 1, 0, 1, 2};
+    int mu, nu;
+    for (mu = 0; mu < 6; mu++)
+        for (nu = 0; nu < 6; nu++)
+            add[6 * mu + nu] = mono(EA[mu] + EA[nu], EB[mu] + EB[nu]);
+}
+
+/* g1[j][mu][r] = sum over u2_k u2_l = mu of G[(k j), (l r)], g2[i][l][la] = sum over
+   u1_k u1_r = la of G[(i k), (l r)] (j, i < 2), gs[mu][la] = sum over u2_k u2_p = mu,
+   u1_l u1_r = la of G[(k l), (p r)], a2, a1 = A2, A1 by monomial. */
+static void fold(const double G[81], const double A2[9], const double A1[9], double g1[2][6][3],
+                 double g2[2][3][6], double gs[6][6], double a2[6], double a1[6])
+{
+    int i, k, l, r;
+    memset(g1, 0, 2 * 6 * 3 * sizeof ***g1);
+    memset(g2, 0, 2 * 3 * 6 * sizeof ***g2);
+    memset(gs, 0, 6 * 6 * sizeof **gs);
+    memset(a2, 0, 6 * sizeof *a2);
+    memset(a1, 0, 6 * sizeof *a1);
+    for (i = 0; i < 3; i++)
         for (k = 0; k < 3; k++)
             for (l = 0; l < 3; l++)
-                for (p = 0; p < 3; p++, a++) {
-                    const int m4 = mono(EX[i] + EX[k] + EX[l] + EX[p],
-                                        EY[i] + EY[k] + EY[l] + EY[p]);
-                    const double *r42 = m->t42 + TVG__FMONO2 * m4, *c24 = m->t24 + m4;
-                    for (b = 0; b < 9; b++) {
-                        e42[9 * a + b] = r42[M2[b]];
-                        e24[81 * b + a] = c24[TVG__FMONO4 * M2[b]];
-                    }
+                for (r = 0; r < 3; r++) {
+                    const double g = G[9 * (3 * i + k) + 3 * l + r];
+                    if (k < 2)
+                        g1[k][M2[3 * i + l]][r] += g;
+                    if (i < 2)
+                        g2[i][l][M2[3 * k + r]] += g;
+                    gs[M2[3 * i + l]][M2[3 * k + r]] += g;
                 }
+    for (k = 0; k < 9; k++) {
+        a2[M2[k]] += A2[k];
+        a1[M2[k]] += A1[k];
+    }
 }
 
 void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const double A2[9],
                            const double A1[9], double C[81])
 {
-    double e42[81 * 9], e24[9 * 81], X[81], D1[9], D2[9];
-    int i, j, p, q, k, l;
-    expand(m, e42, e24);
+    double g1[2][6][3], g2[2][3][6], gs[6][6], a2[6], a1[6];
+    double F1[2][6][3], F2[2][6][3], D2[6], D1[6], T[6][6];
+    const double *t42 = m->t42, *t24 = m->t24;
+    int add[36], i, j, p, q, mu, nu, la, r;
+    monomial_products(add);
+    fold(G, A2, A1, g1, g2, gs, a2, a1);
     /* X = sum w xi^T, w = V0 G xi: w_ij = [j < 2] u2_i (u2^T Y)_j + [i < 2] (Y u1)_i u1_j for the
-       3x3 Y of G xi. The innermost sums are written out term by term, in the loops' order. */
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            for (p = 0; p < 3; p++)
-                for (q = 0; q < 3; q++) {
-                    double v = 0;
-                    if (j < 2) /* G[(k j), (l r)] u2_i u2_k u2_l u2_p u1_r u1_q */
-                        for (k = 0; k < 3; k++)
-                            for (l = 0; l < 3; l++) {
-                                const double *g = G + 9 * (3 * k + j) + 3 * l;
-                                const double *e = e42 + 9 * (27 * i + 9 * k + 3 * l + p) + q;
-                                v += g[0] * e[0];
-                                v += g[1] * e[3];
-                                v += g[2] * e[6];
-                            }
-                    if (i < 2) /* G[(i k), (l r)] u2_l u2_p u1_k u1_j u1_r u1_q */
-                        for (k = 0; k < 3; k++)
-                            for (l = 0; l < 3; l++) {
-                                const double *g = G + 9 * (3 * i + k) + 3 * l;
-                                const double *e = e24 + 81 * (3 * l + p) + 27 * k + 9 * j + q;
-                                v += g[0] * e[0];
-                                v += g[1] * e[3];
-                                v += g[2] * e[6];
-                            }
-                    X[9 * (3 * i + j) + 3 * p + q] = v;
+       3x3 Y of G xi, so X_(ij),(pq) = [j < 2] F1[j][u2_i u2_p][q] + [i < 2] F2[i][u1_j u1_q][p]
+       with F1 = sum G[(k j), (l r)] u2_i u2_k u2_l u2_p u1_r u1_q and
+       F2 = sum G[(i k), (l r)] u2_l u2_p u1_k u1_j u1_r u1_q. */
+    for (j = 0; j < 2; j++)
+        for (nu = 0; nu < 6; nu++)
+            for (q = 0; q < 3; q++) {
+                double v1 = 0, v2 = 0;
+                for (mu = 0; mu < 6; mu++) {
+                    const double *e = t42 + TVG__FMONO2 * add[6 * nu + mu];
+                    for (r = 0; r < 3; r++)
+                        v1 += g1[j][mu][r] * e[M2[3 * r + q]];
                 }
-    /* D2 = sum (xi, G xi) u2 u2^T, D1 = sum (xi, G xi) u1 u1^T. */
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            double v2 = 0, v1 = 0;
-            for (k = 0; k < 3; k++) /* G[(k l), (p r)] */
-                for (l = 0; l < 3; l++)
-                    for (p = 0; p < 3; p++) {
-                        const double *g = G + 27 * k + 9 * l + 3 * p;
-                        const double *e2 = e42 + 9 * (27 * k + 9 * p + 3 * i + j) + 3 * l;
-                        const double *e1 = e24 + 81 * (3 * k + p) + 27 * l + 3 * i + j;
-                        v2 += g[0] * e2[0];
-                        v1 += g[0] * e1[0];
-                        v2 += g[1] * e2[1];
-                        v1 += g[1] * e1[9];
-                        v2 += g[2] * e2[2];
-                        v1 += g[2] * e1[18];
-                    }
-            D2[3 * i + j] = v2;
-            D1[3 * i + j] = v1;
+                for (r = 0; r < 3; r++) { /* r is l here */
+                    const double *e = t24 + TVG__FMONO4 * M2[3 * r + q];
+                    for (la = 0; la < 6; la++)
+                        v2 += g2[j][r][la] * e[add[6 * la + nu]];
+                }
+                F1[j][nu][q] = v1;
+                F2[j][nu][q] = v2;
+            }
+    /* D2 = sum (xi, G xi) u2 u2^T, D1 = sum (xi, G xi) u1 u1^T by monomial; T = the sums of
+       tr(G V0[xi]) xi xi^T = (u2^T A2 u2 + u1^T A1 u1) u2_i u2_p u1_j u1_q by the monomials
+       u2_i u2_p and u1_j u1_q. */
+    for (nu = 0; nu < 6; nu++) {
+        double d2 = 0, d1 = 0;
+        for (mu = 0; mu < 6; mu++)
+            for (la = 0; la < 6; la++) {
+                d2 += gs[mu][la] * t42[TVG__FMONO2 * add[6 * mu + nu] + la];
+                d1 += gs[mu][la] * t24[TVG__FMONO4 * mu + add[6 * la + nu]];
+            }
+        D2[nu] = d2;
+        D1[nu] = d1;
+        for (la = 0; la < 6; la++) {
+            double v = 0;
+            for (mu = 0; mu < 6; mu++) {
+                v += a2[mu] * t42[TVG__FMONO2 * add[6 * mu + nu] + la];
+                v += a1[mu] * t24[TVG__FMONO4 * nu + add[6 * mu + la]];
+            }
+            T[nu][la] = v;
         }
+    }
     /* C = sum (u2^T A2 u2 + u1^T A1 u1) xi xi^T + X + X^T + (D2 (x) P + P (x) D1): exactly
-       symmetric (the moments and D1, D2 are symmetric in their indices and each sum runs in the
-       same order for (row, col) and (col, row)), so the upper triangle is computed and mirrored. */
+       symmetric (the upper triangle is computed and mirrored). */
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
             for (p = 0; p < 3; p++)
                 for (q = 0; q < 3; q++) {
                     const int row = 3 * i + j, col = 3 * p + q;
-                    double v;
+                    const int ip = M2[3 * i + p], jq = M2[3 * j + q];
+                    double v = T[ip][jq];
                     if (col < row)
                         continue;
-                    v = X[9 * row + col] + X[9 * col + row];
-                    for (k = 0; k < 3; k++) {
-                        const double *a2 = A2 + 3 * k, *a1 = A1 + 3 * k;
-                        const double *e2 = e42 + 9 * (27 * k + 3 * i + p) + 3 * j + q;
-                        const double *e1 = e24 + 81 * (3 * i + p) + 27 * k + 3 * j + q;
-                        v += a2[0] * e2[0] + a1[0] * e1[0];
-                        v += a2[1] * e2[81] + a1[1] * e1[9];
-                        v += a2[2] * e2[162] + a1[2] * e1[18];
-                    }
+                    if (j < 2) /* X_(ij),(pq) + X_(pq),(ij), F1 symmetric in i, p */
+                        v += F1[j][ip][q];
+                    if (q < 2)
+                        v += F1[q][ip][j];
+                    if (i < 2) /* F2 symmetric in j, q */
+                        v += F2[i][jq][p];
+                    if (p < 2)
+                        v += F2[p][jq][i];
                     if (j == q && j < 2)
-                        v += D2[3 * i + p];
+                        v += D2[ip];
                     if (i == p && i < 2)
-                        v += D1[3 * j + q];
+                        v += D1[jq];
                     C[9 * row + col] = C[9 * col + row] = v;
                 }
 }
