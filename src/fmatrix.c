@@ -10,6 +10,7 @@
 #include "fml.h"
 #include "fmoments.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 #include "spd9.h"
 #include "tvg.h"
@@ -87,8 +88,6 @@ int tvg__f_to_pixels(const double theta[9], double f0, double F[9])
 
 /* ---- the 8-point algorithm ------------------------------------------------------------------- */
 
-static void symmetrise_from_upper(double *A, int dim, double scale);
-
 /* Hartley's normalisation as OpenCV's FM_8POINT does it: the centroid c and the scale s that
    makes the mean (not RMS) distance from it sqrt(2). */
 static void hartley(const double *p, size_t n, double c[2], double *s)
@@ -109,28 +108,94 @@ static void hartley(const double *p, size_t n, double c[2], double *s)
     *s = d > 0 ? sqrt(2.0) / d : 0;
 }
 
+/* ---- moment matrices by monomial ------------------------------------------------------------ */
+
+/* sum w xi xi^T for xi = u2 (x) u1, u = (x, y, 1), has only 36 distinct entries: xi_(ij) xi_(pq)
+   = (u2_i u2_p)(u1_j u1_q), a product of one degree-2 monomial (1, x, y, x^2, xy, y^2) of each
+   image. The passes accumulate the 6x6 table of those products, TVG__BLOCK pairs at a time so
+   that each sum is loaded and stored once per block, and expand it once. */
+#define NMONO 6
+static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_i u_p, 3 i + p */
+
+typedef struct mono_acc {
+    double S[NMONO * NMONO];
+    double m2[TVG__BLOCK * NMONO], m1[TVG__BLOCK * NMONO];
+    int nb;
+} mono_acc;
+
+static void mono_init(mono_acc *acc)
+{
+    memset(acc->S, 0, sizeof acc->S);
+    acc->nb = 0;
+}
+
+static void mono_flush(mono_acc *acc)
+{
+    const double *m2 = acc->m2, *m1 = acc->m1;
+    int i, j, b;
+    if (acc->nb == TVG__BLOCK)
+        for (i = 0; i < NMONO; i++) { /* row i += sum_b m2_b[i] m1_b, TVG__LANES at a time */
+            const tvg__vec c0 = TVG__VDUP(m2[i]), c1 = TVG__VDUP(m2[NMONO + i]);
+            const tvg__vec c2 = TVG__VDUP(m2[2 * NMONO + i]), c3 = TVG__VDUP(m2[3 * NMONO + i]);
+            for (j = 0; j + TVG__LANES <= NMONO; j += TVG__LANES) {
+                tvg__vec h, a0, a1, a2, a3;
+                memcpy(&h, acc->S + NMONO * i + j, sizeof h);
+                memcpy(&a0, m1 + j, sizeof a0);
+                memcpy(&a1, m1 + NMONO + j, sizeof a1);
+                memcpy(&a2, m1 + 2 * NMONO + j, sizeof a2);
+                memcpy(&a3, m1 + 3 * NMONO + j, sizeof a3);
+                h += c0 * a0 + c1 * a1 + c2 * a2 + c3 * a3;
+                memcpy(acc->S + NMONO * i + j, &h, sizeof h);
+            }
+            for (; j < NMONO; j++)
+                acc->S[NMONO * i + j] += m2[i] * m1[j] + m2[NMONO + i] * m1[NMONO + j] +
+                                         m2[2 * NMONO + i] * m1[2 * NMONO + j] +
+                                         m2[3 * NMONO + i] * m1[3 * NMONO + j];
+        }
+    else
+        for (b = 0; b < acc->nb; b++)
+            for (i = 0; i < NMONO; i++)
+                for (j = 0; j < NMONO; j++)
+                    acc->S[NMONO * i + j] += m2[NMONO * b + i] * m1[NMONO * b + j];
+    acc->nb = 0;
+}
+
+/* The pair (x1, y1), (x2, y2) with weight w. */
+static inline void mono_add(mono_acc *acc, double x1, double y1, double x2, double y2, double w)
+{
+    double *m2 = acc->m2 + NMONO * acc->nb, *m1 = acc->m1 + NMONO * acc->nb;
+    const double wx = w * x2, wy = w * y2;
+    m2[0] = w, m2[1] = wx, m2[2] = wy, m2[3] = wx * x2, m2[4] = wx * y2, m2[5] = wy * y2;
+    m1[0] = 1, m1[1] = x1, m1[2] = y1, m1[3] = x1 * x1, m1[4] = x1 * y1, m1[5] = y1 * y1;
+    if (++acc->nb == TVG__BLOCK)
+        mono_flush(acc);
+}
+
+/* A = scale sum w xi xi^T (full 9x9, exactly symmetric). */
+static void mono_expand(mono_acc *acc, double scale, double A[81])
+{
+    int i, j, p, q;
+    if (acc->nb > 0)
+        mono_flush(acc);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (p = 0; p < 3; p++)
+                for (q = 0; q < 3; q++)
+                    A[9 * (3 * i + j) + 3 * p + q] =
+                        acc->S[NMONO * MONO_OF[3 * i + p] + MONO_OF[3 * j + q]] * scale;
+}
+
 /* A = sum r r^T (full 9x9), r = u2 (x) u1 of the normalised points. */
 static void eight_point_moments(const double *p1, const double *p2, size_t n, const double c1[2],
                                 double s1, const double c2[2], double s2, double A[81])
 {
-    double r[TVG__BLOCK * 9];
+    mono_acc acc;
     size_t a;
-    int nb = 0;
-    memset(A, 0, 81 * sizeof *A);
-    for (a = 0; a < n; a++) {
-        const double x1 = (p1[2 * a] - c1[0]) * s1, y1 = (p1[2 * a + 1] - c1[1]) * s1;
-        const double x2 = (p2[2 * a] - c2[0]) * s2, y2 = (p2[2 * a + 1] - c2[1]) * s2;
-        double *q = r + 9 * nb;
-        q[0] = x2 * x1, q[1] = x2 * y1, q[2] = x2, q[3] = y2 * x1, q[4] = y2 * y1, q[5] = y2;
-        q[6] = x1, q[7] = y1, q[8] = 1;
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(A, r, r, nb);
-            nb = 0;
-        }
-    }
-    if (nb > 0)
-        tvg__add_products9(A, r, r, nb);
-    symmetrise_from_upper(A, 9, 1.0);
+    mono_init(&acc);
+    for (a = 0; a < n; a++)
+        mono_add(&acc, (p1[2 * a] - c1[0]) * s1, (p1[2 * a + 1] - c1[1]) * s1,
+                 (p2[2 * a] - c2[0]) * s2, (p2[2 * a + 1] - c2[1]) * s2, 1.0);
+    mono_expand(&acc, 1.0, A);
 }
 
 /* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
@@ -298,42 +363,6 @@ static int eight_point_start(const double *p1, const double *p2, size_t n, doubl
 
 /* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
 
-/* The pair a divided by f0 (as a product with s = 1 / f0: four divisions a pair would cost as
-   much as the rest of a pass) and its xi = u2 (x) u1. */
-static void normalised_pair(const double *p1, const double *p2, size_t a, double s, double u1[3],
-                            double u2[3], double xi[9])
-{
-    int i, j;
-    u1[0] = p1[2 * a] * s;
-    u1[1] = p1[2 * a + 1] * s;
-    u2[0] = p2[2 * a] * s;
-    u2[1] = p2[2 * a + 1] * s;
-    u1[2] = u2[2] = 1;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            xi[3 * i + j] = u2[i] * u1[j];
-}
-
-/* A += w v v^T on the upper triangle, A dim x dim: inline with a constant dim, so that the
-   compiler unrolls the accumulation of every pass over the points. */
-static inline void add_outer_upper(double *A, const double *v, double w, int dim)
-{
-    int i, j;
-    for (i = 0; i < dim; i++) {
-        const double wv = w * v[i];
-        for (j = i; j < dim; j++)
-            A[dim * i + j] += wv * v[j];
-    }
-}
-
-static void symmetrise_from_upper(double *A, int dim, double scale)
-{
-    int i, j;
-    for (i = 0; i < dim; i++)
-        for (j = i; j < dim; j++)
-            A[dim * j + i] = A[dim * i + j] *= scale;
-}
-
 void tvg__v0_kron(const double S2[9], const double S1[9], double V[81])
 {
     int i, j, k, l;
@@ -345,31 +374,23 @@ void tvg__v0_kron(const double S2[9], const double S1[9], double V[81])
                                                      (i == k && i < 2 ? S1[3 * j + l] : 0);
 }
 
-/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2. */
+/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2 (M's entries at u2's or
+   u1's monomial 1). */
 static void first_moments(const double *p1, const double *p2, size_t n, double f0, double M[81],
                           double S1[9], double S2[9])
 {
-    double xi[TVG__BLOCK * 9];
+    mono_acc acc;
+    const double s = 1.0 / f0;
     size_t a;
-    int nb = 0;
-    memset(M, 0, 81 * sizeof *M);
-    memset(S1, 0, 9 * sizeof *S1);
-    memset(S2, 0, 9 * sizeof *S2);
-    for (a = 0; a < n; a++) {
-        double u1[3], u2[3];
-        normalised_pair(p1, p2, a, 1.0 / f0, u1, u2, xi + 9 * nb);
-        add_outer_upper(S1, u1, 1, 3);
-        add_outer_upper(S2, u2, 1, 3);
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(M, xi, xi, nb);
-            nb = 0;
-        }
+    int i;
+    mono_init(&acc);
+    for (a = 0; a < n; a++)
+        mono_add(&acc, p1[2 * a] * s, p1[2 * a + 1] * s, p2[2 * a] * s, p2[2 * a + 1] * s, 1.0);
+    mono_expand(&acc, 1.0 / (double)n, M);
+    for (i = 0; i < 9; i++) {
+        S1[i] = M[9 * (6 + i / 3) + 6 + i % 3]; /* u2 = (.., .., 1) row block 2, column block 2 */
+        S2[i] = M[9 * (3 * (i / 3) + 2) + 3 * (i % 3) + 2];
     }
-    if (nb > 0)
-        tvg__add_products9(M, xi, xi, nb);
-    symmetrise_from_upper(M, 9, 1.0 / (double)n);
-    symmetrise_from_upper(S1, 3, 1.0 / (double)n);
-    symmetrise_from_upper(S2, 3, 1.0 / (double)n);
 }
 
 /* The 3x3 partial traces of G over the P factor: tr(G V0[xi]) = u2^T A2 u2 + u1^T A1 u1. */
@@ -500,7 +521,7 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
 /* ---- the optimal rank-2 correction ----------------------------------------------------------- */
 
 /* (theta, V0[xi] theta) = |P F u1|^2 + |P F^T u2|^2 for the 3x3 F of theta. */
-static double v0_form(const double t[9], const double u1[3], const double u2[3])
+static double v0_form(const double t[9], const double u1[2], const double u2[2])
 {
     const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
     const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
@@ -527,28 +548,18 @@ static void project_both(const double A[81], const double t[9], double B[81])
 void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, double f0,
                                  const double t[9], double Mw[81])
 {
-    double xi[TVG__BLOCK * 9], wxi[TVG__BLOCK * 9];
+    mono_acc acc;
     const double s = 1.0 / f0;
     size_t a;
-    int nb = 0, i;
-    memset(Mw, 0, 81 * sizeof *Mw);
+    mono_init(&acc);
     for (a = 0; a < n; a++) {
-        double u1[3], u2[3], g;
-        normalised_pair(p1, p2, a, s, u1, u2, xi + 9 * nb);
-        g = v0_form(t, u1, u2);
-        if (!(g > 0))
-            continue;
-        g = 1.0 / g;
-        for (i = 0; i < 9; i++)
-            wxi[9 * nb + i] = xi[9 * nb + i] * g;
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(Mw, wxi, xi, nb);
-            nb = 0;
-        }
+        const double u1[2] = {p1[2 * a] * s, p1[2 * a + 1] * s};
+        const double u2[2] = {p2[2 * a] * s, p2[2 * a + 1] * s};
+        const double g = v0_form(t, u1, u2);
+        if (g > 0)
+            mono_add(&acc, u1[0], u1[1], u2[0], u2[1], 1.0 / g);
     }
-    if (nb > 0)
-        tvg__add_products9(Mw, wxi, xi, nb);
-    symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
+    mono_expand(&acc, 1.0 / (double)n, Mw);
 }
 
 /* G = (Mw)^-_8, *has_g = 0 when Mw's second smallest eigenvalue is not positive. The smallest
