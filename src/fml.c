@@ -28,8 +28,7 @@ typedef struct orth {
     double phi;
 } orth;
 
-/* c = a b and c = a b^T for 3x3 matrices in tvg__matmul's summation order (identical results),
-   written out: the manifold's derivatives make about a hundred such products per iteration. */
+/* c = a b for 3x3 matrices in tvg__matmul's summation order (identical results), written out. */
 static void mul3(const double a[9], const double b[9], double c[9])
 {
     double r[9];
@@ -43,12 +42,6 @@ static void mul3(const double a[9], const double b[9], double c[9])
     r[7] = 0 + a[6] * b[1] + a[7] * b[4] + a[8] * b[7];
     r[8] = 0 + a[6] * b[2] + a[7] * b[5] + a[8] * b[8];
     memcpy(c, r, sizeof r);
-}
-
-static void mul3_bt(const double a[9], const double b[9], double c[9])
-{
-    const double bt[9] = {b[0], b[3], b[6], b[1], b[4], b[7], b[2], b[5], b[8]};
-    mul3(a, bt, c);
 }
 
 static void cross3(const double a[3], const double b[3], double c[3])
@@ -136,56 +129,31 @@ static void orth_step(const orth *o, const double d[NP], orth *out)
     out->phi = o->phi + d[6];
 }
 
-/* B[k] (9 entries) = d theta / d parameter k at the current point: U [e_k]x S V^T for the
-   rotation of U, -U S [e_k]x V^T for that of V, U diag(-sin phi, cos phi, 0) V^T for phi. */
-static void orth_basis(const orth *o, double B[NP][9])
-{
-    const double c = cos(o->phi), s = sin(o->phi);
-    const double S[9] = {c, 0, 0, 0, s, 0, 0, 0, 0}, dS[9] = {-s, 0, 0, 0, c, 0, 0, 0, 0};
-    double K[9], Mk[9], T[9];
-    int k, i;
-    for (k = 0; k < 6; k++) {
-        const int axis = k % 3;
-        memset(K, 0, sizeof K);
-        K[3 * ((axis + 2) % 3) + (axis + 1) % 3] = 1; /* [e_axis]x */
-        K[3 * ((axis + 1) % 3) + (axis + 2) % 3] = -1;
-        if (k < 3)
-            mul3(K, S, Mk);
-        else {
-            mul3(S, K, Mk);
-            for (i = 0; i < 9; i++)
-                Mk[i] = -Mk[i];
-        }
-        mul3(o->U, Mk, T);
-        mul3_bt(T, o->V, B[k]);
-    }
-    mul3(o->U, dS, T);
-    mul3_bt(T, o->V, B[6]);
-}
-
-/* H += sum_k z_k z_k^T over a block of TVG__BLOCK (= 4) vectors z (4 x 9), on the upper triangle
-   (and, in pairs of lanes, some entries below it, which the caller overwrites): the arithmetic of
-   tvg__add_products9, entry by entry, with TVG__LANES entries of a row at a time. */
-static void add_block_zz(double H[81], const double *z)
+/* B = alpha u_a v_b^T + beta u_c v_d^T for the columns u of U and v of V. */
+static void two_outer(const orth *o, int a, int b, double alpha, int c, int d, double beta,
+                      double B[9])
 {
     int i, j;
-    for (i = 0; i < 9; i++) {
-        const tvg__vec z0 = TVG__VDUP(z[i]), z1 = TVG__VDUP(z[9 + i]);
-        const tvg__vec z2 = TVG__VDUP(z[18 + i]), z3 = TVG__VDUP(z[27 + i]);
-        for (j = i - i % TVG__LANES; j + TVG__LANES <= 9; j += TVG__LANES) {
-            tvg__vec h, a0, a1, a2, a3;
-            memcpy(&h, H + 9 * i + j, sizeof h);
-            memcpy(&a0, z + j, sizeof a0);
-            memcpy(&a1, z + 9 + j, sizeof a1);
-            memcpy(&a2, z + 18 + j, sizeof a2);
-            memcpy(&a3, z + 27 + j, sizeof a3);
-            h += a0 * z0 + a1 * z1 + a2 * z2 + a3 * z3;
-            memcpy(H + 9 * i + j, &h, sizeof h);
-        }
-        for (; j < 9; j++)
-            H[9 * i + j] += z[i] * z[j] + z[9 + i] * z[9 + j] + z[18 + i] * z[18 + j] +
-                            z[27 + i] * z[27 + j];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            B[3 * i + j] = alpha * o->U[3 * i + a] * o->V[3 * j + b] +
+                           beta * o->U[3 * i + c] * o->V[3 * j + d];
+}
+
+/* B[k] (9 entries) = d theta / d parameter k at the current point: U [e_k]x S V^T for the
+   rotation of U, -U S [e_k]x V^T for that of V, U diag(-sin phi, cos phi, 0) V^T for phi. With
+   [e_a]x = E_pq - E_qp (p = a + 2, q = a + 1 mod 3) and S = diag(d), each is a sum of two outer
+   products of the columns of U and V. */
+static void orth_basis(const orth *o, double B[NP][9])
+{
+    const double d[3] = {cos(o->phi), sin(o->phi), 0};
+    int axis;
+    for (axis = 0; axis < 3; axis++) {
+        const int p = (axis + 2) % 3, q = (axis + 1) % 3;
+        two_outer(o, p, q, d[q], q, p, -d[p], B[axis]);
+        two_outer(o, p, q, -d[p], q, p, d[q], B[3 + axis]);
     }
+    two_outer(o, 0, 0, -d[1], 1, 1, d[0], B[6]);
 }
 
 /* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
@@ -194,12 +162,13 @@ static void add_block_zz(double H[81], const double *z)
    Hessian of g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0
    (so r grad r = k (xi - k w)). The Gauss-Newton part alone converges only linearly (rate 0.9
    seen in the shallow scene), where the residual term matters. Pairs at both epipoles (g = 0)
-   contribute nothing. One pass over the pairs; u1, u2 have third entry 1, which the explicit
-   products use. */
+   contribute nothing. One pass over the pairs, with one division a pair (1 / g) and no square
+   root: the first term is accumulated as the products of (xi - 2 k w) / g with (xi - 2 k w);
+   u1, u2 have third entry 1, which the explicit products use. */
 static double cost(const double *p1, const double *p2, const double *q, size_t n, double f0,
                    const double t[9], double *H, double g9[9])
 {
-    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9];
+    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
     size_t a;
     int i, j, nb = 0;
     if (H) {
@@ -214,10 +183,12 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         const double a2 = t[6] * x1 + t[7] * y1 + t[8];
         const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
         const double e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-        double xi[9], w[9], k, is, k2, *zk;
+        double xi[9], w[9], k, ig, k2, *zk, *yk;
         if (!(g > 0))
             continue;
-        J += e * e / g;
+        ig = 1.0 / g; /* the one division of a pair */
+        k = e * ig;
+        J += e * k;
         if (!H)
             continue;
         xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
@@ -226,28 +197,30 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         w[0] = x2 * b0 + a0 * x1, w[1] = x2 * b1 + a0 * y1, w[2] = a0;
         w[3] = y2 * b0 + a1 * x1, w[4] = y2 * b1 + a1 * y1, w[5] = a1;
         w[6] = b0, w[7] = b1, w[8] = 0;
-        is = 1.0 / sqrt(g);
-        k = e / g;
         zk = z + 9 * nb;
+        yk = y + 9 * nb;
         {
-            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), isv = TVG__VDUP(is);
+            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), igv = TVG__VDUP(ig);
             for (i = 0; i + TVG__LANES <= 9; i += TVG__LANES) { /* lane-wise, the same arithmetic */
-                tvg__vec x, wv, gv, zv;
+                tvg__vec x, wv, gv, yv, zv;
                 memcpy(&x, xi + i, sizeof x);
                 memcpy(&wv, w + i, sizeof wv);
                 memcpy(&gv, g9 + i, sizeof gv);
                 gv += kv * (x - kv * wv);
-                zv = (x - k2v * wv) * isv;
+                yv = x - k2v * wv;
+                zv = yv * igv;
                 memcpy(g9 + i, &gv, sizeof gv);
+                memcpy(yk + i, &yv, sizeof yv);
                 memcpy(zk + i, &zv, sizeof zv);
             }
             for (; i < 9; i++) {
                 g9[i] += k * (xi[i] - k * w[i]);
-                zk[i] = (xi[i] - 2 * k * w[i]) * is;
+                yk[i] = xi[i] - 2 * k * w[i];
+                zk[i] = yk[i] * ig;
             }
         }
         if (++nb == TVG__BLOCK) {
-            add_block_zz(H, z);
+            tvg__add_products9(H, z, y, nb);
             nb = 0;
         }
         k2 = k * k; /* the upper triangles of k^2 u u^T */
@@ -260,7 +233,7 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         return J;
     D2[8] = D1[8];
     if (nb > 0)
-        tvg__add_products9(H, z, z, nb);
+        tvg__add_products9(H, z, y, nb);
     for (i = 0; i < 3; i++)
         for (j = 0; j < i; j++) {
             D1[3 * i + j] = D1[3 * j + i];
@@ -300,9 +273,9 @@ static void project_normal(double B[NP][9], const double H[81], const double g[9
             HB[k][i] = dot9(H + 9 * i, B[k]);
         b[k] = dot9(B[k], g);
     }
-    for (k = 0; k < NP; k++)
-        for (l = 0; l < NP; l++)
-            A[NP * k + l] = dot9(B[k], HB[l]);
+    for (k = 0; k < NP; k++) /* exactly symmetric */
+        for (l = k; l < NP; l++)
+            A[NP * k + l] = A[NP * l + k] = dot9(B[k], HB[l]);
 }
 
 /* x = -(A + lambda diag(A))^-1 b by Cholesky; 0 when the damped matrix is not positive definite. */
@@ -361,10 +334,25 @@ static const double CROSS_SYM[9][9] = {
     {0, 0, 0.5, 0, 0, 0, 0.5, 0, 0}, {0, 0, 0, 0, 0, 0.5, 0, 0.5, 0},
     {-1, 0, 0, 0, -1, 0, 0, 0, 0}};
 
+/* X = A diag(d) and X = diag(d) A: mul3 with a diagonal factor, the same values. */
+static void scale_columns(const double A[9], const double d[3], double X[9])
+{
+    int i;
+    for (i = 0; i < 9; i++)
+        X[i] = A[i] * d[i % 3];
+}
+
+static void scale_rows(const double d[3], const double A[9], double X[9])
+{
+    int i;
+    for (i = 0; i < 9; i++)
+        X[i] = d[i / 3] * A[i];
+}
+
 /* X = the second derivative of theta in the parameters k <= l at the current point, in the frame
    of U and V (theta'' = U X V^T): R(a) = I + [a]x + [a]x^2 / 2 + ..., so that two rotations of
-   one side give the symmetrised product of their generators. */
-static void second_derivative(int k, int l, const double S[9], const double dS[9], double X[9])
+   one side give the symmetrised product of their generators. S = diag(s), dS = diag(ds). */
+static void second_derivative(int k, int l, const double s[3], const double ds[3], double X[9])
 {
     const double *Kk = CROSS[k % 3], *Kl = CROSS[l % 3];
     double P[9];
@@ -372,27 +360,27 @@ static void second_derivative(int k, int l, const double S[9], const double dS[9
     if (l == 6) {
         if (k == 6)
             for (i = 0; i < 9; i++)
-                X[i] = -S[i];
+                X[i] = i % 4 == 0 ? -s[i / 3] : -0.0;
         else if (k < 3)
-            mul3(Kk, dS, X);
+            scale_columns(Kk, ds, X);
         else {
-            mul3(dS, Kk, X);
+            scale_rows(ds, Kk, X);
             for (i = 0; i < 9; i++)
                 X[i] = -X[i];
         }
         return;
     }
     if (k < 3 && l >= 3) { /* -K_k S K_l */
-        mul3(Kk, S, P);
+        scale_columns(Kk, s, P);
         mul3(P, Kl, X);
         for (i = 0; i < 9; i++)
             X[i] = -X[i];
         return;
     }
     if (k < 3)
-        mul3(CROSS_SYM[3 * (k % 3) + l % 3], S, X);
+        scale_columns(CROSS_SYM[3 * (k % 3) + l % 3], s, X);
     else
-        mul3(S, CROSS_SYM[3 * (k % 3) + l % 3], X);
+        scale_rows(s, CROSS_SYM[3 * (k % 3) + l % 3], X);
 }
 
 /* C_kl = (g9, d^2 theta / dp_k dp_l): the curvature of the representation against the gradient,
@@ -400,7 +388,7 @@ static void second_derivative(int k, int l, const double S[9], const double dS[9
 static void manifold_term(const orth *o, const double g9[9], double C[NP * NP])
 {
     const double c = cos(o->phi), s = sin(o->phi);
-    const double S[9] = {c, 0, 0, 0, s, 0, 0, 0, 0}, dS[9] = {-s, 0, 0, 0, c, 0, 0, 0, 0};
+    const double S[3] = {c, s, 0}, dS[3] = {-s, c, 0};
     double T[9], Gr[9], X[9];
     int k, l, i;
     for (i = 0; i < 9; i++) /* T = U^T G */
