@@ -169,6 +169,10 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
                    const double t[9], double *H, double g9[9])
 {
     double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
+#if TVG__LANES == 2
+    tvg__vec gacc[4] = {TVG__VDUP(0.0), TVG__VDUP(0.0), TVG__VDUP(0.0), TVG__VDUP(0.0)};
+    double g8 = 0;
+#endif
     size_t a;
     int i, j, nb = 0;
     if (H) {
@@ -183,7 +187,10 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         const double a2 = t[6] * x1 + t[7] * y1 + t[8];
         const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
         const double e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-        double xi[9], w[9], k, ig, k2, *zk, *yk;
+#if TVG__LANES != 2
+        double xi[9], w[9];
+#endif
+        double k, ig, k2, *zk, *yk;
         if (!(g > 0))
             continue;
         ig = 1.0 / g; /* the one division of a pair */
@@ -191,34 +198,40 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         J += e * k;
         if (!H)
             continue;
+        zk = z + 9 * nb;
+        yk = y + 9 * nb;
+#if TVG__LANES == 2
+        { /* xi and w by lane pairs in registers: scalar stores read back as vectors would stall
+             on store forwarding */
+            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), igv = TVG__VDUP(ig);
+            const tvg__vec xv[4] = {tvg__vset(x2 * x1, x2 * y1), tvg__vset(x2, y2 * x1),
+                                    tvg__vset(y2 * y1, y2), tvg__vset(x1, y1)};
+            const tvg__vec wv[4] = {tvg__vset(x2 * b0 + a0 * x1, x2 * b1 + a0 * y1),
+                                    tvg__vset(a0, y2 * b0 + a1 * x1),
+                                    tvg__vset(y2 * b1 + a1 * y1, a1), tvg__vset(b0, b1)};
+            for (i = 0; i < 4; i++) {
+                const tvg__vec yv = xv[i] - k2v * wv[i], zv = yv * igv;
+                gacc[i] += kv * (xv[i] - kv * wv[i]);
+                memcpy(yk + 2 * i, &yv, sizeof yv);
+                memcpy(zk + 2 * i, &zv, sizeof zv);
+            }
+            g8 += k; /* xi_8 = 1, w_8 = 0 */
+            yk[8] = 1;
+            zk[8] = ig;
+        }
+#else
         xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
         xi[3] = y2 * x1, xi[4] = y2 * y1, xi[5] = y2;
         xi[6] = x1, xi[7] = y1, xi[8] = 1;
         w[0] = x2 * b0 + a0 * x1, w[1] = x2 * b1 + a0 * y1, w[2] = a0;
         w[3] = y2 * b0 + a1 * x1, w[4] = y2 * b1 + a1 * y1, w[5] = a1;
         w[6] = b0, w[7] = b1, w[8] = 0;
-        zk = z + 9 * nb;
-        yk = y + 9 * nb;
-        {
-            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), igv = TVG__VDUP(ig);
-            for (i = 0; i + TVG__LANES <= 9; i += TVG__LANES) { /* lane-wise, the same arithmetic */
-                tvg__vec x, wv, gv, yv, zv;
-                memcpy(&x, xi + i, sizeof x);
-                memcpy(&wv, w + i, sizeof wv);
-                memcpy(&gv, g9 + i, sizeof gv);
-                gv += kv * (x - kv * wv);
-                yv = x - k2v * wv;
-                zv = yv * igv;
-                memcpy(g9 + i, &gv, sizeof gv);
-                memcpy(yk + i, &yv, sizeof yv);
-                memcpy(zk + i, &zv, sizeof zv);
-            }
-            for (; i < 9; i++) {
-                g9[i] += k * (xi[i] - k * w[i]);
-                yk[i] = xi[i] - 2 * k * w[i];
-                zk[i] = yk[i] * ig;
-            }
+        for (i = 0; i < 9; i++) {
+            g9[i] += k * (xi[i] - k * w[i]);
+            yk[i] = xi[i] - 2 * k * w[i];
+            zk[i] = yk[i] * ig;
         }
+#endif
         if (++nb == TVG__BLOCK) {
             tvg__add_products9(H, z, y, nb);
             nb = 0;
@@ -231,6 +244,10 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
     }
     if (!H)
         return J;
+#if TVG__LANES == 2
+    memcpy(g9, gacc, sizeof gacc);
+    g9[8] = g8;
+#endif
     D2[8] = D1[8];
     if (nb > 0)
         tvg__add_products9(H, z, y, nb);
