@@ -407,6 +407,22 @@ static void partial_traces(const double G[81], double A2[9], double A1[9])
         }
 }
 
+/* tvg__unit_norm of a 9-vector by one division and nine products (the iterations' steps). */
+static double unit9(double v[9])
+{
+    double s = 0, r;
+    int i;
+    for (i = 0; i < 9; i++)
+        s += v[i] * v[i];
+    s = sqrt(s);
+    if (!(s > 0) || !isfinite(s))
+        return 0;
+    r = 1.0 / s;
+    for (i = 0; i < 9; i++)
+        v[i] *= r;
+    return s;
+}
+
 /* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
    smallest |lambda|) by power iteration on M^-1 N, with M^-1 from its eigenpairs w, Z: the wanted
    |mu| is of order 1 / sigma^2 and the next of order 1, so the iteration converges in a few
@@ -439,7 +455,7 @@ static int power_generalised(const double N[81], const double w[9], const double
                     y[j] += Z[9 * i + j] * c[i];
             }
         }
-        if (tvg__unit_norm(y, 9) == 0)
+        if (unit9(y) == 0)
             return 0;
         for (i = 0; i < 9; i++)
             dot += y[i] * t[i];
@@ -614,7 +630,7 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
                 break;
             for (i = 0; i < 9; i++)
                 t[i] -= det3 * Vc[i] / (3 * cVc);
-            if (tvg__unit_norm(t, 9) == 0)
+            if (unit9(t) == 0)
                 return TVG_EDEGENERATE;
             project_both(V, t, Vn);
             memcpy(V, Vn, sizeof V);

@@ -29,7 +29,7 @@ TVG__INLINE double minus_dot(double s, const double *a, int stride, const double
 int tvg__spd9_cholesky(const double A[81], double L[81])
 {
     int i, j;
-    for (j = 0; j < 9; j++) {
+    for (j = 0; j < 9; j++) { /* L by rows below the diagonal, 1 / L_jj on it */
         const double d = minus_dot(A[10 * j], L + 9 * j, 1, L + 9 * j, j);
         double r;
         if (!(d > 0) || !isfinite(d))
@@ -37,22 +37,28 @@ int tvg__spd9_cholesky(const double A[81], double L[81])
         r = 1.0 / sqrt(d);
         L[10 * j] = r;
         for (i = j + 1; i < 9; i++)
-            L[9 * j + i] = L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) * r;
+            L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) * r;
     }
+    for (i = 1; i < 9; i++) /* then the solves' scaled copies */
+        for (j = 0; j < i; j++) {
+            const double l = L[9 * i + j];
+            L[9 * i + j] = l * L[10 * i];
+            L[9 * j + i] = l * L[10 * j];
+        }
     return 1;
 }
 
-/* The solves multiply by the stored reciprocals of the diagonal (a division is several times a
-   multiplication's latency, on the critical path of every row) and read L^T by rows from the
-   upper triangle. */
+/* Each row of a solve is one product and one subtraction after the previous row's unknown
+   (the rows are scaled by the reciprocal pivots beforehand): a division, or a multiplication
+   by the pivot's reciprocal after the sum, would be on that critical path too. */
 void tvg__spd9_solve(const double L[81], const double b[9], double x[9])
 {
     double y[9];
     int i;
     for (i = 0; i < 9; i++) /* L y = b, then L^T x = y */
-        y[i] = minus_dot(b[i], L + 9 * i, 1, y, i) * L[10 * i];
+        y[i] = minus_dot(b[i] * L[10 * i], L + 9 * i, 1, y, i);
     for (i = 8; i >= 0; i--)
-        x[i] = minus_dot(y[i], L + 10 * i + 1, 1, x + i + 1, 8 - i) * L[10 * i];
+        x[i] = minus_dot(y[i] * L[10 * i], L + 10 * i + 1, 1, x + i + 1, 8 - i);
 }
 
 static double norm9(const double v[9])
@@ -76,10 +82,9 @@ int tvg__spd9_smallest(const double A[81], const double L[81], double tol, doubl
             return 0;
         for (i = 0; i < 9; i++)
             dot += x[i] * z[i];
-        if (dot < 0)
-            r = -r;
+        r = (dot < 0 ? -1.0 : 1.0) / r; /* one division a step */
         for (i = 0; i < 9; i++) {
-            const double v = x[i] / r;
+            const double v = x[i] * r;
             d2 += (v - z[i]) * (v - z[i]);
             z[i] = v;
         }
@@ -107,7 +112,7 @@ static void inverse_from_factor(const double L[81], double G[81])
             double s = 0;
             for (k = j; k < i; k++)
                 s -= L[9 * i + k] * R[9 * k + j];
-            R[9 * i + j] = s * L[10 * i];
+            R[9 * i + j] = s;
         }
     }
     for (i = 0; i < 9; i++)

@@ -5,9 +5,10 @@
 #ifndef TVG_SPD9_H
 #define TVG_SPD9_H
 
-/* The factor L (lower) of A = L L^T, stored for the solves: row-major 9x9 with L's strictly
-   lower part below the diagonal, its transpose above, and the reciprocals 1 / L_jj on it. 1, or
-   0 when A is not numerically positive definite (L then undefined). */
+/* The factor L (lower) of A = L L^T, stored for the solves: row-major 9x9 with the reciprocals
+   r_i = 1 / L_ii on the diagonal, L_ij r_i (row i of L scaled) below it and L_ji r_i (column i
+   of L, transposed and scaled) above it. 1, or 0 when A is not numerically positive definite
+   (L then undefined). */
 int tvg__spd9_cholesky(const double A[81], double L[81]);
 
 /* x = A^-1 b for the factor L of A (x may be b). */
