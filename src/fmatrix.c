@@ -90,6 +90,46 @@ int tvg__f_to_pixels(const double theta[9], double f0, double F[9])
 
 /* Hartley's normalisation as OpenCV's FM_8POINT does it: the centroid c and the scale s that
    makes the mean (not RMS) distance from it sqrt(2). */
+static void hartley_scale(double d, size_t n, double *s)
+{
+    d /= (double)n;
+    *s = d > 0 ? sqrt(2.0) / d : 0;
+}
+
+#if TVG__LANES == 2
+#  if defined(__SSE2__)
+#    define tvg__vsqrt(v) ((tvg__vec)_mm_sqrt_pd(v))
+#  else
+static inline tvg__vec tvg__vsqrt(tvg__vec v)
+{
+    return tvg__vset(sqrt(TVG__LANE(v, 0)), sqrt(TVG__LANE(v, 1)));
+}
+#  endif
+/* Both images at once, image 1 in lane 0 and image 2 in lane 1: each lane's sums in the order of
+   the one-image loop, so the same values, with one vector square root a pair. */
+static void hartley2(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                     double c2[2], double *s2)
+{
+    tvg__vec mx = TVG__VDUP(0.0), my = TVG__VDUP(0.0), d = TVG__VDUP(0.0), cx, cy;
+    const tvg__vec nv = TVG__VDUP((double)n);
+    size_t i;
+    for (i = 0; i < n; i++) {
+        mx += tvg__vset(p1[2 * i], p2[2 * i]);
+        my += tvg__vset(p1[2 * i + 1], p2[2 * i + 1]);
+    }
+    cx = mx / nv;
+    cy = my / nv;
+    for (i = 0; i < n; i++) {
+        const tvg__vec dx = tvg__vset(p1[2 * i], p2[2 * i]) - cx;
+        const tvg__vec dy = tvg__vset(p1[2 * i + 1], p2[2 * i + 1]) - cy;
+        d += tvg__vsqrt(dx * dx + dy * dy); /* not hypot: OpenCV's rounding, and 5x faster */
+    }
+    c1[0] = TVG__LANE(cx, 0), c1[1] = TVG__LANE(cy, 0);
+    c2[0] = TVG__LANE(cx, 1), c2[1] = TVG__LANE(cy, 1);
+    hartley_scale(TVG__LANE(d, 0), n, s1);
+    hartley_scale(TVG__LANE(d, 1), n, s2);
+}
+#else
 static void hartley(const double *p, size_t n, double c[2], double *s)
 {
     double mx = 0, my = 0, d = 0;
@@ -104,9 +144,15 @@ static void hartley(const double *p, size_t n, double c[2], double *s)
         const double dx = p[2 * i] - c[0], dy = p[2 * i + 1] - c[1];
         d += sqrt(dx * dx + dy * dy); /* not hypot: OpenCV's rounding, and 5x faster */
     }
-    d /= (double)n;
-    *s = d > 0 ? sqrt(2.0) / d : 0;
+    hartley_scale(d, n, s);
 }
+
+static void hartley2(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                     double c2[2], double *s2)
+{
+    hartley2(p1, p2, n, c1, s1, c2, s2);
+}
+#endif
 
 /* ---- moment matrices by monomial ------------------------------------------------------------ */
 
@@ -203,8 +249,7 @@ static void eight_point_moments(const double *p1, const double *p2, size_t n, co
 static int eight_point_matrix(const double *p1, const double *p2, size_t n, double c1[2],
                               double *s1, double c2[2], double *s2, double A[81])
 {
-    hartley(p1, n, c1, s1);
-    hartley(p2, n, c2, s2);
+    hartley2(p1, p2, n, c1, s1, c2, s2);
     if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
         return TVG_EDEGENERATE; /* all points of an image coincide */
     eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
