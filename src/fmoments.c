@@ -180,19 +180,41 @@ static void fold(const double G[81], const double A2[9], const double A1[9], dou
     }
 }
 
-void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const double A2[9],
-                           const double A1[9], double C[81])
+/* F1[j][nu][q] = sum_mu,r g1[j][mu][r] t42[nu + mu][u1_r u1_q] and
+   F2[i][nu][p] = sum_l,la g2[i][l][la] t24[u2_l u2_p][la + nu], for j, i = 0, 1 in the two
+   lanes (each lane's sum in the order of the scalar loop). */
+static void x_terms(const double *t42, const double *t24, const int add[36], double g1[2][6][3],
+                    double g2[2][3][6], double F1[2][6][3], double F2[2][6][3])
 {
-    double g1[2][6][3], g2[2][3][6], gs[6][6], a2[6], a1[6];
-    double F1[2][6][3], F2[2][6][3], D2[6], D1[6], T[6][6];
-    const double *t42 = m->t42, *t24 = m->t24;
-    int add[36], i, j, p, q, mu, nu, la, r;
-    monomial_products(add);
-    fold(G, A2, A1, g1, g2, gs, a2, a1);
-    /* X = sum w xi^T, w = V0 G xi: w_ij = [j < 2] u2_i (u2^T Y)_j + [i < 2] (Y u1)_i u1_j for the
-       3x3 Y of G xi, so X_(ij),(pq) = [j < 2] F1[j][u2_i u2_p][q] + [i < 2] F2[i][u1_j u1_q][p]
-       with F1 = sum G[(k j), (l r)] u2_i u2_k u2_l u2_p u1_r u1_q and
-       F2 = sum G[(i k), (l r)] u2_l u2_p u1_k u1_j u1_r u1_q. */
+    int nu, q, mu, r, la, j;
+#if TVG__LANES == 2
+    tvg__vec g1v[6][3], g2v[3][6];
+    for (mu = 0; mu < 6; mu++)
+        for (r = 0; r < 3; r++) {
+            g1v[mu][r] = tvg__vset(g1[0][mu][r], g1[1][mu][r]);
+            g2v[r][mu] = tvg__vset(g2[0][r][mu], g2[1][r][mu]);
+        }
+    for (nu = 0; nu < 6; nu++)
+        for (q = 0; q < 3; q++) {
+            const int c0 = M2[q], c1 = M2[3 + q], c2 = M2[6 + q];
+            tvg__vec v1 = TVG__VDUP(0.0), v2 = TVG__VDUP(0.0);
+            for (mu = 0; mu < 6; mu++) {
+                const double *e = t42 + TVG__FMONO2 * add[6 * nu + mu];
+                v1 += g1v[mu][0] * TVG__VDUP(e[c0]);
+                v1 += g1v[mu][1] * TVG__VDUP(e[c1]);
+                v1 += g1v[mu][2] * TVG__VDUP(e[c2]);
+            }
+            for (r = 0; r < 3; r++) { /* r is l here */
+                const double *e = t24 + TVG__FMONO4 * M2[3 * r + q];
+                for (la = 0; la < 6; la++)
+                    v2 += g2v[r][la] * TVG__VDUP(e[add[6 * la + nu]]);
+            }
+            for (j = 0; j < 2; j++) {
+                F1[j][nu][q] = TVG__LANE(v1, j);
+                F2[j][nu][q] = TVG__LANE(v2, j);
+            }
+        }
+#else
     for (j = 0; j < 2; j++)
         for (nu = 0; nu < 6; nu++)
             for (q = 0; q < 3; q++) {
@@ -202,7 +224,7 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
                     for (r = 0; r < 3; r++)
                         v1 += g1[j][mu][r] * e[M2[3 * r + q]];
                 }
-                for (r = 0; r < 3; r++) { /* r is l here */
+                for (r = 0; r < 3; r++) {
                     const double *e = t24 + TVG__FMONO4 * M2[3 * r + q];
                     for (la = 0; la < 6; la++)
                         v2 += g2[j][r][la] * e[add[6 * la + nu]];
@@ -210,6 +232,23 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
                 F1[j][nu][q] = v1;
                 F2[j][nu][q] = v2;
             }
+#endif
+}
+
+void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const double A2[9],
+                           const double A1[9], double C[81])
+{
+    double g1[2][6][3], g2[2][3][6], gs[6][6], a2[6], a1[6];
+    double F1[2][6][3], F2[2][6][3], D2[6], D1[6], T[6][6];
+    const double *t42 = m->t42, *t24 = m->t24;
+    int add[36], i, j, p, q, mu, nu, la;
+    monomial_products(add);
+    fold(G, A2, A1, g1, g2, gs, a2, a1);
+    /* X = sum w xi^T, w = V0 G xi: w_ij = [j < 2] u2_i (u2^T Y)_j + [i < 2] (Y u1)_i u1_j for the
+       3x3 Y of G xi, so X_(ij),(pq) = [j < 2] F1[j][u2_i u2_p][q] + [i < 2] F2[i][u1_j u1_q][p]
+       with F1 = sum G[(k j), (l r)] u2_i u2_k u2_l u2_p u1_r u1_q and
+       F2 = sum G[(i k), (l r)] u2_l u2_p u1_k u1_j u1_r u1_q. */
+    x_terms(t42, t24, add, g1, g2, F1, F2);
     /* D2 = sum (xi, G xi) u2 u2^T, D1 = sum (xi, G xi) u1 u1^T by monomial; T = the sums of
        tr(G V0[xi]) xi xi^T = (u2^T A2 u2 + u1^T A1 u1) u2_i u2_p u1_j u1_q by the monomials
        u2_i u2_p and u1_j u1_q. */
