@@ -156,6 +156,18 @@ static void orth_basis(const orth *o, double B[NP][9])
     two_outer(o, 0, 0, -d[1], 1, 1, d[0], B[6]);
 }
 
+#if TVG__LANES == 2
+/* Two entries of the gradient's sum g += k (xi - k w) and of y = xi - 2 k w, z = y / g. */
+TVG__INLINE void lane_pair(tvg__vec x, tvg__vec w, tvg__vec kv, tvg__vec k2v, tvg__vec igv,
+                           tvg__vec *g, double *y, double *z)
+{
+    const tvg__vec yv = x - k2v * w, zv = yv * igv;
+    *g += kv * (x - kv * w);
+    memcpy(y, &yv, sizeof yv);
+    memcpy(z, &zv, sizeof zv);
+}
+#endif
+
 /* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
    the exact Hessian of J / 2 in theta: with k = e / g, grad r = (xi - k w) / sqrt(g) for
    w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t) and, since grad g = 2 w and the
@@ -170,7 +182,8 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
 {
     double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
 #if TVG__LANES == 2
-    tvg__vec gacc[4] = {TVG__VDUP(0.0), TVG__VDUP(0.0), TVG__VDUP(0.0), TVG__VDUP(0.0)};
+    tvg__vec g01 = TVG__VDUP(0.0), g23 = TVG__VDUP(0.0), g45 = TVG__VDUP(0.0);
+    tvg__vec g67 = TVG__VDUP(0.0);
     double g8 = 0;
 #endif
     size_t a;
@@ -204,17 +217,13 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         { /* xi and w by lane pairs in registers: scalar stores read back as vectors would stall
              on store forwarding */
             const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), igv = TVG__VDUP(ig);
-            const tvg__vec xv[4] = {tvg__vset(x2 * x1, x2 * y1), tvg__vset(x2, y2 * x1),
-                                    tvg__vset(y2 * y1, y2), tvg__vset(x1, y1)};
-            const tvg__vec wv[4] = {tvg__vset(x2 * b0 + a0 * x1, x2 * b1 + a0 * y1),
-                                    tvg__vset(a0, y2 * b0 + a1 * x1),
-                                    tvg__vset(y2 * b1 + a1 * y1, a1), tvg__vset(b0, b1)};
-            for (i = 0; i < 4; i++) {
-                const tvg__vec yv = xv[i] - k2v * wv[i], zv = yv * igv;
-                gacc[i] += kv * (xv[i] - kv * wv[i]);
-                memcpy(yk + 2 * i, &yv, sizeof yv);
-                memcpy(zk + 2 * i, &zv, sizeof zv);
-            }
+            lane_pair(tvg__vset(x2 * x1, x2 * y1), tvg__vset(x2 * b0 + a0 * x1, x2 * b1 + a0 * y1),
+                      kv, k2v, igv, &g01, yk, zk);
+            lane_pair(tvg__vset(x2, y2 * x1), tvg__vset(a0, y2 * b0 + a1 * x1), kv, k2v, igv, &g23,
+                      yk + 2, zk + 2);
+            lane_pair(tvg__vset(y2 * y1, y2), tvg__vset(y2 * b1 + a1 * y1, a1), kv, k2v, igv, &g45,
+                      yk + 4, zk + 4);
+            lane_pair(tvg__vset(x1, y1), tvg__vset(b0, b1), kv, k2v, igv, &g67, yk + 6, zk + 6);
             g8 += k; /* xi_8 = 1, w_8 = 0 */
             yk[8] = 1;
             zk[8] = ig;
@@ -245,7 +254,10 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
     if (!H)
         return J;
 #if TVG__LANES == 2
-    memcpy(g9, gacc, sizeof gacc);
+    memcpy(g9, &g01, sizeof g01);
+    memcpy(g9 + 2, &g23, sizeof g23);
+    memcpy(g9 + 4, &g45, sizeof g45);
+    memcpy(g9 + 6, &g67, sizeof g67);
     g9[8] = g8;
 #endif
     D2[8] = D1[8];
