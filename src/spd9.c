@@ -26,37 +26,39 @@ TVG__INLINE double minus_dot(double s, const double *a, int stride, const double
     return s;
 }
 
+/* A = L D L^T with L unit lower (the square-root-free Cholesky factorisation: one division a
+   column and no square root on the factorisation's critical path), W = L D by rows as it goes. */
 int tvg__spd9_cholesky(const double A[81], double L[81])
 {
+    double W[81];
     int i, j;
-    for (j = 0; j < 9; j++) { /* L by rows below the diagonal, 1 / L_jj on it */
-        const double d = minus_dot(A[10 * j], L + 9 * j, 1, L + 9 * j, j);
+    for (j = 0; j < 9; j++) {
+        const double d = minus_dot(A[10 * j], W + 9 * j, 1, L + 9 * j, j);
         double r;
         if (!(d > 0) || !isfinite(d))
             return 0;
-        r = 1.0 / sqrt(d);
+        r = 1.0 / d;
         L[10 * j] = r;
-        for (i = j + 1; i < 9; i++)
-            L[9 * i + j] = minus_dot(A[9 * i + j], L + 9 * i, 1, L + 9 * j, j) * r;
-    }
-    for (i = 1; i < 9; i++) /* then the solves' scaled copies */
-        for (j = 0; j < i; j++) {
-            const double l = L[9 * i + j];
-            L[9 * i + j] = l * L[10 * i];
-            L[9 * j + i] = l * L[10 * j];
+        for (i = j + 1; i < 9; i++) {
+            W[9 * i + j] = minus_dot(A[9 * i + j], W + 9 * i, 1, L + 9 * j, j);
+            L[9 * i + j] = W[9 * i + j] * r;
         }
+    }
+    for (i = 1; i < 9; i++) /* L^T by rows above the diagonal, for the back substitution */
+        for (j = 0; j < i; j++)
+            L[9 * j + i] = L[9 * i + j];
     return 1;
 }
 
-/* Each row of a solve is one product and one subtraction after the previous row's unknown
-   (the rows are scaled by the reciprocal pivots beforehand): a division, or a multiplication
-   by the pivot's reciprocal after the sum, would be on that critical path too. */
+/* Each row of a substitution is one product and one subtraction after the previous row's
+   unknown: L is unit triangular, and D^-1 scales the right-hand side of the back substitution
+   off that critical path. */
 void tvg__spd9_solve(const double L[81], const double b[9], double x[9])
 {
     double y[9];
     int i;
-    for (i = 0; i < 9; i++) /* L y = b, then L^T x = y */
-        y[i] = minus_dot(b[i] * L[10 * i], L + 9 * i, 1, y, i);
+    for (i = 0; i < 9; i++) /* L y = b, then L^T x = D^-1 y */
+        y[i] = minus_dot(b[i], L + 9 * i, 1, y, i);
     for (i = 8; i >= 0; i--)
         x[i] = minus_dot(y[i] * L[10 * i], L + 10 * i + 1, 1, x + i + 1, 8 - i);
 }
@@ -100,14 +102,14 @@ int tvg__spd9_smallest(const double A[81], const double L[81], double tol, doubl
     return done;
 }
 
-/* B^-1 = L^-T L^-1 from the triangular inverse R = L^-1 (lower, row-major): each entry a sum of
+/* B^-1 = R^T D^-1 R from the inverse R = L^-1 (unit lower, row-major): each entry a sum of
    products, exactly symmetric, where nine solves would cost twice the arithmetic. */
 static void inverse_from_factor(const double L[81], double G[81])
 {
     double R[81];
     int i, j, k;
     for (j = 0; j < 9; j++) { /* column j of R: L R e_j = e_j by forward substitution */
-        R[10 * j] = L[10 * j];
+        R[10 * j] = 1;
         for (i = j + 1; i < 9; i++) {
             double s = 0;
             for (k = j; k < i; k++)
@@ -116,10 +118,10 @@ static void inverse_from_factor(const double L[81], double G[81])
         }
     }
     for (i = 0; i < 9; i++)
-        for (j = i; j < 9; j++) { /* G_ij = sum_{k >= j} R_ki R_kj */
+        for (j = i; j < 9; j++) { /* G_ij = sum_{k >= j} R_ki R_kj / d_k */
             double s = 0;
             for (k = j; k < 9; k++)
-                s += R[9 * k + i] * R[9 * k + j];
+                s += R[9 * k + i] * L[10 * k] * R[9 * k + j];
             G[9 * i + j] = G[9 * j + i] = s;
         }
 }

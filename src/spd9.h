@@ -5,13 +5,13 @@
 #ifndef TVG_SPD9_H
 #define TVG_SPD9_H
 
-/* The factor L (lower) of A = L L^T, stored for the solves: row-major 9x9 with the reciprocals
-   r_i = 1 / L_ii on the diagonal, L_ij r_i (row i of L scaled) below it and L_ji r_i (column i
-   of L, transposed and scaled) above it. 1, or 0 when A is not numerically positive definite
-   (L then undefined). */
+/* The factors of A = L D L^T (L unit lower, D diagonal: the square-root-free Cholesky
+   factorisation), stored for the solves: row-major 9x9 with 1 / D_ii on the diagonal, L below it
+   and L^T above it. 1, or 0 when A is not numerically positive definite (a pivot D_ii not
+   positive; L then undefined). */
 int tvg__spd9_cholesky(const double A[81], double L[81]);
 
-/* x = A^-1 b for the factor L of A (x may be b). */
+/* x = A^-1 b for the factors L of A (x may be b). */
 void tvg__spd9_solve(const double L[81], const double b[9], double x[9]);
 
 /* The unit eigenvector z of the smallest eigenvalue of A = L L^T by inverse iteration from the
