@@ -7,16 +7,17 @@
    correction, the classical route, fails to converge in a large fraction of forward-motion trials
    (SPEC section 8); this does not. J has local minima in near-planar scenes, so it is run from
    several starts and the lowest minimum is kept. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fml.h"
 #include "fmatrix.h"
-#include "linalg.h"
 #include "simd.h"
 #include "small.h"
 #include "tvg.h"
+#include "validate.h"
 
 #define NP 7
 #define LAMBDA_START 1e-3
@@ -71,12 +72,68 @@ static void reorthonormalise(double A[9])
     }
 }
 
+#define SVD3_SWEEPS 12
+
+/* s (descending) and the right singular vectors (rows of vt) of the 3x3 t by one-sided Jacobi
+   (Hestenes; Demmel and Veselic, "Jacobi's method is more accurate than QR", SIAM J. Matrix
+   Anal. Appl. 1992): rotations of column pairs of t V until the columns are orthogonal to
+   rounding, with the accuracy of an SVD and without a LAPACK call, which costs several times as
+   much for 3x3. 0 for a non-finite t. */
+static int svd3(const double t[9], double s[3], double vt[9])
+{
+    double A[9], V[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, n2[3];
+    int sweep, p, q, i, rotated = 1, order[3] = {0, 1, 2};
+    if (!tvg__all_finite(t, 9))
+        return 0;
+    memcpy(A, t, sizeof A);
+    for (sweep = 0; sweep < SVD3_SWEEPS && rotated; sweep++)
+        for (rotated = 0, p = 0; p < 2; p++)
+            for (q = p + 1; q < 3; q++) {
+                double al = 0, be = 0, ga = 0, ze, tn, c, sn;
+                for (i = 0; i < 3; i++) {
+                    al += A[3 * i + p] * A[3 * i + p];
+                    be += A[3 * i + q] * A[3 * i + q];
+                    ga += A[3 * i + p] * A[3 * i + q];
+                }
+                if (!(fabs(ga) > DBL_EPSILON * sqrt(al * be)))
+                    continue;
+                rotated = 1;
+                ze = (be - al) / (2 * ga);
+                tn = (ze >= 0 ? 1.0 : -1.0) / (fabs(ze) + sqrt(1 + ze * ze));
+                c = 1 / sqrt(1 + tn * tn);
+                sn = c * tn;
+                for (i = 0; i < 3; i++) {
+                    const double ap = A[3 * i + p], aq = A[3 * i + q];
+                    const double vp = V[3 * i + p], vq = V[3 * i + q];
+                    A[3 * i + p] = c * ap - sn * aq;
+                    A[3 * i + q] = sn * ap + c * aq;
+                    V[3 * i + p] = c * vp - sn * vq;
+                    V[3 * i + q] = sn * vp + c * vq;
+                }
+            }
+    for (p = 0; p < 3; p++)
+        n2[p] = A[p] * A[p] + A[3 + p] * A[3 + p] + A[6 + p] * A[6 + p];
+    for (p = 0; p < 2; p++) /* by decreasing norm */
+        for (q = p + 1; q < 3; q++)
+            if (n2[order[q]] > n2[order[p]]) {
+                const int tmp = order[p];
+                order[p] = order[q];
+                order[q] = tmp;
+            }
+    for (p = 0; p < 3; p++) {
+        s[p] = sqrt(n2[order[p]]);
+        for (i = 0; i < 3; i++)
+            vt[3 * p + i] = V[3 * i + order[p]];
+    }
+    return 1;
+}
+
 static int orth_from_theta(const double t[9], orth *o)
 {
     double s[3], vt[9];
-    int st = tvg__svd_small(t, 3, 3, s, vt), i, k;
-    if (st != TVG_OK)
-        return st;
+    int i, k;
+    if (!svd3(t, s, vt))
+        return TVG_ELAPACK;
     if (!(s[0] > 0))
         return TVG_ELAPACK;
     for (k = 0; k < 3; k++)
@@ -180,7 +237,7 @@ TVG__INLINE void lane_pair(tvg__vec x, tvg__vec w, tvg__vec kv, tvg__vec k2v, tv
 static double cost(const double *p1, const double *p2, const double *q, size_t n, double f0,
                    const double t[9], double *H, double g9[9])
 {
-    double J = 0, D1[9] = {0}, D2[9] = {0}, V[81], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
+    double J = 0, D1[9] = {0}, D2[9] = {0}, z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
 #if TVG__LANES == 2
     tvg__vec g01 = TVG__VDUP(0.0), g23 = TVG__VDUP(0.0), g45 = TVG__VDUP(0.0);
     tvg__vec g67 = TVG__VDUP(0.0);
@@ -268,10 +325,13 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
             D1[3 * i + j] = D1[3 * j + i];
             D2[3 * i + j] = D2[3 * j + i];
         }
-    tvg__v0_kron(D2, D1, V);
-    for (i = 0; i < 9; i++)
-        for (j = i; j < 9; j++)
-            H[9 * j + i] = H[9 * i + j] -= V[9 * i + j];
+    for (i = 0; i < 9; i++) /* H -= V0 of D2, D1 (tvg__v0_kron's entries, its zeros skipped) */
+        for (j = i; j < 9; j++) {
+            const int r = i / 3, c = i % 3, p = j / 3, l = j % 3;
+            const double v = (c == l && c < 2 ? D2[3 * r + p] : 0) +
+                             (r == p && r < 2 ? D1[3 * c + l] : 0);
+            H[9 * j + i] = H[9 * i + j] -= v;
+        }
     return J;
 }
 
@@ -310,38 +370,38 @@ static void project_normal(double B[NP][9], const double H[81], const double g[9
 /* x = -(A + lambda diag(A))^-1 b by Cholesky; 0 when the damped matrix is not positive definite. */
 static int damped_step(const double A[NP * NP], const double b[NP], double lambda, double x[NP])
 {
-    double L[NP * NP], dmax = 0;
+    double L[NP * NP], r[NP], dmax = 0;
     int i, j, k;
     for (i = 0; i < NP; i++)
         dmax = fmax(dmax, fabs(A[NP * i + i]));
     memcpy(L, A, sizeof L);
     for (i = 0; i < NP; i++)
         L[NP * i + i] += lambda * fmax(fabs(A[NP * i + i]), 1e-12 * dmax);
-    for (j = 0; j < NP; j++) {
+    for (j = 0; j < NP; j++) { /* with the pivots' reciprocals r: one division a column */
         double d = L[NP * j + j];
         for (k = 0; k < j; k++)
             d -= L[NP * j + k] * L[NP * j + k];
         if (!(d > 0))
             return 0;
-        L[NP * j + j] = sqrt(d);
+        r[j] = 1.0 / sqrt(d);
         for (i = j + 1; i < NP; i++) {
             double s = L[NP * i + j];
             for (k = 0; k < j; k++)
                 s -= L[NP * i + k] * L[NP * j + k];
-            L[NP * i + j] = s / L[NP * j + j];
+            L[NP * i + j] = s * r[j];
         }
     }
     for (i = 0; i < NP; i++) { /* L y = -b, then L^T x = y */
         double s = -b[i];
         for (k = 0; k < i; k++)
             s -= L[NP * i + k] * x[k];
-        x[i] = s / L[NP * i + i];
+        x[i] = s * r[i];
     }
     for (i = NP - 1; i >= 0; i--) {
         double s = x[i];
         for (k = i + 1; k < NP; k++)
             s -= L[NP * k + i] * x[k];
-        x[i] = s / L[NP * i + i];
+        x[i] = s * r[i];
     }
     return 1;
 }
