@@ -14,16 +14,15 @@
 
 #define N_MIN 8
 
-/* The point lists, then f0 from them when the options leave it to the data: first a check that
-   they are finite (with the largest f0 that keeps the coordinate limit representable), then the
-   limit for the f0 of the call. */
+/* The point lists, then f0 from them when the options leave it to the data, then the coordinate
+   limit for the f0 of the call: one pass over the points for the limit. A non-finite coordinate,
+   or one so large that its square overflows, gives tvg__auto_f0's fallback f0 = 1, at which the
+   limit refuses it, so no separate finiteness pass is needed before f0 is chosen. */
 static int points_and_f0(const double *p1, const double *p2, size_t n, tvg__fopt *o)
 {
-    int st;
     if (o->f0 == 0) {
-        st = tvg__check_points(p1, p2, n, N_MIN, DBL_MAX / TVG__MAX_COORD_F0);
-        if (st != TVG_OK)
-            return st;
+        if (!p1 || !p2 || n < N_MIN || n > TVG__MAX_POINTS)
+            return TVG_EINVAL;
         o->f0 = tvg__resolve_f0(0.0, p1, p2, n);
     }
     return tvg__check_points(p1, p2, n, N_MIN, o->f0);
