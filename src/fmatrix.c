@@ -10,6 +10,7 @@
 #include "fml.h"
 #include "fmoments.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 #include "spd9.h"
 #include "tvg.h"
@@ -23,6 +24,11 @@
 #define M_SINGULAR 1e-24
 #define GEN_MAX_STEPS 100
 #define GEN_TOL 1e-15
+/* Inverse iteration stops once a step moves the eigenvector by at most EIG_TOL; the 8-point
+   matrix's only serves as a start and for the determinacy test, which an error e in it changes
+   by e^2 relative (see eight_point_clear), so CLEAR_TOL suffices there. */
+#define EIG_TOL 1e-15
+#define CLEAR_TOL 1e-6
 
 int tvg__fundamental_method_ok(int m)
 {
@@ -82,10 +88,48 @@ int tvg__f_to_pixels(const double theta[9], double f0, double F[9])
 
 /* ---- the 8-point algorithm ------------------------------------------------------------------- */
 
-static void symmetrise_from_upper(double *A, int dim, double scale);
-
 /* Hartley's normalisation as OpenCV's FM_8POINT does it: the centroid c and the scale s that
    makes the mean (not RMS) distance from it sqrt(2). */
+static void hartley_scale(double d, size_t n, double *s)
+{
+    d /= (double)n;
+    *s = d > 0 ? sqrt(2.0) / d : 0;
+}
+
+#if TVG__LANES == 2
+#  if defined(__SSE2__)
+#    define tvg__vsqrt(v) ((tvg__vec)_mm_sqrt_pd(v))
+#  else
+static inline tvg__vec tvg__vsqrt(tvg__vec v)
+{
+    return tvg__vset(sqrt(TVG__LANE(v, 0)), sqrt(TVG__LANE(v, 1)));
+}
+#  endif
+/* Both images at once, image 1 in lane 0 and image 2 in lane 1: each lane's sums in the order of
+   the one-image loop, so the same values, with one vector square root a pair. */
+static void hartley2(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                     double c2[2], double *s2)
+{
+    tvg__vec mx = TVG__VDUP(0.0), my = TVG__VDUP(0.0), d = TVG__VDUP(0.0), cx, cy;
+    const tvg__vec nv = TVG__VDUP((double)n);
+    size_t i;
+    for (i = 0; i < n; i++) {
+        mx += tvg__vset(p1[2 * i], p2[2 * i]);
+        my += tvg__vset(p1[2 * i + 1], p2[2 * i + 1]);
+    }
+    cx = mx / nv;
+    cy = my / nv;
+    for (i = 0; i < n; i++) {
+        const tvg__vec dx = tvg__vset(p1[2 * i], p2[2 * i]) - cx;
+        const tvg__vec dy = tvg__vset(p1[2 * i + 1], p2[2 * i + 1]) - cy;
+        d += tvg__vsqrt(dx * dx + dy * dy); /* not hypot: OpenCV's rounding, and 5x faster */
+    }
+    c1[0] = TVG__LANE(cx, 0), c1[1] = TVG__LANE(cy, 0);
+    c2[0] = TVG__LANE(cx, 1), c2[1] = TVG__LANE(cy, 1);
+    hartley_scale(TVG__LANE(d, 0), n, s1);
+    hartley_scale(TVG__LANE(d, 1), n, s2);
+}
+#else
 static void hartley(const double *p, size_t n, double c[2], double *s)
 {
     double mx = 0, my = 0, d = 0;
@@ -100,32 +144,104 @@ static void hartley(const double *p, size_t n, double c[2], double *s)
         const double dx = p[2 * i] - c[0], dy = p[2 * i + 1] - c[1];
         d += sqrt(dx * dx + dy * dy); /* not hypot: OpenCV's rounding, and 5x faster */
     }
-    d /= (double)n;
-    *s = d > 0 ? sqrt(2.0) / d : 0;
+    hartley_scale(d, n, s);
+}
+
+static void hartley2(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
+                     double c2[2], double *s2)
+{
+    hartley2(p1, p2, n, c1, s1, c2, s2);
+}
+#endif
+
+/* ---- moment matrices by monomial ------------------------------------------------------------ */
+
+/* sum w xi xi^T for xi = u2 (x) u1, u = (x, y, 1), has only 36 distinct entries: xi_(ij) xi_(pq)
+   = (u2_i u2_p)(u1_j u1_q), a product of one degree-2 monomial (1, x, y, x^2, xy, y^2) of each
+   image. The passes accumulate the 6x6 table of those products, TVG__BLOCK pairs at a time so
+   that each sum is loaded and stored once per block, and expand it once. */
+#define NMONO 6
+static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_i u_p, 3 i + p */
+
+typedef struct mono_acc {
+    double S[NMONO * NMONO];
+    double m2[TVG__BLOCK * NMONO], m1[TVG__BLOCK * NMONO];
+    int nb;
+} mono_acc;
+
+static void mono_init(mono_acc *acc)
+{
+    memset(acc->S, 0, sizeof acc->S);
+    acc->nb = 0;
+}
+
+static void mono_flush(mono_acc *acc)
+{
+    const double *m2 = acc->m2, *m1 = acc->m1;
+    int i, j, b;
+    if (acc->nb == TVG__BLOCK)
+        for (i = 0; i < NMONO; i++) { /* row i += sum_b m2_b[i] m1_b, TVG__LANES at a time */
+            const tvg__vec c0 = TVG__VDUP(m2[i]), c1 = TVG__VDUP(m2[NMONO + i]);
+            const tvg__vec c2 = TVG__VDUP(m2[2 * NMONO + i]), c3 = TVG__VDUP(m2[3 * NMONO + i]);
+            for (j = 0; j + TVG__LANES <= NMONO; j += TVG__LANES) {
+                tvg__vec h, a0, a1, a2, a3;
+                memcpy(&h, acc->S + NMONO * i + j, sizeof h);
+                memcpy(&a0, m1 + j, sizeof a0);
+                memcpy(&a1, m1 + NMONO + j, sizeof a1);
+                memcpy(&a2, m1 + 2 * NMONO + j, sizeof a2);
+                memcpy(&a3, m1 + 3 * NMONO + j, sizeof a3);
+                h += c0 * a0 + c1 * a1 + c2 * a2 + c3 * a3;
+                memcpy(acc->S + NMONO * i + j, &h, sizeof h);
+            }
+            for (; j < NMONO; j++)
+                acc->S[NMONO * i + j] += m2[i] * m1[j] + m2[NMONO + i] * m1[NMONO + j] +
+                                         m2[2 * NMONO + i] * m1[2 * NMONO + j] +
+                                         m2[3 * NMONO + i] * m1[3 * NMONO + j];
+        }
+    else
+        for (b = 0; b < acc->nb; b++)
+            for (i = 0; i < NMONO; i++)
+                for (j = 0; j < NMONO; j++)
+                    acc->S[NMONO * i + j] += m2[NMONO * b + i] * m1[NMONO * b + j];
+    acc->nb = 0;
+}
+
+/* The pair (x1, y1), (x2, y2) with weight w. */
+static inline void mono_add(mono_acc *acc, double x1, double y1, double x2, double y2, double w)
+{
+    double *m2 = acc->m2 + NMONO * acc->nb, *m1 = acc->m1 + NMONO * acc->nb;
+    const double wx = w * x2, wy = w * y2;
+    m2[0] = w, m2[1] = wx, m2[2] = wy, m2[3] = wx * x2, m2[4] = wx * y2, m2[5] = wy * y2;
+    m1[0] = 1, m1[1] = x1, m1[2] = y1, m1[3] = x1 * x1, m1[4] = x1 * y1, m1[5] = y1 * y1;
+    if (++acc->nb == TVG__BLOCK)
+        mono_flush(acc);
+}
+
+/* A = scale sum w xi xi^T (full 9x9, exactly symmetric). */
+static void mono_expand(mono_acc *acc, double scale, double A[81])
+{
+    int i, j, p, q;
+    if (acc->nb > 0)
+        mono_flush(acc);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            for (p = 0; p < 3; p++)
+                for (q = 0; q < 3; q++)
+                    A[9 * (3 * i + j) + 3 * p + q] =
+                        acc->S[NMONO * MONO_OF[3 * i + p] + MONO_OF[3 * j + q]] * scale;
 }
 
 /* A = sum r r^T (full 9x9), r = u2 (x) u1 of the normalised points. */
 static void eight_point_moments(const double *p1, const double *p2, size_t n, const double c1[2],
                                 double s1, const double c2[2], double s2, double A[81])
 {
-    double r[TVG__BLOCK * 9];
+    mono_acc acc;
     size_t a;
-    int nb = 0;
-    memset(A, 0, 81 * sizeof *A);
-    for (a = 0; a < n; a++) {
-        const double x1 = (p1[2 * a] - c1[0]) * s1, y1 = (p1[2 * a + 1] - c1[1]) * s1;
-        const double x2 = (p2[2 * a] - c2[0]) * s2, y2 = (p2[2 * a + 1] - c2[1]) * s2;
-        double *q = r + 9 * nb;
-        q[0] = x2 * x1, q[1] = x2 * y1, q[2] = x2, q[3] = y2 * x1, q[4] = y2 * y1, q[5] = y2;
-        q[6] = x1, q[7] = y1, q[8] = 1;
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(A, r, r, nb);
-            nb = 0;
-        }
-    }
-    if (nb > 0)
-        tvg__add_products9(A, r, r, nb);
-    symmetrise_from_upper(A, 9, 1.0);
+    mono_init(&acc);
+    for (a = 0; a < n; a++)
+        mono_add(&acc, (p1[2 * a] - c1[0]) * s1, (p1[2 * a + 1] - c1[1]) * s1,
+                 (p2[2 * a] - c2[0]) * s2, (p2[2 * a + 1] - c2[1]) * s2, 1.0);
+    mono_expand(&acc, 1.0, A);
 }
 
 /* The eigen-decomposition of the 8-point matrix and the determinacy test on it. */
@@ -133,8 +249,7 @@ static void eight_point_moments(const double *p1, const double *p2, size_t n, co
 static int eight_point_matrix(const double *p1, const double *p2, size_t n, double c1[2],
                               double *s1, double c2[2], double *s2, double A[81])
 {
-    hartley(p1, n, c1, s1);
-    hartley(p2, n, c2, s2);
+    hartley2(p1, p2, n, c1, s1, c2, s2);
     if (!(*s1 > 0) || !(*s2 > 0) || !isfinite(*s1) || !isfinite(*s2))
         return TVG_EDEGENERATE; /* all points of an image coincide */
     eight_point_moments(p1, p2, n, c1, *s1, c2, *s2, A);
@@ -157,7 +272,7 @@ static int eight_point_clear(const double A[81], double planar, double z[9])
         z[i] = 1.0 / 3.0;
         c += A[10 * i];
     }
-    if (!tvg__spd9_smallest(A, L, z, &lambda))
+    if (!tvg__spd9_smallest(A, L, CLEAR_TOL, z, &lambda))
         return 0;
     tau = fmax(TVG__F_DETERMINED * c, planar * lambda);
     for (i = 0; i < 9; i++)
@@ -198,6 +313,35 @@ static int svd_truncate(double t[9])
         for (j = 0; j < 3; j++)
             t[3 * i + j] -= tv[i] * vt[6 + j];
     return TVG_OK;
+}
+
+/* svd_truncate for t of rank 2 to rounding without the SVD: t's cofactor matrix is then
+   s1 s2 u3 v3^T up to rounding, so its row of largest norm is v3 with the accuracy of the SVD's
+   (eps s1 / s2 either way). 0 where that row is not clearly nonzero (s2 small): the SVD then. */
+#define NULL_ROW_MIN 1e-6
+static int null_row_truncate(double t[9])
+{
+    double c[9], tv[3], best = 0, r;
+    int i, j, k = 0;
+    tvg__cofactor3(t, c);
+    for (i = 0; i < 3; i++) {
+        r = c[3 * i] * c[3 * i] + c[3 * i + 1] * c[3 * i + 1] + c[3 * i + 2] * c[3 * i + 2];
+        if (r > best) {
+            best = r;
+            k = i;
+        }
+    }
+    if (!(best >= NULL_ROW_MIN * NULL_ROW_MIN) || !isfinite(best))
+        return 0;
+    r = 1.0 / sqrt(best);
+    for (i = 0; i < 3; i++)
+        c[i] = c[3 * k + i] * r;
+    for (i = 0; i < 3; i++)
+        tv[i] = t[3 * i] * c[0] + t[3 * i + 1] * c[1] + t[3 * i + 2] * c[2];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] -= tv[i] * c[j];
+    return 1;
 }
 
 /* Pixel F by the 8-point algorithm: the smallest eigenvector of A, rank 2 by SVD truncation,
@@ -264,40 +408,6 @@ static int eight_point_start(const double *p1, const double *p2, size_t n, doubl
 
 /* ---- LS, Taubin, HyperLS in f0-normalised coordinates ---------------------------------------- */
 
-static void normalised_pair(const double *p1, const double *p2, size_t a, double f0, double u1[3],
-                            double u2[3], double xi[9])
-{
-    int i, j;
-    u1[0] = p1[2 * a] / f0;
-    u1[1] = p1[2 * a + 1] / f0;
-    u2[0] = p2[2 * a] / f0;
-    u2[1] = p2[2 * a + 1] / f0;
-    u1[2] = u2[2] = 1;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            xi[3 * i + j] = u2[i] * u1[j];
-}
-
-/* A += w v v^T on the upper triangle, A dim x dim: inline with a constant dim, so that the
-   compiler unrolls the accumulation of every pass over the points. */
-static inline void add_outer_upper(double *A, const double *v, double w, int dim)
-{
-    int i, j;
-    for (i = 0; i < dim; i++) {
-        const double wv = w * v[i];
-        for (j = i; j < dim; j++)
-            A[dim * i + j] += wv * v[j];
-    }
-}
-
-static void symmetrise_from_upper(double *A, int dim, double scale)
-{
-    int i, j;
-    for (i = 0; i < dim; i++)
-        for (j = i; j < dim; j++)
-            A[dim * j + i] = A[dim * i + j] *= scale;
-}
-
 void tvg__v0_kron(const double S2[9], const double S1[9], double V[81])
 {
     int i, j, k, l;
@@ -309,31 +419,23 @@ void tvg__v0_kron(const double S2[9], const double S1[9], double V[81])
                                                      (i == k && i < 2 ? S1[3 * j + l] : 0);
 }
 
-/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2. */
+/* M = (1/n) sum xi xi^T and the mean second moments S1, S2 of u1, u2 (M's entries at u2's or
+   u1's monomial 1). */
 static void first_moments(const double *p1, const double *p2, size_t n, double f0, double M[81],
                           double S1[9], double S2[9])
 {
-    double xi[TVG__BLOCK * 9];
+    mono_acc acc;
+    const double s = 1.0 / f0;
     size_t a;
-    int nb = 0;
-    memset(M, 0, 81 * sizeof *M);
-    memset(S1, 0, 9 * sizeof *S1);
-    memset(S2, 0, 9 * sizeof *S2);
-    for (a = 0; a < n; a++) {
-        double u1[3], u2[3];
-        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
-        add_outer_upper(S1, u1, 1, 3);
-        add_outer_upper(S2, u2, 1, 3);
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(M, xi, xi, nb);
-            nb = 0;
-        }
+    int i;
+    mono_init(&acc);
+    for (a = 0; a < n; a++)
+        mono_add(&acc, p1[2 * a] * s, p1[2 * a + 1] * s, p2[2 * a] * s, p2[2 * a + 1] * s, 1.0);
+    mono_expand(&acc, 1.0 / (double)n, M);
+    for (i = 0; i < 9; i++) {
+        S1[i] = M[9 * (6 + i / 3) + 6 + i % 3]; /* u2 = (.., .., 1) row block 2, column block 2 */
+        S2[i] = M[9 * (3 * (i / 3) + 2) + 3 * (i % 3) + 2];
     }
-    if (nb > 0)
-        tvg__add_products9(M, xi, xi, nb);
-    symmetrise_from_upper(M, 9, 1.0 / (double)n);
-    symmetrise_from_upper(S1, 3, 1.0 / (double)n);
-    symmetrise_from_upper(S2, 3, 1.0 / (double)n);
 }
 
 /* The 3x3 partial traces of G over the P factor: tr(G V0[xi]) = u2^T A2 u2 + u1^T A1 u1. */
@@ -348,6 +450,22 @@ static void partial_traces(const double G[81], double A2[9], double A1[9])
                 A1[3 * i + k] += G[9 * (3 * j + i) + 3 * j + k];
             }
         }
+}
+
+/* tvg__unit_norm of a 9-vector by one division and nine products (the iterations' steps). */
+static double unit9(double v[9])
+{
+    double s = 0, r;
+    int i;
+    for (i = 0; i < 9; i++)
+        s += v[i] * v[i];
+    s = sqrt(s);
+    if (!(s > 0) || !isfinite(s))
+        return 0;
+    r = 1.0 / s;
+    for (i = 0; i < 9; i++)
+        v[i] *= r;
+    return s;
 }
 
 /* N theta = mu M theta for the largest |mu| (Taubin, HyperLS: M theta = lambda N theta for the
@@ -382,7 +500,7 @@ static int power_generalised(const double N[81], const double w[9], const double
                     y[j] += Z[9 * i + j] * c[i];
             }
         }
-        if (tvg__unit_norm(y, 9) == 0)
+        if (unit9(y) == 0)
             return 0;
         for (i = 0; i < 9; i++)
             dot += y[i] * t[i];
@@ -409,7 +527,7 @@ static int moments_by_cholesky(const double M[81], const double start[9], int me
     if (!tvg__spd9_cholesky(M, L))
         return 0;
     memcpy(z, start, 9 * sizeof *z);
-    if (!tvg__spd9_smallest(M, L, z, &lambda))
+    if (!tvg__spd9_smallest(M, L, EIG_TOL, z, &lambda))
         return 0;
     for (i = 0; i < 9; i++)
         trace += M[10 * i];
@@ -464,7 +582,7 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
 /* ---- the optimal rank-2 correction ----------------------------------------------------------- */
 
 /* (theta, V0[xi] theta) = |P F u1|^2 + |P F^T u2|^2 for the 3x3 F of theta. */
-static double v0_form(const double t[9], const double u1[3], const double u2[3])
+static double v0_form(const double t[9], const double u1[2], const double u2[2])
 {
     const double a0 = t[0] * u1[0] + t[1] * u1[1] + t[2], a1 = t[3] * u1[0] + t[4] * u1[1] + t[5];
     const double b0 = t[0] * u2[0] + t[3] * u2[1] + t[6], b1 = t[1] * u2[0] + t[4] * u2[1] + t[7];
@@ -491,26 +609,18 @@ static void project_both(const double A[81], const double t[9], double B[81])
 void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, double f0,
                                  const double t[9], double Mw[81])
 {
-    double xi[TVG__BLOCK * 9], wxi[TVG__BLOCK * 9];
+    mono_acc acc;
+    const double s = 1.0 / f0;
     size_t a;
-    int nb = 0, i;
-    memset(Mw, 0, 81 * sizeof *Mw);
+    mono_init(&acc);
     for (a = 0; a < n; a++) {
-        double u1[3], u2[3], g;
-        normalised_pair(p1, p2, a, f0, u1, u2, xi + 9 * nb);
-        g = v0_form(t, u1, u2);
-        if (!(g > 0))
-            continue;
-        for (i = 0; i < 9; i++)
-            wxi[9 * nb + i] = xi[9 * nb + i] / g;
-        if (++nb == TVG__BLOCK) {
-            tvg__add_products9(Mw, wxi, xi, nb);
-            nb = 0;
-        }
+        const double u1[2] = {p1[2 * a] * s, p1[2 * a + 1] * s};
+        const double u2[2] = {p2[2 * a] * s, p2[2 * a + 1] * s};
+        const double g = v0_form(t, u1, u2);
+        if (g > 0)
+            mono_add(&acc, u1[0], u1[1], u2[0], u2[1], 1.0 / g);
     }
-    if (nb > 0)
-        tvg__add_products9(Mw, wxi, xi, nb);
-    symmetrise_from_upper(Mw, 9, 1.0 / (double)n);
+    mono_expand(&acc, 1.0 / (double)n, Mw);
 }
 
 /* G = (Mw)^-_8, *has_g = 0 when Mw's second smallest eigenvalue is not positive. The smallest
@@ -522,7 +632,7 @@ static int weighted_pinv(const double Mw[81], const double t[9], double G[81], i
     double L[81], z[9], lambda, w[9], Z[81];
     int st;
     memcpy(z, t, sizeof z);
-    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, z, &lambda) &&
+    if (tvg__spd9_cholesky(Mw, L) && tvg__spd9_smallest(Mw, L, EIG_TOL, z, &lambda) &&
         tvg__spd9_pinv_deflated(Mw, z, lambda, G)) {
         *has_g = 1;
         return TVG_OK;
@@ -542,7 +652,7 @@ static int weighted_pinv(const double Mw[81], const double t[9], double G[81], i
 static int rank2_correct(const double *p1, const double *p2, size_t n, double f0, double t[9])
 {
     double Mw[81], G[81], V[81], Vn[81];
-    int st, k, i, j, has_g;
+    int st, k, i, j, has_g, rank2 = 0;
     tvg__fundamental_weighted_m(p1, p2, n, f0, t, Mw);
     st = weighted_pinv(Mw, t, G, &has_g);
     if (st != TVG_OK)
@@ -560,19 +670,22 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
                 det3 += c[i] * t[i];
                 cVc += c[i] * s;
             }
-            if (fabs(det3) <= RANK2_DET_TOL || !(cVc > 0))
+            rank2 = fabs(det3) <= RANK2_DET_TOL;
+            if (rank2 || !(cVc > 0))
                 break;
             for (i = 0; i < 9; i++)
                 t[i] -= det3 * Vc[i] / (3 * cVc);
-            if (tvg__unit_norm(t, 9) == 0)
+            if (unit9(t) == 0)
                 return TVG_EDEGENERATE;
             project_both(V, t, Vn);
             memcpy(V, Vn, sizeof V);
         }
     }
-    st = svd_truncate(t);
-    if (st != TVG_OK)
-        return st;
+    if (!rank2 || !null_row_truncate(t)) {
+        st = svd_truncate(t);
+        if (st != TVG_OK)
+            return st;
+    }
     return tvg__unit_norm(t, 9) > 0 ? TVG_OK : TVG_EDEGENERATE;
 }
 
