@@ -466,17 +466,51 @@ int tvg__poly_roots(const double *a, int deg, double *re, double *im)
     return hessenberg_eigenvalues(&H, -1, re, im);
 }
 
+/* The scale of the roots as a power of 2, sigma ~ |a[k] / a[deg]|^(1 / (deg - k)) for the lowest
+   nonzero a[k] (the geometric mean of the roots other than those at 0), and b[j] = a[j] sigma^j,
+   whose roots are those of a divided by sigma, exactly (powers of 2) unless b over- or
+   underflows: then sigma = 1 and b = a. In forward motion near the epipoles the sextic's roots
+   lie between 1e-3 and 1 and its coefficients span ten orders of magnitude; the Sturm chain's
+   error bound, relative to the largest coefficient, then exceeded the small remainders that the
+   two close complex pairs leave, and no count was certified (0 of 100 000 points of the bench's
+   fwd-near scene, all of them after scaling). */
+static double root_scaled(const double *a, int deg, double *b)
+{
+    int k = 0, j, e;
+    double sigma, sk = 1;
+    while (k < deg && a[k] == 0)
+        k++;
+    for (j = 0; j <= deg; j++)
+        b[j] = a[j];
+    if (k == deg)
+        return 1;
+    e = (ilogb(a[k]) - ilogb(a[deg])) / (deg - k);
+    if (e > 256 || e < -256)
+        return 1;
+    sigma = ldexp(1.0, e);
+    for (j = 0; j <= deg; j++, sk *= sigma) {
+        b[j] = a[j] * sk;
+        if (!isfinite(b[j]) || (a[j] != 0 && !(fabs(b[j]) >= DBL_MIN))) {
+            for (j = 0; j <= deg; j++)
+                b[j] = a[j];
+            return 1;
+        }
+    }
+    return sigma;
+}
+
 int tvg__poly_real_roots(const double *a, int deg, double *t, int *count)
 {
     hessenberg H;
-    double re[N_MAX], im[N_MAX];
+    double re[N_MAX], im[N_MAX], b[N_MAX + 1], sigma;
     int want = -1, st, k, real = 0;
     *count = 0;
     if (deg < 1 || deg > N_MAX || !tvg__all_finite(a, (size_t)deg + 1) || a[deg] == 0)
         return TVG_EINVAL;
-    if (!companion(a, deg, &H))
+    sigma = root_scaled(a, deg, b);
+    if (!companion(b, deg, &H))
         return TVG_EINVAL;
-    if (!sturm_real_count(a, deg, &want))
+    if (!sturm_real_count(b, deg, &want))
         want = -1;
     balance(&H);
     st = hessenberg_eigenvalues(&H, want, re, im);
@@ -488,6 +522,6 @@ int tvg__poly_real_roots(const double *a, int deg, double *t, int *count)
         real += im[k] == 0;
     for (k = 0; k < deg; k++)
         if (want < 0 || real != want || im[k] == 0)
-            t[(*count)++] = re[k];
+            t[(*count)++] = re[k] * sigma;
     return TVG_OK;
 }
