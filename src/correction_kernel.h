@@ -7,12 +7,14 @@
    and SLOW_PASSES. No FMA: every instance rounds the same operations in the same order, so that
    the results are bit-identical whichever runs. */
 
-/* Points per group: SLOTS (the includer's KSLOTS) independent vector chains of TVG__LANES points.
-   A pass is a chain of dependent operations (2x2 products, a dot product, a division), so one
-   point alone leaves the processor mostly waiting; interleaving several keeps it busy, but every
-   lane of a group waits for its slowest. */
+/* Groups of TVG__LANES points. A pass is a chain of dependent operations (2x2 products, a dot
+   product, a division), so one group alone leaves the processor mostly waiting; SLOTS (the
+   includer's KSLOTS) groups are in flight at once, each with its own points and its own pass
+   count, and a group that has converged is written and replaced by the next at once. Every lane
+   of a group waits for its slowest, but no group waits for another: in forward motion near the
+   epipoles at sigma 2 px (7.2 passes per point on average) the slowest of 8 points took 10.6
+   passes, of 4 points 9.4. */
 #define SLOTS KSLOTS
-#define GROUP (SLOTS * TVG__LANES)
 
 /* The data enter a pass only through their epipolar lines and residual, evaluated once per point
    (load_slot): with t the displacements (x - corrected point, zero third component), F2 the
@@ -24,11 +26,15 @@
    t1 = c (F^T h2)_{1,2}, t2 = c (F h1)_{1,2} with c = num / den, and expanding h2^T F h1 the same
    way gives num - c den = 0: the limit is on the constraint, to the rounding of r0 and t. */
 typedef struct {
-    tvg__vec l1[SLOTS][2], l2[SLOTS][2], r0[SLOTS];
-    tvg__vec lim2[SLOTS]; /* squared step below which a lane may stop: tolerance or rounding */
-    tvg__vec t[SLOTS][4]; /* displacements t1, t2 (normalised) */
-    size_t first;         /* the index of the group's first point */
-    int count;            /* its points; spare lanes repeat the last */
+    tvg__vec l1[2], l2[2], r0;
+    tvg__vec lim2;         /* squared step below which a lane may stop: tolerance or rounding */
+    tvg__vec t[4];         /* displacements t1, t2 (normalised) */
+    tvg__vec prev;         /* the previous squared step */
+    tvg__vec npass;        /* passes until converged */
+    tvg__mask done, exact; /* converged (or finished by the sextic); finished by the sextic */
+    size_t first;          /* the index of the group's first point */
+    int count;             /* its points; spare lanes repeat the last */
+    int it;                /* passes done */
 } KFN(group);
 
 /* A move below ~1e-17 (normalised) is rounding, not geometry: at both epipoles num and den
@@ -94,84 +100,75 @@ TVG__INLINE tvg__vec KFN(vmax)(tvg__vec a, tvg__vec b)
     return TVG__BLEND(TVG__LT(b, a), a, b);
 }
 
-/* Slot j's lines and residual from its data x (x1, y1, x2, y2, normalised), t = 0, and its
-   stopping threshold: tol2, or the squared step that is rounding of the coordinates (16 units in
-   the last place of |x|) if larger, so that tol = 0 iterates to rounding and stops there. */
-static void KFN(load_slot)(const tvg__epipolar *ep, const tvg__vec x[4], double tol2,
-                           KFN(group) * g, int j)
+/* Lines and residual of the group's points from their data x (x1, y1, x2, y2, normalised), t = 0,
+   and the stopping threshold: tol2, or the squared step that is rounding of the coordinates (16
+   units in the last place of |x|) if larger, so that tol = 0 iterates to rounding and stops
+   there. */
+static void KFN(load_lines)(const tvg__epipolar *ep, const tvg__vec x[4], double tol2,
+                            KFN(group) * g)
 {
     const double *F = ep->F, ulp2 = 256 * DBL_EPSILON * DBL_EPSILON;
     tvg__vec a[3], b[3], f2;
     KFN(epipole_shifted)(x[0], x[1], ep->e1f, ep->e1_finite, a);
     KFN(epipole_shifted)(x[2], x[3], ep->e2f, ep->e2_finite, b);
-    g->l2[j][0] = F[0] * a[0] + F[1] * a[1] + F[2] * a[2];
-    g->l2[j][1] = F[3] * a[0] + F[4] * a[1] + F[5] * a[2];
+    g->l2[0] = F[0] * a[0] + F[1] * a[1] + F[2] * a[2];
+    g->l2[1] = F[3] * a[0] + F[4] * a[1] + F[5] * a[2];
     f2 = F[6] * a[0] + F[7] * a[1] + F[8] * a[2];
-    g->l1[j][0] = F[0] * b[0] + F[3] * b[1] + F[6] * b[2];
-    g->l1[j][1] = F[1] * b[0] + F[4] * b[1] + F[7] * b[2];
+    g->l1[0] = F[0] * b[0] + F[3] * b[1] + F[6] * b[2];
+    g->l1[1] = F[1] * b[0] + F[4] * b[1] + F[7] * b[2];
     /* (x2 - s2)^T F (x1 - s1) = x2^T F x1 for shifts s that are epipoles or 0 */
-    g->r0[j] = b[0] * g->l2[j][0] + b[1] * g->l2[j][1] + b[2] * f2;
-    g->lim2[j] = KFN(vmax)(ulp2 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] + 2),
-                           TVG__VDUP(tol2));
-    g->t[j][0] = g->t[j][1] = g->t[j][2] = g->t[j][3] = TVG__VDUP(0.0);
+    g->r0 = b[0] * g->l2[0] + b[1] * g->l2[1] + b[2] * f2;
+    g->lim2 = KFN(vmax)(ulp2 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] + 2),
+                        TVG__VDUP(tol2));
+    g->t[0] = g->t[1] = g->t[2] = g->t[3] = TVG__VDUP(0.0);
 }
 
-/* The points first .. first + count - 1 into g (normalised); a short last group repeats its last
-   point in the spare lanes. */
+/* The points first .. first + count - 1 into g (normalised), no pass done; a short group repeats
+   its last point in the spare lanes. */
 static void KFN(load_group)(const tvg__correction *c, size_t first, int count, double tol2,
                             KFN(group) * g)
 {
     const double s = 1.0 / c->o.f0, *p1 = c->p1, *p2 = c->p2;
-    int j;
+    size_t a[TVG__LANES]; /* the lanes' points */
+    tvg__vec x[4];
+    int l;
     g->first = first;
     g->count = count;
-    for (j = 0; j < SLOTS; j++) {
-        size_t a[TVG__LANES]; /* the lanes' points */
-        tvg__vec x[4];
-        int l;
-        for (l = 0; l < TVG__LANES; l++) {
-            const int k = j * TVG__LANES + l;
-            a[l] = first + (size_t)(k < count ? k : count - 1);
-        }
-        /* straight from the data: lanes stored one by one and read back whole would stall on
-           store forwarding */
-        x[0] = TVG__GATHER(p1, a, 0) * s;
-        x[1] = TVG__GATHER(p1, a, 1) * s;
-        x[2] = TVG__GATHER(p2, a, 0) * s;
-        x[3] = TVG__GATHER(p2, a, 1) * s;
-        KFN(load_slot)(&c->ep, x, tol2, g, j);
-    }
+    for (l = 0; l < TVG__LANES; l++)
+        a[l] = first + (size_t)(l < count ? l : count - 1);
+    /* straight from the data: lanes stored one by one and read back whole would stall on store
+       forwarding */
+    x[0] = TVG__GATHER(p1, a, 0) * s;
+    x[1] = TVG__GATHER(p1, a, 1) * s;
+    x[2] = TVG__GATHER(p2, a, 0) * s;
+    x[3] = TVG__GATHER(p2, a, 1) * s;
+    KFN(load_lines)(&c->ep, x, tol2, g);
+    g->prev = TVG__VDUP(HUGE_VAL);
+    g->npass = TVG__VDUP(0.0);
+    g->done = g->exact = TVG__LT(TVG__VDUP(1.0), TVG__VDUP(0.0)); /* all clear */
+    g->it = 0;
 }
-
-/* Per-lane state of a group after its passes. */
-typedef struct {
-    tvg__mask done[SLOTS];  /* converged (or finished by the sextic) */
-    tvg__mask exact[SLOTS]; /* finished by the sextic */
-    tvg__vec npass[SLOTS];  /* passes until converged */
-} KFN(group_state);
 
 static size_t KFN(lane_point)(const KFN(group) * g, int k)
 {
     return g->first + (size_t)(k < g->count ? k : g->count - 1);
 }
 
-/* Lane k of a slow point finished by the sextic: its displacements from the sextic's corrected
+/* Lane l of a slow point finished by the sextic: its displacements from the sextic's corrected
    points (normalised), 1 on success. */
-static int KFN(lane_sextic)(const tvg__correction *c, KFN(group) * g, int k)
+static int KFN(lane_sextic)(const tvg__correction *c, KFN(group) * g, int l)
 {
     const double s = 1.0 / c->o.f0;
-    const size_t a = KFN(lane_point)(g, k);
+    const size_t a = KFN(lane_point)(g, l);
     const double x1[2] = {c->p1[2 * a] * s, c->p1[2 * a + 1] * s};
     const double x2[2] = {c->p2[2 * a] * s, c->p2[2 * a + 1] * s};
     double q1[2], q2[2];
-    tvg__vec *t = g->t[k / TVG__LANES];
-    const int l = k % TVG__LANES;
     if (tvg__hartley_sturm(&c->ep, x1, x2, q1, q2) != TVG_OK)
         return 0;
-    TVG__LANE(t[0], l) = x1[0] - q1[0];
-    TVG__LANE(t[1], l) = x1[1] - q1[1];
-    TVG__LANE(t[2], l) = x2[0] - q2[0];
-    TVG__LANE(t[3], l) = x2[1] - q2[1];
+    TVG__LANE(g->t[0], l) = x1[0] - q1[0];
+    TVG__LANE(g->t[1], l) = x1[1] - q1[1];
+    TVG__LANE(g->t[2], l) = x2[0] - q2[0];
+    TVG__LANE(g->t[3], l) = x2[1] - q2[1];
     return 1;
 }
 
@@ -179,99 +176,80 @@ static int KFN(lane_sextic)(const tvg__correction *c, KFN(group) * g, int k)
    from them moves them onto it (a pass ends on the constraint linearised where it starts, which
    is exact to second order in the sextic's error) and keeps them at the minimum (a fixed point
    there). Only the lanes in m change. */
-static void KFN(polish_lanes)(const double *F, KFN(group) * g, int j, tvg__mask m)
+static void KFN(polish_lanes)(const double *F, KFN(group) * g, tvg__mask m)
 {
     tvg__vec t[4];
     int i;
-    memcpy(t, g->t[j], sizeof t);
-    KFN(correction_pass)(F, g->l1[j], g->l2[j], g->r0[j], t);
+    memcpy(t, g->t, sizeof t);
+    KFN(correction_pass)(F, g->l1, g->l2, g->r0, t);
     for (i = 0; i < 4; i++)
-        g->t[j][i] = TVG__BLEND(m, t[i], g->t[j][i]);
+        g->t[i] = TVG__BLEND(m, t[i], g->t[i]);
 }
 
-/* OPTIMAL for the lanes of g: iterate until every lane has converged, with one test for the
-   whole group per pass. A lane that has converged passes on with the others but keeps its
+/* One OPTIMAL pass of g; returns 1 when the group is finished (every lane converged, or the
+   iteration limit). A lane that has converged passes on with the others but keeps its
    displacements: each point's result is then its own, whatever its neighbours in the group (and
    so whatever the lane count). */
-static void KFN(optimal_group)(const tvg__correction *c, KFN(group) * g, KFN(group_state) * st)
+static int KFN(optimal_pass)(const tvg__correction *c, KFN(group) * g)
 {
     const double *F = c->ep.F;
-    const int max_iter = c->o.max_iter;
-    tvg__vec prev[SLOTS]; /* the previous squared step */
-    int it, j, k, any_exact = 0;
-    for (j = 0; j < SLOTS; j++) {
-        prev[j] = TVG__VDUP(HUGE_VAL);
-        st->npass[j] = TVG__VDUP(0.0);
-        st->done[j] = st->exact[j] = TVG__LT(TVG__VDUP(1.0), TVG__VDUP(0.0)); /* all clear */
-    }
-    for (it = 1; it <= max_iter; it++) {
-        tvg__mask all = st->done[0];
-        for (j = 0; j < SLOTS; j++) {
-            const tvg__vec o0 = g->t[j][0], o1 = g->t[j][1], o2 = g->t[j][2], o3 = g->t[j][3];
-            tvg__vec step2, d0, d1, d2, d3;
-            if (it == 1)
-                KFN(first_pass)(g->l1[j], g->l2[j], g->r0[j], g->t[j]);
-            else
-                KFN(correction_pass)(F, g->l1[j], g->l2[j], g->r0[j], g->t[j]);
-            g->t[j][0] = TVG__BLEND(st->done[j], o0, g->t[j][0]);
-            g->t[j][1] = TVG__BLEND(st->done[j], o1, g->t[j][1]);
-            g->t[j][2] = TVG__BLEND(st->done[j], o2, g->t[j][2]);
-            g->t[j][3] = TVG__BLEND(st->done[j], o3, g->t[j][3]);
-            d0 = g->t[j][0] - o0;
-            d1 = g->t[j][1] - o1;
-            d2 = g->t[j][2] - o2;
-            d3 = g->t[j][3] - o3;
-            step2 = d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
-            st->npass[j] += TVG__SELECT(TVG__NOT(st->done[j]), TVG__VDUP(1.0));
-            /* The convergence is linear: with rate r = step / prev the points are still about
-               step r / (1 - r) from the limit, which in a flat minimum (r near 1) is far more
-               than the step. A lane stops when the step is below its limit and, with r < 1/2 (so
-               that r / (1 - r) < 2 r), 2 r step is too; squared, so that no root is needed. */
-            st->done[j] |= TVG__LT(step2, g->lim2[j]) &
-                           (TVG__EQ(step2, TVG__VDUP(0.0)) |
-                            (TVG__LT(4 * step2, prev[j]) &
-                             TVG__LT(4 * step2 * step2, g->lim2[j] * prev[j])));
-            prev[j] = step2;
-            all &= st->done[j];
-        }
-        if (TVG__MASK_ALL(all))
-            break;
-        if (it == SLOW_PASSES)
-            for (k = 0; k < GROUP; k++) {
-                const int jj = k / TVG__LANES, l = k % TVG__LANES;
-                if (!TVG__LANE(st->done[jj], l) && KFN(lane_sextic)(c, g, k)) {
-                    TVG__MASK_SET(st->exact[jj], l);
-                    TVG__MASK_SET(st->done[jj], l);
-                    TVG__LANE(st->npass[jj], l) = SLOW_PASSES;
-                    any_exact = 1;
-                }
+    const tvg__vec o0 = g->t[0], o1 = g->t[1], o2 = g->t[2], o3 = g->t[3];
+    tvg__vec step2, d0, d1, d2, d3;
+    int l, any_exact = 0;
+    if (++g->it == 1)
+        KFN(first_pass)(g->l1, g->l2, g->r0, g->t);
+    else
+        KFN(correction_pass)(F, g->l1, g->l2, g->r0, g->t);
+    g->t[0] = TVG__BLEND(g->done, o0, g->t[0]);
+    g->t[1] = TVG__BLEND(g->done, o1, g->t[1]);
+    g->t[2] = TVG__BLEND(g->done, o2, g->t[2]);
+    g->t[3] = TVG__BLEND(g->done, o3, g->t[3]);
+    d0 = g->t[0] - o0;
+    d1 = g->t[1] - o1;
+    d2 = g->t[2] - o2;
+    d3 = g->t[3] - o3;
+    step2 = d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
+    g->npass += TVG__SELECT(TVG__NOT(g->done), TVG__VDUP(1.0));
+    /* The convergence is linear: with rate r = step / prev the points are still about
+       step r / (1 - r) from the limit, which in a flat minimum (r near 1) is far more than the
+       step. A lane stops when the step is below its limit and, with r < 1/2 (so that
+       r / (1 - r) < 2 r), 2 r step is too; squared, so that no root is needed. */
+    g->done |= TVG__LT(step2, g->lim2) &
+               (TVG__EQ(step2, TVG__VDUP(0.0)) |
+                (TVG__LT(4 * step2, g->prev) & TVG__LT(4 * step2 * step2, g->lim2 * g->prev)));
+    g->prev = step2;
+    if (TVG__MASK_ALL(g->done))
+        return 1;
+    if (g->it == SLOW_PASSES) {
+        for (l = 0; l < TVG__LANES; l++)
+            if (!TVG__LANE(g->done, l) && KFN(lane_sextic)(c, g, l)) {
+                TVG__MASK_SET(g->exact, l);
+                TVG__MASK_SET(g->done, l);
+                TVG__LANE(g->npass, l) = SLOW_PASSES;
+                any_exact = 1;
             }
+        if (any_exact)
+            KFN(polish_lanes)(F, g, g->exact);
+        if (TVG__MASK_ALL(g->done))
+            return 1;
     }
-    if (any_exact)
-        for (j = 0; j < SLOTS; j++)
-            if (TVG__MASK_ANY(st->exact[j]))
-                KFN(polish_lanes)(F, g, j, st->exact[j]);
+    return g->it >= c->o.max_iter;
 }
 
-static void KFN(first_order_group)(KFN(group) * g, KFN(group_state) * st)
+static void KFN(first_order_pass)(KFN(group) * g)
 {
-    int j;
-    for (j = 0; j < SLOTS; j++) {
-        KFN(first_pass)(g->l1[j], g->l2[j], g->r0[j], g->t[j]);
-        st->npass[j] = TVG__VDUP(1.0);
-        st->exact[j] = TVG__LT(TVG__VDUP(1.0), TVG__VDUP(0.0));
-        st->done[j] = TVG__NOT(st->exact[j]);
-    }
+    KFN(first_pass)(g->l1, g->l2, g->r0, g->t);
+    g->npass = TVG__VDUP(1.0);
+    g->exact = TVG__LT(TVG__VDUP(1.0), TVG__VDUP(0.0));
+    g->done = TVG__NOT(g->exact);
 }
 
-/* Lane k's corrected points q = p - f0 t, in pixels from the exact data, and its squared
+/* Lane l's corrected points q = p - f0 t, in pixels from the exact data, and its squared
    displacement. */
-static void KFN(lane_result)(const tvg__correction *c, const KFN(group) * g,
-                             const KFN(group_state) * st, int k, lane_out *o)
+static void KFN(lane_result)(const tvg__correction *c, const KFN(group) * g, int l, lane_out *o)
 {
-    const int j = k / TVG__LANES, l = k % TVG__LANES;
-    const tvg__vec *t = g->t[j];
-    const size_t a = KFN(lane_point)(g, k);
+    const tvg__vec *t = g->t;
+    const size_t a = KFN(lane_point)(g, l);
     const double f0 = c->o.f0;
     const double t1x = TVG__LANE(t[0], l), t1y = TVG__LANE(t[1], l);
     const double t2x = TVG__LANE(t[2], l), t2y = TVG__LANE(t[3], l);
@@ -280,41 +258,44 @@ static void KFN(lane_result)(const tvg__correction *c, const KFN(group) * g,
     o->q2[0] = c->p2[2 * a] - f0 * t2x;
     o->q2[1] = c->p2[2 * a + 1] - f0 * t2y;
     o->sq_err = f0 * f0 * (t1x * t1x + t1y * t1y + t2x * t2x + t2y * t2y);
-    o->status = TVG__LANE(st->done[j], l) ? TVG_OK : TVG_ENOCONVERGE;
-    o->passes = (int)TVG__LANE(st->npass[j], l);
-    o->exact = TVG__LANE(st->exact[j], l) != 0;
+    o->status = TVG__LANE(g->done, l) ? TVG_OK : TVG_ENOCONVERGE;
+    o->passes = (int)TVG__LANE(g->npass, l);
+    o->exact = TVG__LANE(g->exact, l) != 0;
 }
 
 /* 1 when every lane of a full group converged to finite displacements: then the group is
-   written whole (write_group_fast), else point by point. */
-static int KFN(group_regular)(const KFN(group) * g, const KFN(group_state) * st)
+   written whole (write_group), else point by point. */
+static int KFN(group_regular)(const KFN(group) * g)
 {
-    tvg__mask ok;
-    int j, i;
-    if (g->count != GROUP)
+    tvg__mask ok = g->done;
+    int i;
+    if (g->count != TVG__LANES)
         return 0;
-    ok = st->done[0];
-    for (j = 0; j < SLOTS; j++) {
-        ok &= st->done[j];
-        for (i = 0; i < 4; i++)
-            ok &= TVG__EQ(g->t[j][i] * 0.0, TVG__VDUP(0.0)); /* NaN for NaN and +-Inf */
-    }
+    for (i = 0; i < 4; i++)
+        ok &= TVG__EQ(g->t[i] * 0.0, TVG__VDUP(0.0)); /* NaN for NaN and +-Inf */
     return TVG__MASK_ALL(ok);
 }
 
-/* A full group whose points all converged, written whole. */
-static void KFN(write_group)(const tvg__correction *c, const KFN(group) * g,
-                             const KFN(group_state) * st, double *q1, double *q2, double *sq_err,
-                             int *point_status, tvg__point_stats *stats)
+/* The group's points written. */
+static void KFN(write_group)(const tvg__correction *c, const KFN(group) * g, double *q1, double *q2,
+                             double *sq_err, int *point_status, tvg__point_stats *stats)
 {
     const double f0 = c->o.f0, *p1 = c->p1, *p2 = c->p2;
-    int j, l;
-    for (j = 0; j < SLOTS; j++) {
-        const tvg__vec *t = g->t[j];
+    const tvg__vec *t = g->t;
+    int l;
+    if (!KFN(group_regular)(g)) {
+        for (l = 0; l < g->count; l++) {
+            lane_out out;
+            KFN(lane_result)(c, g, l, &out);
+            write_point(c, g->first + (size_t)l, &out, q1, q2, sq_err, point_status, stats);
+        }
+        return;
+    }
+    {
         const tvg__vec e = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2] + t[3] * t[3]) * (f0 * f0);
         for (l = 0; l < TVG__LANES; l++) {
-            const size_t a = g->first + (size_t)(j * TVG__LANES + l);
-            const int n = (int)TVG__LANE(st->npass[j], l);
+            const size_t a = g->first + (size_t)l;
+            const int n = (int)TVG__LANE(g->npass, l);
             q1[2 * a] = p1[2 * a] - f0 * TVG__LANE(t[0], l);
             q1[2 * a + 1] = p1[2 * a + 1] - f0 * TVG__LANE(t[1], l);
             q2[2 * a] = p2[2 * a] - f0 * TVG__LANE(t[2], l);
@@ -325,39 +306,53 @@ static void KFN(write_group)(const tvg__correction *c, const KFN(group) * g,
                 point_status[a] = TVG_OK;
             if (n > stats->max_passes)
                 stats->max_passes = n;
-            stats->n_exact += TVG__LANE(st->exact[j], l) != 0;
+            stats->n_exact += TVG__LANE(g->exact, l) != 0;
         }
     }
 }
 
-/* OPTIMAL or FIRST_ORDER for the points first .. first + n - 1. */
+/* OPTIMAL or FIRST_ORDER for the points first .. first + n - 1, SLOTS groups in flight. */
 static void KFN(correct_points)(const tvg__correction *c, size_t first, size_t n, double *q1,
                                 double *q2, double *sq_err, int *point_status,
                                 tvg__point_stats *stats)
 {
-    const double tol = c->o.tol / c->o.f0;
-    size_t i;
-    int k;
-    for (i = first; i < first + n; i += GROUP) {
-        const int count = first + n - i < GROUP ? (int)(first + n - i) : GROUP;
-        lane_out out[GROUP];
-        KFN(group) g;
-        KFN(group_state) st;
-        KFN(load_group)(c, i, count, tol * tol, &g);
-        if (c->method == TVG_CORRECT_FIRST_ORDER)
-            KFN(first_order_group)(&g, &st);
-        else
-            KFN(optimal_group)(c, &g, &st);
-        if (KFN(group_regular)(&g, &st)) {
-            KFN(write_group)(c, &g, &st, q1, q2, sq_err, point_status, stats);
-            continue;
+    const double tol = c->o.tol / c->o.f0, tol2 = tol * tol;
+    const size_t end = first + n;
+    KFN(group) g[SLOTS];
+    int live[SLOTS], j, any = 1;
+    size_t next = first;
+    for (j = 0; j < SLOTS; j++) {
+        live[j] = next < end;
+        if (live[j]) {
+            const int count = end - next < TVG__LANES ? (int)(end - next) : TVG__LANES;
+            KFN(load_group)(c, next, count, tol2, &g[j]);
+            next += (size_t)count;
         }
-        for (k = 0; k < count; k++) {
-            KFN(lane_result)(c, &g, &st, k, &out[k]);
-            write_point(c, i + (size_t)k, &out[k], q1, q2, sq_err, point_status, stats);
+    }
+    while (any) {
+        any = 0;
+        for (j = 0; j < SLOTS; j++) {
+            int finished;
+            if (!live[j])
+                continue;
+            if (c->method == TVG_CORRECT_FIRST_ORDER) {
+                KFN(first_order_pass)(&g[j]);
+                finished = 1;
+            } else {
+                finished = KFN(optimal_pass)(c, &g[j]);
+            }
+            if (finished) {
+                KFN(write_group)(c, &g[j], q1, q2, sq_err, point_status, stats);
+                live[j] = next < end;
+                if (live[j]) {
+                    const int count = end - next < TVG__LANES ? (int)(end - next) : TVG__LANES;
+                    KFN(load_group)(c, next, count, tol2, &g[j]);
+                    next += (size_t)count;
+                }
+            }
+            any |= live[j];
         }
     }
 }
 
 #undef SLOTS
-#undef GROUP
