@@ -380,7 +380,7 @@ static void sturm_normalise(double *p, int d, double *err)
     double m = 0;
     int j;
     for (j = 0; j <= d; j++)
-        m = fmax(m, fabs(p[j]));
+        m = fabs(p[j]) > m ? fabs(p[j]) : m; /* not fmax: a library call per coefficient */
     m = 1 / m;
     for (j = 0; j <= d; j++)
         p[j] *= m;
@@ -441,7 +441,7 @@ static int sturm_real_count(const double *a, int deg, int *count)
         {
             double m = 0;
             for (j = 0; j < dq; j++)
-                m = fmax(m, fabs(q[j]));
+                m = fabs(q[j]) > m ? fabs(q[j]) : m;
             if (!(m > STURM_MARGIN * er))
                 return 0; /* the remainder is rounding: a (nearly) common root of p and p' */
         }
