@@ -353,8 +353,25 @@ START_TEST(test_real_roots_are_all_found)
     /* a double root: the Sturm chain is degenerate, so all real parts come back */
     static const root dbl[5] = {{1, 0}, {1, 0}, {-2, 0}, {3, 0}, {0, 1}};
     static const root none[3] = {{0.5, 1}, {0.5, 1.01}, {-2, 0.25}};
+    /* forward motion near the epipoles (a sextic of the bench's fwd-near scene): roots from 1e-3
+       to 0.4 and two close complex pairs near +-0.03i, coefficients over ten decades; the count
+       is certified only on the root-scaled polynomial. Also scaled by 2^-40 and 2^40. */
+    static const root near_epi[4] = {{-0.38101, 0},
+                                     {0.00140477, 0},
+                                     {-0.000876411, 0.0302602},
+                                     {-0.000570883, 0.0286897}};
+    root scaled[4];
     double a[7], t[6];
-    int n = -1;
+    int n = -1, k, e;
+    check_real_candidates(near_epi, 4, 1e-10, 1, "near-epipole shape");
+    for (e = -40; e <= 40; e += 80) {
+        for (k = 0; k < 4; k++) {
+            scaled[k].re = ldexp(near_epi[k].re, e);
+            scaled[k].im = ldexp(near_epi[k].im, e);
+        }
+        /* 1e-7 relative: the unscaled 1e-10 absolute for the root at 1.4e-3 */
+        check_real_candidates(scaled, 4, 1e-7, 1, "near-epipole shape, scaled");
+    }
     check_real_candidates(fwd, 4, 1e-10, 1, "forward shape");
     check_real_candidates(lat, 4, 1e-10, 0, "lateral shape"); /* its real roots converge last */
     check_real_candidates(six, 6, 1e-10, 1, "six real roots");
