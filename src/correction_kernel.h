@@ -3,7 +3,7 @@
    count and included by correction.c once per instruction set: SSE2 (2 lanes, every x86-64) and,
    where the compiler can target it, AVX2 (4 lanes, chosen at run time). The includer defines
    tvg__vec, tvg__mask, TVG__LANES and the TVG__ lane operations of simd.h (with TVG__GATHER),
-   KSLOTS (slots per group), KFN(name) for the names of this instance, and lane_out, write_point
+   KSLOTS (groups in flight), KFN(name) for the names of this instance, and lane_out, write_point
    and SLOW_PASSES. No FMA: every instance rounds the same operations in the same order, so that
    the results are bit-identical whichever runs. */
 
@@ -17,7 +17,7 @@
 #define SLOTS KSLOTS
 
 /* The data enter a pass only through their epipolar lines and residual, evaluated once per point
-   (load_slot): with t the displacements (x - corrected point, zero third component), F2 the
+   (load_lines): with t the displacements (x - corrected point, zero third component), F2 the
    upper-left 2x2 block of F, l2 = (F x1)_{1,2}, l1 = (F^T x2)_{1,2} and r0 = x2^T F x1,
      (F h1)_{1,2} = l2 - F2 t1,   (F^T h2)_{1,2} = l1 - F2^T t2,
      num = h2^T F h1 + t2 . (F h1) + t1 . (F^T h2) = r0 - t2 . (F2 t1)
