@@ -7,8 +7,9 @@
    then the Francis double-shift QR iteration with deflation on small subdiagonal entries and
    exceptional shifts (Golub and Van Loan, "Matrix Computations", algorithms 7.5.1-7.5.2; the
    shape of EISPACK's hqr, Martin, Peters and Wilkinson, Numer. Math. 14, 1970). For
-   Hartley-Sturm, which needs the real roots only, a Sturm sequence counts them first and the
-   iteration stops once it has that many (tvg__poly_real_roots). */
+   Hartley-Sturm, which needs the real roots only, a Sturm sequence counts them first (on the
+   polynomial with its roots scaled by a power of 2 to a geometric mean near 1) and the iteration
+   stops once it has that many (tvg__poly_real_roots). */
 #include <float.h>
 #include <math.h>
 
