@@ -604,6 +604,7 @@ static void settle_basin(tvg__consensus *c, double *m)
     double cost = c->best_cost;
     int round;
     memcpy(m, c->best, sizeof c->best);
+    c->fit_all = 1;
     for (round = 0; round < REFIT_ROUNDS; round++) {
         double fitted[TVG__MODEL_MAX];
         size_t i, changed = 0;

@@ -95,6 +95,9 @@ struct tvg__consensus {
     /* during the final refit: the settled basin's model (normalised, as residuals takes it),
        from which an iterative refit may start its first round */
     const double *refit_start;
+    /* 1 while the basin of the final model is settled (its fits want every flagged point), 0
+       during the search (where a fit may use a subset) */
+    int fit_all;
     /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
     double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
     /* PROSAC (src/consensus.c), when the caller gave qualities; else rank is NULL. rank[k]: the

@@ -11,6 +11,7 @@
 
 #include "degensac.h"
 #include "hyperls.h"
+#include "sampson_f.h"
 #include "seven_point.h"
 #include "small.h"
 #include "tvg.h"
@@ -331,19 +332,45 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
     return c1 < c2 ? c1 : c2;
 }
 
+/* Flags the off-plane matches within t of F (in[k]); returns how many. Two at a time
+   (src/sampson_f.h, the values of tvg__sampson_f): with the trials of search_epipole this was most
+   of the analysis's time. */
+static size_t flag_within(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                          const double F[9], double t2, unsigned char *in)
+{
+    size_t k = 0, count = 0;
+#if TVG__LANES == 2
+    for (; k + 2 <= m; k += 2) {
+        const size_t *i = d->off + k;
+        const tvg__vec s = tvg__sampson_f2(F, TVG__GATHER(x1, i, 0), TVG__GATHER(x1, i, 1),
+                                           TVG__GATHER(x2, i, 0), TVG__GATHER(x2, i, 1));
+        in[k] = TVG__LANE(s, 0) < t2;
+        in[k + 1] = TVG__LANE(s, 1) < t2;
+        count += (size_t)in[k] + in[k + 1];
+    }
+#endif
+    for (; k < m; k++) {
+        const size_t i = d->off[k];
+        in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+        count += in[k];
+    }
+    return count;
+}
+
 /* The off-plane matches within t of F = [e]x H: their count, and in *own how many of them are
-   not flagged in `against` (NULL: all of them). */
+   not flagged in `against` (NULL: all of them). Counts are of distinct points, and a count can
+   only fall when made distinct: when at most `floor` matches are within t, that number is
+   returned as it is and *own is not written (a trial that cannot beat the best needs neither). */
 static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
                               const double e[3], const unsigned char *against, double t2,
-                              double F[9], unsigned char *flag, size_t *own)
+                              size_t floor, double F[9], unsigned char *flag, size_t *own)
 {
     unsigned char *in = flag ? flag : d->in;
     size_t k, count;
     skew_times(e, d->H, F);
-    for (k = 0; k < m; k++) {
-        const size_t i = d->off[k];
-        in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
-    }
+    count = flag_within(d, x1, x2, m, F, t2, in);
+    if (count <= floor)
+        return count;
     count = distinct(d, in, m);
     if (!against) {
         *own = count;
@@ -399,7 +426,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
                              unsigned char *flag)
 {
     const size_t me = m < PARALLAX_EVAL ? m : PARALLAX_EVAL;
-    size_t best = 0, own;
+    size_t best = 0, own = 0;
     double F[9], need = PARALLAX_TRIALS;
     int trial, round;
     if (m < 2)
@@ -413,7 +440,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         cross(d->lines + 3 * a, d->lines + 3 * b, c);
         if (!(tvg__unit_norm(c, 3) > 0))
             continue;
-        count = epipole_support(d, x1, x2, me, c, against, t2, F, NULL, &own);
+        count = epipole_support(d, x1, x2, me, c, against, t2, best, F, NULL, &own);
         if (count > best && admissible(count, own, against)) {
             const double w = (double)count / (double)me;
             best = count;
@@ -423,7 +450,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
     }
     if (best == 0)
         return 0;
-    best = epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
+    best = epipole_support(d, x1, x2, m, e, against, t2, 0, F, flag, &own);
     if (!admissible(best, own, against)) {
         memset(flag, 0, m);
         return 0;
@@ -434,12 +461,12 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         memcpy(er, e, sizeof er);
         if (!refit_epipole(d, x1, x2, m, flag, er))
             break;
-        count = epipole_support(d, x1, x2, m, er, against, t2, F, NULL, &own);
+        count = epipole_support(d, x1, x2, m, er, against, t2, 0, F, NULL, &own);
         if (count < best || !admissible(count, own, against))
             break;
         best = count;
         memcpy(e, er, sizeof er);
-        epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
+        epipole_support(d, x1, x2, m, e, against, t2, 0, F, flag, &own);
     }
     return best;
 }
@@ -494,11 +521,7 @@ static size_t count_flags(const unsigned char *f, size_t n)
 static size_t consensus_support(const tvg__degensac *d, const double *x1, const double *x2,
                                 size_t m, const double F[9], double t2)
 {
-    size_t k;
-    for (k = 0; k < m; k++) {
-        const size_t i = d->off[k];
-        d->in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
-    }
+    flag_within(d, x1, x2, m, F, t2, d->in);
     return distinct(d, d->in, m);
 }
 

@@ -11,8 +11,10 @@
 #include "degensac.h"
 #include "fmatrix.h"
 #include "fml.h"
+#include "fquick.h"
 #include "linalg.h"
 #include "model_f.h"
+#include "sampson_f.h"
 #include "seven_point.h"
 #include "small.h"
 #include "tvg.h"
@@ -53,32 +55,40 @@ static int solve(const double *s1, const double *s2, double *models)
     return tvg__seven_point(s1, s2, models);
 }
 
+/* Two points at a time (src/sampson_f.h): the same values as tvg__sampson_f. */
 static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
 {
-    size_t i;
-    for (i = 0; i < n; i++)
+    size_t i = 0;
+#if TVG__LANES == 2
+    for (; i + 2 <= n; i += 2) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__vec d = tvg__sampson_f2(F, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
+                                           tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
+        d2[i] = TVG__LANE(d, 0);
+        d2[i + 1] = TVG__LANE(d, 1);
+    }
+#endif
+    for (; i < n; i++)
         d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
 }
 
-/* F by method on the points of mask: pixel F, and the normalised Fn. */
-static int fit_mask(const tvg__consensus *c, const unsigned char *mask, int method, double F[9],
-                    double Fn[9])
-{
-    const tvg__model_f_ctx *ctx = c->model_ctx;
-    const size_t m = tvg__consensus_gather(c, mask);
-    int st;
-    if (m < 8)
-        return TVG_EDEGENERATE;
-    st = tvg__fundamental_fit(c->g1, c->g2, m, method, &ctx->fopt, F, NULL, NULL);
-    if (st != TVG_OK && st != TVG_ENOCONVERGE)
-        return st;
-    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
-}
+/* Local optimisation fits at most this many of its inliers: the first ones, a random subset
+   since the engine keeps the points in a random order (as the homography's LO_POINTS); the
+   basin's settling fits all of them, and the final refit is the accurate one. Measured over seeds
+   0-39 of the demo's 15 pairs (600 runs), right / wrong / refused: every inlier 283 / 6 / 271
+   (as the LAPACK 8-point fit before, run for run), 1000 points 282 / 5 / 273 and seeds 0-9 the
+   same runs as every inlier, 256 points 285 / 5 / 270 but 66 / 0 / 74 on seeds 0-9 (stereo 01
+   and 06, whose 442 and 478 matches it subsamples). On aloe (6950 inliers) 1000 points take 38 %
+   fewer instructions than all (callgrind, five seeds), 256 points 44 %. */
+#ifndef LO_POINTS
+#  define LO_POINTS 1000
+#endif
 
-static int fit(const tvg__consensus *c, const unsigned char *mask, double *Fn)
+/* Local optimisation's quick 8-point fit (src/fquick.c) on the normalised points in place, from
+   the model m whose inliers mask flags. */
+static int fit(const tvg__consensus *c, const unsigned char *mask, double *m)
 {
-    double F[9];
-    return fit_mask(c, mask, TVG_FUNDAMENTAL_8POINT, F, Fn);
+    return tvg__fquick_fit(c->x1, c->x2, c->n, mask, c->fit_all ? c->n : LO_POINTS, m);
 }
 
 int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)

@@ -40,8 +40,7 @@ int tvg__inv3(const double a[9], double inv[9])
     return fabs(det) > 0;
 }
 
-/* Cyclic Jacobi: eigenvalues d, eigenvectors in the columns of e (row-major). */
-static void jacobi3(const double V[9], double d[3], double e[9])
+void tvg__jacobi3(const double V[9], double d[3], double e[9])
 {
     double a[9];
     int sweep, p, q, k;
@@ -92,7 +91,7 @@ static int pinv2_jacobi(const double v[6], double W[6])
     static const int row[6] = {0, 0, 0, 1, 1, 2}, col[6] = {0, 1, 2, 1, 2, 2};
     double d[3], e[9];
     int i, k, lo = 0;
-    jacobi3(V, d, e);
+    tvg__jacobi3(V, d, e);
     for (k = 1; k < 3; k++)
         if (d[k] < d[lo])
             lo = k;

@@ -10,6 +10,10 @@
    (c, a) = 3 det a and c is the gradient of det at a; det(a + b) expands in it. */
 void tvg__cofactor3(const double a[9], double c[9]);
 
+/* The eigen-decomposition of the symmetric 3x3 V by cyclic Jacobi rotations: eigenvalues d
+   (unordered), eigenvectors in the columns of e (row-major). */
+void tvg__jacobi3(const double V[9], double d[3], double e[9]);
+
 /* inv = a^-1: returns 1, or 0 when det(a) is zero (inv untouched) or not finite. */
 int tvg__inv3(const double a[9], double inv[9]);
 

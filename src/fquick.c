@@ -1,0 +1,195 @@
+/* SPDX-License-Identifier: MIT */
+/* The quick 8-point fit (Hartley, "In defense of the eight-point algorithm", PAMI 1997) of the
+   local optimisation: A = sum r r^T, r = u2 (x) u1 of the normalised points, and its smallest
+   eigenvector by inverse iteration from the starting model. The start is the model whose inliers
+   are fitted, already close to the fit, so that the iteration converges in a few steps at the
+   ratio of A's two smallest eigenvalues; a LAPACK eigen-decomposition of A cost more than the
+   pass over the points for the few hundred points of a typical consensus. */
+#include <math.h>
+#include <string.h>
+
+#include "fmatrix.h"
+#include "fquick.h"
+#include "linalg.h"
+#include "small.h"
+#include "spd9.h"
+#include "tvg.h"
+#include "validate.h"
+
+/* Hartley's normalisation x' = s (x - c) of each image. */
+typedef struct normaliser {
+    double c1[2], s1, c2[2], s2;
+} normaliser;
+
+/* Hartley's normalisation of the first `limit` flagged points (centroid c, scale s: mean distance
+   sqrt(2) from c), as the 8-point algorithm's of OpenCV and of src/fmatrix.c; returns how many
+   there are. A normalisation of all the points, the same for every fit, saved two passes but
+   changed the search's course: measured over seeds 0-39 of the demo's pairs, 279 right runs and
+   6 wrong against 285 and 5 with this one (and 283 and 6 with the LAPACK 8-point). */
+static size_t normalisation(const double *x1, const double *x2, size_t n,
+                            const unsigned char *mask, size_t limit, normaliser *q)
+{
+    double s1[2] = {0, 0}, s2[2] = {0, 0}, d1 = 0, d2 = 0;
+    size_t i, m = 0;
+    for (i = 0; i < n && m < limit; i++)
+        if (mask[i]) {
+            s1[0] += x1[2 * i];
+            s1[1] += x1[2 * i + 1];
+            s2[0] += x2[2 * i];
+            s2[1] += x2[2 * i + 1];
+            m++;
+        }
+    if (m == 0)
+        return 0;
+    q->c1[0] = s1[0] / (double)m;
+    q->c1[1] = s1[1] / (double)m;
+    q->c2[0] = s2[0] / (double)m;
+    q->c2[1] = s2[1] / (double)m;
+    for (i = 0, m = 0; i < n && m < limit; i++)
+        if (mask[i]) {
+            const double a = x1[2 * i] - q->c1[0], b = x1[2 * i + 1] - q->c1[1];
+            const double c = x2[2 * i] - q->c2[0], d = x2[2 * i + 1] - q->c2[1];
+            d1 += sqrt(a * a + b * b);
+            d2 += sqrt(c * c + d * d);
+            m++;
+        }
+    q->s1 = sqrt(2.0) * (double)m / d1;
+    q->s2 = sqrt(2.0) * (double)m / d2;
+    return isfinite(q->s1) && isfinite(q->s2) && d1 > 0 && d2 > 0 ? m : 0;
+}
+
+/* A (full 9x9) of the first `limit` flagged points; returns their count. */
+static size_t moments(const normaliser *q, const double *x1, const double *x2, size_t n,
+                      const unsigned char *mask, size_t limit, double A[81])
+{
+    double r[TVG__BLOCK * 9];
+    size_t i, m = 0;
+    int nb = 0, j, k;
+    memset(A, 0, 81 * sizeof *A);
+    for (i = 0; i < n && m < limit; i++) {
+        double *v = r + 9 * nb, a, b, c, d;
+        if (!mask[i])
+            continue;
+        a = (x1[2 * i] - q->c1[0]) * q->s1;
+        b = (x1[2 * i + 1] - q->c1[1]) * q->s1;
+        c = (x2[2 * i] - q->c2[0]) * q->s2;
+        d = (x2[2 * i + 1] - q->c2[1]) * q->s2;
+        v[0] = c * a, v[1] = c * b, v[2] = c, v[3] = d * a, v[4] = d * b, v[5] = d;
+        v[6] = a, v[7] = b, v[8] = 1;
+        m++;
+        if (++nb == TVG__BLOCK) {
+            tvg__add_products9(A, r, r, nb);
+            nb = 0;
+        }
+    }
+    if (nb > 0)
+        tvg__add_products9(A, r, r, nb);
+    for (j = 0; j < 9; j++)
+        for (k = j + 1; k < 9; k++)
+            A[9 * k + j] = A[9 * j + k];
+    return m;
+}
+
+/* G = T2^-T F T1^-1: F in the normalised coordinates x' = T x (T = [s 0 -s c; 0 s -s c; 0 0 1]). */
+static void to_hartley(const normaliser *q, const double F[9], double G[9])
+{
+    double M[9];
+    int i;
+    for (i = 0; i < 3; i++) { /* M = F T1^-1 */
+        M[3 * i] = F[3 * i] / q->s1;
+        M[3 * i + 1] = F[3 * i + 1] / q->s1;
+        M[3 * i + 2] = F[3 * i] * q->c1[0] + F[3 * i + 1] * q->c1[1] + F[3 * i + 2];
+    }
+    for (i = 0; i < 3; i++) { /* G = T2^-T M */
+        G[i] = M[i] / q->s2;
+        G[3 + i] = M[3 + i] / q->s2;
+        G[6 + i] = q->c2[0] * M[i] + q->c2[1] * M[3 + i] + M[6 + i];
+    }
+}
+
+/* F = T2^T G T1. */
+static void from_hartley(const normaliser *q, const double G[9], double F[9])
+{
+    double M[9];
+    int i;
+    for (i = 0; i < 3; i++) { /* M = G T1 */
+        M[3 * i] = q->s1 * G[3 * i];
+        M[3 * i + 1] = q->s1 * G[3 * i + 1];
+        M[3 * i + 2] = G[3 * i + 2] - q->s1 * (q->c1[0] * G[3 * i] + q->c1[1] * G[3 * i + 1]);
+    }
+    for (i = 0; i < 3; i++) { /* F = T2^T M */
+        F[i] = q->s2 * M[i];
+        F[3 + i] = q->s2 * M[3 + i];
+        F[6 + i] = M[6 + i] - q->s2 * (q->c2[0] * M[i] + q->c2[1] * M[3 + i]);
+    }
+}
+
+/* The smallest eigenvector z of A (in: the start) when the test of TVG__F_DETERMINED is clear
+   without the eigenvalues: A and A + c z z^T - tau I (c = tr A, tau = TVG__F_DETERMINED c) have
+   Cholesky factors, so that w_1 > tau (the rank-one term raises every eigenvalue but one). */
+static int smallest_clear(const double A[81], double z[9])
+{
+    double L[81], B[81], lambda, c = 0;
+    int i, j;
+    if (!tvg__spd9_cholesky(A, L))
+        return 0;
+    if (!tvg__spd9_smallest(A, L, z, &lambda))
+        return 0;
+    for (i = 0; i < 9; i++)
+        c += A[10 * i];
+    for (i = 0; i < 9; i++)
+        for (j = 0; j < 9; j++)
+            B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j] - (i == j ? TVG__F_DETERMINED * c : 0);
+    return tvg__spd9_cholesky(B, L);
+}
+
+/* The nearest rank-2 G (Frobenius): G (I - v v^T) for the eigenvector v of the smallest eigenvalue
+   of G^T G. The rank matters even for a quick fit: with a dominant plane the unconstrained fit of
+   the plane and a few matches off it is a rank-3 matrix that explains both without a common
+   epipole, and its consensus beat the true F's on 4 of the demo's stereo pairs (refits 165-195 px
+   off the true F). */
+static void rank2(double G[9])
+{
+    double S[9], d[3], e[9], v[3], Gv[3];
+    int i, j, k, lo = 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            S[3 * i + j] = G[i] * G[j] + G[3 + i] * G[3 + j] + G[6 + i] * G[6 + j];
+    tvg__jacobi3(S, d, e);
+    for (k = 1; k < 3; k++)
+        lo = d[k] < d[lo] ? k : lo;
+    for (i = 0; i < 3; i++)
+        v[i] = e[3 * i + lo];
+    for (i = 0; i < 3; i++)
+        Gv[i] = G[3 * i] * v[0] + G[3 * i + 1] * v[1] + G[3 * i + 2] * v[2];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            G[3 * i + j] -= Gv[i] * v[j];
+}
+
+int tvg__fquick_fit(const double *x1, const double *x2, size_t n, const unsigned char *mask,
+                    size_t limit, double F[9])
+{
+    normaliser nq;
+    const normaliser *q = &nq;
+    double A[81], z[9];
+    int i;
+    if (normalisation(x1, x2, n, mask, limit, &nq) < 8 || moments(q, x1, x2, n, mask, limit, A) < 8)
+        return TVG_EDEGENERATE;
+    to_hartley(q, F, z);
+    if (!(tvg__unit_norm(z, 9) > 0))
+        for (i = 0; i < 9; i++)
+            z[i] = 1.0 / 3.0;
+    if (!smallest_clear(A, z)) {
+        double w[9], Z[81];
+        const int st = tvg__sym9_eig(A, w, Z);
+        if (st != TVG_OK)
+            return st;
+        if (!(w[8] > 0 && w[1] > TVG__F_DETERMINED * w[8]))
+            return TVG_EDEGENERATE;
+        memcpy(z, Z, sizeof z);
+    }
+    rank2(z);
+    from_hartley(q, z, F);
+    return tvg__unit_norm(F, 9) > 0 && tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
+}

@@ -1,0 +1,26 @@
+/* SPDX-License-Identifier: MIT */
+/* The squared Sampson distance of tvg__sampson_f (src/degensac.c) for two points at a time
+   (src/simd.h): the same operations in the same order, so the same values lane by lane. The robust
+   F's scoring and the plane-and-parallax search spend most of their time in it. */
+#ifndef TVG_SAMPSON_F_H
+#define TVG_SAMPSON_F_H
+
+#include <math.h>
+
+#include "simd.h"
+
+/* (u, v, 1) F (x, y, 1)^T squared over the squared norm of its gradient in (x, y, u, v), for the
+   lanes' points (x, y) -> (u, v); +inf where the gradient is zero. */
+TVG__INLINE tvg__vec tvg__sampson_f2(const double F[9], tvg__vec x, tvg__vec y, tvg__vec u,
+                                     tvg__vec v)
+{
+    const tvg__vec a0 = F[0] * x + F[1] * y + F[2], a1 = F[3] * x + F[4] * y + F[5];
+    const tvg__vec a2 = F[6] * x + F[7] * y + F[8];
+    const tvg__vec b0 = F[0] * u + F[3] * v + F[6], b1 = F[1] * u + F[4] * v + F[7];
+    const tvg__vec e = u * a0 + v * a1 + a2;
+    const tvg__vec den = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    const tvg__mask bad = TVG__NOT_GT(den, TVG__VDUP(0.0));
+    return TVG__SELECT(TVG__NOT(bad), e * e / den) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
+}
+
+#endif /* TVG_SAMPSON_F_H */
