@@ -26,8 +26,8 @@ typedef struct normaliser {
    there are. A normalisation of all the points, the same for every fit, saved two passes but
    changed the search's course: measured over seeds 0-39 of the demo's pairs, 279 right runs and
    6 wrong against 285 and 5 with this one (and 283 and 6 with the LAPACK 8-point). */
-static size_t normalisation(const double *x1, const double *x2, size_t n,
-                            const unsigned char *mask, size_t limit, normaliser *q)
+static size_t normalisation(const double *x1, const double *x2, size_t n, const unsigned char *mask,
+                            size_t limit, normaliser *q)
 {
     double s1[2] = {0, 0}, s2[2] = {0, 0}, d1 = 0, d2 = 0;
     size_t i, m = 0;
