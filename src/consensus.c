@@ -533,12 +533,12 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
    refinement would end in the best model's basin again. */
 static int in_best_basin(const tvg__consensus *c, const score *sc)
 {
+    const double same = c->model->same_basin > 0 ? c->model->same_basin : SAME_BASIN;
     size_t i, shared = 0;
-    if (c->best_cost == HUGE_VAL)
+    if (c->best_cost == HUGE_VAL || same > 1) /* above 1: no sample is skipped, skip the count */
         return 0;
     for (i = 0; i < c->n; i++)
         shared += c->mask[i] & c->best_mask[i] & 1;
-    const double same = c->model->same_basin > 0 ? c->model->same_basin : SAME_BASIN;
     return (double)shared >= same * (double)sc->count;
 }
 

@@ -21,62 +21,65 @@ typedef struct normaliser {
     double c1[2], s1, c2[2], s2;
 } normaliser;
 
-/* Hartley's normalisation of the first `limit` flagged points (centroid c, scale s: mean distance
-   sqrt(2) from c), as the 8-point algorithm's of OpenCV and of src/fmatrix.c; returns how many
-   there are. A normalisation of all the points, the same for every fit, saved two passes but
-   changed the search's course: measured over seeds 0-39 of the demo's pairs, 279 right runs and
-   6 wrong against 285 and 5 with this one (and 283 and 6 with the LAPACK 8-point). */
-static size_t normalisation(const double *x1, const double *x2, size_t n, const unsigned char *mask,
-                            size_t limit, normaliser *q)
+/* The first `limit` flagged points into pick; returns how many. One scan of the mask, whose
+   unpredictable branch cost more than the arithmetic when each pass below scanned it. */
+static size_t picked(const unsigned char *mask, size_t n, size_t limit, size_t *pick)
 {
-    double s1[2] = {0, 0}, s2[2] = {0, 0}, d1 = 0, d2 = 0;
     size_t i, m = 0;
     for (i = 0; i < n && m < limit; i++)
-        if (mask[i]) {
-            s1[0] += x1[2 * i];
-            s1[1] += x1[2 * i + 1];
-            s2[0] += x2[2 * i];
-            s2[1] += x2[2 * i + 1];
-            m++;
-        }
-    if (m == 0)
-        return 0;
+        if (mask[i])
+            pick[m++] = i;
+    return m;
+}
+
+/* Hartley's normalisation of the m points pick (centroid c, scale s: mean distance sqrt(2) from
+   c), as the 8-point algorithm's of OpenCV and of src/fmatrix.c; 1, or 0 when the points of an
+   image coincide. One normalisation of all the points for every fit saved two passes but changed
+   the search's course: with every inlier fitted, over seeds 0-39 of the demo's pairs, 279 right
+   runs and 6 wrong against 283 and 6 with this one (run for run those of the LAPACK 8-point). */
+static int normalisation(const double *x1, const double *x2, const size_t *pick, size_t m,
+                         normaliser *q)
+{
+    double s1[2] = {0, 0}, s2[2] = {0, 0}, d1 = 0, d2 = 0;
+    size_t k;
+    for (k = 0; k < m; k++) {
+        const size_t i = pick[k];
+        s1[0] += x1[2 * i];
+        s1[1] += x1[2 * i + 1];
+        s2[0] += x2[2 * i];
+        s2[1] += x2[2 * i + 1];
+    }
     q->c1[0] = s1[0] / (double)m;
     q->c1[1] = s1[1] / (double)m;
     q->c2[0] = s2[0] / (double)m;
     q->c2[1] = s2[1] / (double)m;
-    for (i = 0, m = 0; i < n && m < limit; i++)
-        if (mask[i]) {
-            const double a = x1[2 * i] - q->c1[0], b = x1[2 * i + 1] - q->c1[1];
-            const double c = x2[2 * i] - q->c2[0], d = x2[2 * i + 1] - q->c2[1];
-            d1 += sqrt(a * a + b * b);
-            d2 += sqrt(c * c + d * d);
-            m++;
-        }
+    for (k = 0; k < m; k++) {
+        const size_t i = pick[k];
+        const double a = x1[2 * i] - q->c1[0], b = x1[2 * i + 1] - q->c1[1];
+        const double c = x2[2 * i] - q->c2[0], d = x2[2 * i + 1] - q->c2[1];
+        d1 += sqrt(a * a + b * b);
+        d2 += sqrt(c * c + d * d);
+    }
     q->s1 = sqrt(2.0) * (double)m / d1;
     q->s2 = sqrt(2.0) * (double)m / d2;
-    return isfinite(q->s1) && isfinite(q->s2) && d1 > 0 && d2 > 0 ? m : 0;
+    return isfinite(q->s1) && isfinite(q->s2) && d1 > 0 && d2 > 0;
 }
 
-/* A (full 9x9) of the first `limit` flagged points; returns their count. */
-static size_t moments(const normaliser *q, const double *x1, const double *x2, size_t n,
-                      const unsigned char *mask, size_t limit, double A[81])
+/* A (full 9x9) of the m points pick. */
+static void moments(const normaliser *q, const double *x1, const double *x2, const size_t *pick,
+                    size_t m, double A[81])
 {
     double r[TVG__BLOCK * 9];
-    size_t i, m = 0;
-    int nb = 0, j, k;
+    size_t k;
+    int nb = 0, j, l;
     memset(A, 0, 81 * sizeof *A);
-    for (i = 0; i < n && m < limit; i++) {
-        double *v = r + 9 * nb, a, b, c, d;
-        if (!mask[i])
-            continue;
-        a = (x1[2 * i] - q->c1[0]) * q->s1;
-        b = (x1[2 * i + 1] - q->c1[1]) * q->s1;
-        c = (x2[2 * i] - q->c2[0]) * q->s2;
-        d = (x2[2 * i + 1] - q->c2[1]) * q->s2;
+    for (k = 0; k < m; k++) {
+        const size_t i = pick[k];
+        double *v = r + 9 * nb;
+        const double a = (x1[2 * i] - q->c1[0]) * q->s1, b = (x1[2 * i + 1] - q->c1[1]) * q->s1;
+        const double c = (x2[2 * i] - q->c2[0]) * q->s2, d = (x2[2 * i + 1] - q->c2[1]) * q->s2;
         v[0] = c * a, v[1] = c * b, v[2] = c, v[3] = d * a, v[4] = d * b, v[5] = d;
         v[6] = a, v[7] = b, v[8] = 1;
-        m++;
         if (++nb == TVG__BLOCK) {
             tvg__add_products9(A, r, r, nb);
             nb = 0;
@@ -85,9 +88,8 @@ static size_t moments(const normaliser *q, const double *x1, const double *x2, s
     if (nb > 0)
         tvg__add_products9(A, r, r, nb);
     for (j = 0; j < 9; j++)
-        for (k = j + 1; k < 9; k++)
-            A[9 * k + j] = A[9 * j + k];
-    return m;
+        for (l = j + 1; l < 9; l++)
+            A[9 * l + j] = A[9 * j + l];
 }
 
 /* G = T2^-T F T1^-1: F in the normalised coordinates x' = T x (T = [s 0 -s c; 0 s -s c; 0 0 1]). */
@@ -168,14 +170,16 @@ static void rank2(double G[9])
 }
 
 int tvg__fquick_fit(const double *x1, const double *x2, size_t n, const unsigned char *mask,
-                    size_t limit, double F[9])
+                    size_t limit, size_t *pick, double F[9])
 {
     normaliser nq;
     const normaliser *q = &nq;
     double A[81], z[9];
+    const size_t m = picked(mask, n, limit, pick);
     int i;
-    if (normalisation(x1, x2, n, mask, limit, &nq) < 8 || moments(q, x1, x2, n, mask, limit, A) < 8)
+    if (m < 8 || !normalisation(x1, x2, pick, m, &nq))
         return TVG_EDEGENERATE;
+    moments(q, x1, x2, pick, m, A);
     to_hartley(q, F, z);
     if (!(tvg__unit_norm(z, 9) > 0))
         for (i = 0; i < 9; i++)

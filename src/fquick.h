@@ -11,10 +11,10 @@
 
 /* F (in: the start, any scale; out: the fit, unit Frobenius norm, rank 2) with
    x2^T F x1 = 0 in the least-squares sense over the first `limit` of the points i < n with
-   mask[i] nonzero, in the coordinates of x1, x2. TVG_OK; TVG_EDEGENERATE when those points do not determine F (fewer
+   mask[i] nonzero, in the coordinates of x1, x2; pick is scratch for min(n, limit) indices. TVG_OK; TVG_EDEGENERATE when those points do not determine F (fewer
    than 8, all of an image's coinciding, or the test of TVG__F_DETERMINED); TVG_ELAPACK when the fallback eigen-decomposition
    fails. */
 int tvg__fquick_fit(const double *x1, const double *x2, size_t n, const unsigned char *mask,
-                    size_t limit, double F[9]);
+                    size_t limit, size_t *pick, double F[9]);
 
 #endif /* TVG_FQUICK_H */

@@ -137,7 +137,9 @@ static void residuals(const double *F, const double *x1, const double *x2, size_
    the model m whose inliers mask flags. */
 static int fit(const tvg__consensus *c, const unsigned char *mask, double *m)
 {
-    return tvg__fquick_fit(c->x1, c->x2, c->n, mask, c->fit_all ? c->n : LO_POINTS, m);
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    return tvg__fquick_fit(c->x1, c->x2, c->n, mask, c->fit_all ? c->n : LO_POINTS,
+                           ctx->state->pick, m);
 }
 
 int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
@@ -146,8 +148,9 @@ int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
     memset(s, 0, sizeof *s);
     s->mask = malloc(2 * n);
     s->prev = s->mask ? s->mask + n : NULL;
+    s->pick = malloc(n * sizeof *s->pick);
     st = tvg__degensac_init(&s->dg, n);
-    if (st == TVG_OK && !s->mask)
+    if (st == TVG_OK && (!s->mask || !s->pick))
         st = TVG_ENOMEM;
     return st;
 }
@@ -156,7 +159,9 @@ void tvg__model_f_state_free(tvg__model_f_state *s)
 {
     tvg__degensac_free(&s->dg);
     free(s->mask);
+    free(s->pick);
     s->mask = s->prev = NULL;
+    s->pick = NULL;
 }
 
 /* The nearest rank-2 F (Frobenius), F - F v3 v3^T for the smallest right singular vector v3: the

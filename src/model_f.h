@@ -20,6 +20,7 @@ typedef struct tvg__model_f_state {
     int refits;            /* ML fits so far */
     unsigned char *mask;   /* n flags: the matches of this refit */
     unsigned char *prev;   /* n flags: those of the last ML fit */
+    size_t *pick;          /* n indices: scratch of the quick fit */
 } tvg__model_f_state;
 
 /* A tvg status: TVG_OK or TVG_ENOMEM. tvg__model_f_state_free accepts what init left. */
