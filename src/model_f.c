@@ -29,13 +29,17 @@
    basin and a tilted one share most inliers, and with the engine's defaults the search of seeds 0
    and 3 ended in the tilted basin (MSAC cost 2626 and 2749 against 2362-2377 in units of the
    squared scoring threshold, the final fits 16.7 and 22.7 px off the true F). With both, every
-   seed's settled basin cost 2358-2366. */
-#ifndef TRIALS_FACTOR
-#  define TRIALS_FACTOR 3.0
-#endif
-#ifndef SAME_BASIN_F
-#  define SAME_BASIN_F 2.0
-#endif
+   seed's settled basin cost 2358-2366.
+   Measured again with the quick fit of local optimisation (src/fquick.c), seeds 0-39 of the
+   demo's 15 pairs (600 runs, right / wrong / refused): it is the refinement of every near-best
+   sample that keeps aloe out of the tilted basin (aloe alone with the confidence's trials: 37 / 0
+   / 3 with it, 30 / 6 / 4 with the engine's same-basin rule); the factor on the trials buys right
+   runs on the small stereo pairs, whose searches end at max_trials or a few hundred trials:
+   factor 1, 1.5, 2, 3: 275 / 6 / 279, 279 / 5 / 276, 282 / 5 / 273, 282 / 5 / 273, and on seeds
+   0-9 63 / 1 / 76, 64 / 0 / 76, 67 / 0 / 73, 68 / 0 / 72. Factor 2 would cost a third less search
+   for the same counts over the 600 runs; 3 keeps the demo's seeds 0-9 as they were. */
+#define TRIALS_FACTOR 3.0
+#define SAME_BASIN_F 2.0
 
 static int coincide(const double *s, double scale2)
 {
@@ -125,13 +129,12 @@ static void residuals(const double *F, const double *x1, const double *x2, size_
    since the engine keeps the points in a random order (as the homography's LO_POINTS); the
    basin's settling fits all of them, and the final refit is the accurate one. Measured over seeds
    0-39 of the demo's 15 pairs (600 runs), right / wrong / refused: every inlier 283 / 6 / 271
-   (as the LAPACK 8-point fit before, run for run), 1000 points 282 / 5 / 273 and seeds 0-9 the
-   same runs as every inlier, 256 points 285 / 5 / 270 but 66 / 0 / 74 on seeds 0-9 (stereo 01
-   and 06, whose 442 and 478 matches it subsamples). On aloe (6950 inliers) 1000 points take 38 %
-   fewer instructions than all (callgrind, five seeds), 256 points 44 %. */
-#ifndef LO_POINTS
-#  define LO_POINTS 1000
-#endif
+   (the runs of the LAPACK 8-point fit before: the same inliers, trials and errors), 1000 points
+   282 / 5 / 273 and on seeds 0-9 the runs of every inlier, 256 points 285 / 5 / 270 but 66 / 0 /
+   74 on seeds 0-9 (stereo 01 and 06, whose 442 and 478 matches it subsamples). On aloe (6950
+   inliers) 1000 points take 38 % fewer instructions than all (callgrind, five seeds), 256 points
+   44 %. */
+#define LO_POINTS 1000
 
 /* Local optimisation's quick 8-point fit (src/fquick.c) on the normalised points in place, from
    the model m whose inliers mask flags. */
