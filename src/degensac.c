@@ -332,13 +332,13 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
     return c1 < c2 ? c1 : c2;
 }
 
-/* Flags the off-plane matches within t of F (in[k]); returns how many. Two at a time
+/* Flags the off-plane matches k0 <= k < m within t of F (in[k]); returns how many. Two at a time
    (src/sampson_f.h, the values of tvg__sampson_f): with the trials of search_epipole this was most
    of the analysis's time. */
-static size_t flag_within(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                          const double F[9], double t2, unsigned char *in)
+static size_t flag_within_sse2(const tvg__degensac *d, const double *x1, const double *x2,
+                               size_t k0, size_t m, const double F[9], double t2, unsigned char *in)
 {
-    size_t k = 0, count = 0;
+    size_t k = k0, count = 0;
 #if TVG__LANES == 2
     for (; k + 2 <= m; k += 2) {
         const size_t *i = d->off + k;
@@ -355,6 +355,41 @@ static size_t flag_within(const tvg__degensac *d, const double *x1, const double
         count += in[k];
     }
     return count;
+}
+
+/* Four at a time with AVX2 where the processor has it: the same values again. */
+#if TVG__SAMPSON_AVX2
+__attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degensac *d,
+                                                               const double *x1, const double *x2,
+                                                               size_t m, const double F[9],
+                                                               double t2, unsigned char *in)
+{
+    size_t k = 0, count = 0;
+    int j;
+    for (; k + 4 <= m; k += 4) {
+        const size_t *i = d->off + k;
+        const tvg__v4d x = {x1[2 * i[0]], x1[2 * i[1]], x1[2 * i[2]], x1[2 * i[3]]};
+        const tvg__v4d y = {x1[2 * i[0] + 1], x1[2 * i[1] + 1], x1[2 * i[2] + 1], x1[2 * i[3] + 1]};
+        const tvg__v4d u = {x2[2 * i[0]], x2[2 * i[1]], x2[2 * i[2]], x2[2 * i[3]]};
+        const tvg__v4d v = {x2[2 * i[0] + 1], x2[2 * i[1] + 1], x2[2 * i[2] + 1], x2[2 * i[3] + 1]};
+        const tvg__v4d s = tvg__sampson_f4(F, x, y, u, v);
+        for (j = 0; j < 4; j++) {
+            in[k + (size_t)j] = s[j] < t2;
+            count += in[k + (size_t)j];
+        }
+    }
+    return count + flag_within_sse2(d, x1, x2, k, m, F, t2, in);
+}
+#endif
+
+static size_t flag_within(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                          const double F[9], double t2, unsigned char *in)
+{
+#if TVG__SAMPSON_AVX2
+    if (__builtin_cpu_supports("avx2"))
+        return flag_within_avx2(d, x1, x2, m, F, t2, in);
+#endif
+    return flag_within_sse2(d, x1, x2, 0, m, F, t2, in);
 }
 
 /* The off-plane matches within t of F = [e]x H: their count, and in *own how many of them are

@@ -81,42 +81,27 @@ static void residuals_sse2(const double *F, const double *x1, const double *x2, 
         d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
 }
 
-/* Four points at a time with AVX2 where the compiler can target it and the processor has it
-   (chosen per call, as the correction kernel of src/correction.c): the operations of
-   tvg__sampson_f2 on four lanes, never FMA, so the same values again. */
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&     \
-    !defined(TVG_NO_AVX2)
-#  define HAVE_AVX2 1
-typedef double vec4 __attribute__((vector_size(32)));
-typedef long long mask4 __attribute__((vector_size(32)));
-
+/* Four points at a time with AVX2 where the processor has it (chosen per call, as the correction
+   kernel of src/correction.c); the same values. */
+#if TVG__SAMPSON_AVX2
 __attribute__((target("avx2"))) static void residuals_avx2(const double *F, const double *x1,
                                                            const double *x2, size_t n, double *d2)
 {
-    const vec4 zero = {0, 0, 0, 0}, inf = {HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL};
     size_t i = 0;
     for (; i + 4 <= n; i += 4) {
         const double *a = x1 + 2 * i, *b = x2 + 2 * i;
-        const vec4 x = {a[0], a[2], a[4], a[6]}, y = {a[1], a[3], a[5], a[7]};
-        const vec4 u = {b[0], b[2], b[4], b[6]}, v = {b[1], b[3], b[5], b[7]};
-        const vec4 a0 = F[0] * x + F[1] * y + F[2], a1 = F[3] * x + F[4] * y + F[5];
-        const vec4 a2 = F[6] * x + F[7] * y + F[8];
-        const vec4 b0 = F[0] * u + F[3] * v + F[6], b1 = F[1] * u + F[4] * v + F[7];
-        const vec4 e = u * a0 + v * a1 + a2;
-        const vec4 den = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-        const mask4 ok = (mask4)(den > zero);
-        const vec4 d = (vec4)((mask4)(e * e / den) & ok) + (vec4)((mask4)inf & ~ok);
+        const tvg__v4d x = {a[0], a[2], a[4], a[6]}, y = {a[1], a[3], a[5], a[7]};
+        const tvg__v4d u = {b[0], b[2], b[4], b[6]}, v = {b[1], b[3], b[5], b[7]};
+        const tvg__v4d d = tvg__sampson_f4(F, x, y, u, v);
         memcpy(d2 + i, &d, sizeof d);
     }
     residuals_sse2(F, x1 + 2 * i, x2 + 2 * i, n - i, d2 + i);
 }
-#else
-#  define HAVE_AVX2 0
 #endif
 
 static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
 {
-#if HAVE_AVX2
+#if TVG__SAMPSON_AVX2
     if (__builtin_cpu_supports("avx2")) {
         residuals_avx2(F, x1, x2, n, d2);
         return;

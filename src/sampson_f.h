@@ -23,4 +23,29 @@ TVG__INLINE tvg__vec tvg__sampson_f2(const double F[9], tvg__vec x, tvg__vec y, 
     return TVG__SELECT(TVG__NOT(bad), e * e / den) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
 }
 
+/* Four lanes with AVX2 where the compiler can target it (GCC, Clang on x86): for functions
+   compiled for AVX2 and called only where the processor has it (__builtin_cpu_supports). The
+   same operations again, never FMA, so the same values. */
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&     \
+    !defined(TVG_NO_AVX2)
+#  define TVG__SAMPSON_AVX2 1
+typedef double tvg__v4d __attribute__((vector_size(32)));
+typedef long long tvg__v4m __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) static inline tvg__v4d
+tvg__sampson_f4(const double F[9], tvg__v4d x, tvg__v4d y, tvg__v4d u, tvg__v4d v)
+{
+    const tvg__v4d zero = {0, 0, 0, 0}, inf = {HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL};
+    const tvg__v4d a0 = F[0] * x + F[1] * y + F[2], a1 = F[3] * x + F[4] * y + F[5];
+    const tvg__v4d a2 = F[6] * x + F[7] * y + F[8];
+    const tvg__v4d b0 = F[0] * u + F[3] * v + F[6], b1 = F[1] * u + F[4] * v + F[7];
+    const tvg__v4d e = u * a0 + v * a1 + a2;
+    const tvg__v4d den = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    const tvg__v4m ok = (tvg__v4m)(den > zero);
+    return (tvg__v4d)((tvg__v4m)(e * e / den) & ok) + (tvg__v4d)((tvg__v4m)inf & ~ok);
+}
+#else
+#  define TVG__SAMPSON_AVX2 0
+#endif
+
 #endif /* TVG_SAMPSON_F_H */
