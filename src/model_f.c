@@ -11,8 +11,10 @@
 #include "degensac.h"
 #include "fmatrix.h"
 #include "fml.h"
+#include "fquick.h"
 #include "linalg.h"
 #include "model_f.h"
+#include "sampson_f.h"
 #include "seven_point.h"
 #include "small.h"
 #include "tvg.h"
@@ -27,7 +29,15 @@
    basin and a tilted one share most inliers, and with the engine's defaults the search of seeds 0
    and 3 ended in the tilted basin (MSAC cost 2626 and 2749 against 2362-2377 in units of the
    squared scoring threshold, the final fits 16.7 and 22.7 px off the true F). With both, every
-   seed's settled basin cost 2358-2366. */
+   seed's settled basin cost 2358-2366.
+   Measured again with the quick fit of local optimisation (src/fquick.c), seeds 0-39 of the
+   demo's 15 pairs (600 runs, right / wrong / refused): it is the refinement of every near-best
+   sample that keeps aloe out of the tilted basin (aloe alone with the confidence's trials: 37 / 0
+   / 3 with it, 30 / 6 / 4 with the engine's same-basin rule); the factor on the trials buys right
+   runs on the small stereo pairs, whose searches end at max_trials or a few hundred trials:
+   factor 1, 1.5, 2, 3: 275 / 6 / 279, 279 / 5 / 276, 282 / 5 / 273, 282 / 5 / 273, and on seeds
+   0-9 63 / 1 / 76, 64 / 0 / 76, 67 / 0 / 73, 68 / 0 / 72. Factor 2 would cost a third less search
+   for the same counts over the 600 runs; 3 keeps the demo's seeds 0-9 as they were. */
 #define TRIALS_FACTOR 3.0
 #define SAME_BASIN_F 2.0
 
@@ -53,32 +63,71 @@ static int solve(const double *s1, const double *s2, double *models)
     return tvg__seven_point(s1, s2, models);
 }
 
-static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
+/* Two points at a time (src/sampson_f.h): the same values as tvg__sampson_f. */
+static void residuals_sse2(const double *F, const double *x1, const double *x2, size_t n,
+                           double *d2)
 {
-    size_t i;
-    for (i = 0; i < n; i++)
+    size_t i = 0;
+#if TVG__LANES == 2
+    for (; i + 2 <= n; i += 2) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__vec d = tvg__sampson_f2(F, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
+                                           tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
+        d2[i] = TVG__LANE(d, 0);
+        d2[i + 1] = TVG__LANE(d, 1);
+    }
+#endif
+    for (; i < n; i++)
         d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
 }
 
-/* F by method on the points of mask: pixel F, and the normalised Fn. */
-static int fit_mask(const tvg__consensus *c, const unsigned char *mask, int method, double F[9],
-                    double Fn[9])
+/* Four points at a time with AVX2 where the processor has it (chosen per call, as the correction
+   kernel of src/correction.c); the same values. */
+#if TVG__SAMPSON_AVX2
+__attribute__((target("avx2"))) static void residuals_avx2(const double *F, const double *x1,
+                                                           const double *x2, size_t n, double *d2)
 {
-    const tvg__model_f_ctx *ctx = c->model_ctx;
-    const size_t m = tvg__consensus_gather(c, mask);
-    int st;
-    if (m < 8)
-        return TVG_EDEGENERATE;
-    st = tvg__fundamental_fit(c->g1, c->g2, m, method, &ctx->fopt, F, NULL, NULL);
-    if (st != TVG_OK && st != TVG_ENOCONVERGE)
-        return st;
-    return tvg__f_to_normalised(F, c->f0, Fn) ? TVG_OK : TVG_EDEGENERATE;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__v4d x = {a[0], a[2], a[4], a[6]}, y = {a[1], a[3], a[5], a[7]};
+        const tvg__v4d u = {b[0], b[2], b[4], b[6]}, v = {b[1], b[3], b[5], b[7]};
+        const tvg__v4d d = tvg__sampson_f4(F, x, y, u, v);
+        memcpy(d2 + i, &d, sizeof d);
+    }
+    residuals_sse2(F, x1 + 2 * i, x2 + 2 * i, n - i, d2 + i);
+}
+#endif
+
+static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
+{
+#if TVG__SAMPSON_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        residuals_avx2(F, x1, x2, n, d2);
+        return;
+    }
+#endif
+    residuals_sse2(F, x1, x2, n, d2);
 }
 
-static int fit(const tvg__consensus *c, const unsigned char *mask, double *Fn)
+/* Local optimisation fits at most this many of its inliers: the first ones, a random subset
+   since the engine keeps the points in a random order (as the homography's LO_POINTS); the
+   basin's settling fits all of them, and the final refit is the accurate one. Measured over seeds
+   0-39 of the demo's 15 pairs (600 runs), right / wrong / refused: every inlier 283 / 6 / 271
+   (the runs of the LAPACK 8-point fit before: the same inliers, trials and errors), 1000 points
+   282 / 5 / 273 and on seeds 0-9 the runs of every inlier, 256 points 285 / 5 / 270 but 66 / 0 /
+   74 on seeds 0-9 (stereo 01 and 06, whose 442 and 478 matches it subsamples). On aloe (6950
+   inliers) 1000 points take 38 % fewer instructions than all (callgrind, five seeds), 256 points
+   44 %. */
+#define LO_POINTS 1000
+
+/* Local optimisation's quick 8-point fit (src/fquick.c) on the normalised points in place, from
+   the model m whose inliers mask flags. */
+static int fit(const tvg__consensus *c, const unsigned char *mask, double *m)
 {
-    double F[9];
-    return fit_mask(c, mask, TVG_FUNDAMENTAL_8POINT, F, Fn);
+    const tvg__model_f_ctx *ctx = c->model_ctx;
+    return tvg__fquick_fit(c->x1, c->x2, c->n, mask, c->fit_all ? c->n : LO_POINTS,
+                           ctx->state->pick, m);
 }
 
 int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
@@ -87,8 +136,9 @@ int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
     memset(s, 0, sizeof *s);
     s->mask = malloc(2 * n);
     s->prev = s->mask ? s->mask + n : NULL;
+    s->pick = malloc(n * sizeof *s->pick);
     st = tvg__degensac_init(&s->dg, n);
-    if (st == TVG_OK && !s->mask)
+    if (st == TVG_OK && (!s->mask || !s->pick))
         st = TVG_ENOMEM;
     return st;
 }
@@ -97,7 +147,9 @@ void tvg__model_f_state_free(tvg__model_f_state *s)
 {
     tvg__degensac_free(&s->dg);
     free(s->mask);
+    free(s->pick);
     s->mask = s->prev = NULL;
+    s->pick = NULL;
 }
 
 /* The nearest rank-2 F (Frobenius), F - F v3 v3^T for the smallest right singular vector v3: the
