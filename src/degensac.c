@@ -3,14 +3,17 @@
    Geometry, 2nd ed., sec. 13.2-13.3). With H the homography of a plane, every F = [e2]x H explains
    the plane; a match (x1, x2) off it says only that e2 lies on the line through x2 and H x1. So
    the epipole is found from the off-plane matches alone, by 2-point samples (two lines meet in
-   e2), and a second search for a rival epipole, supported mostly by other off-plane matches,
-   measures how well the data decide: a rival of comparable support means they do not. */
+   e2), each promising one then freed of H (local optimisation of the full F), and a second
+   search for a rival, supported mostly by other off-plane matches, measures how well the data
+   decide: a rival of comparable support means they do not. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "degensac.h"
-#include "hyperls.h"
+#include "dlt.h"
+#include "fmatrix.h"
+#include "options.h"
 #include "seven_point.h"
 #include "small.h"
 #include "tvg.h"
@@ -19,15 +22,15 @@
    the first good plane missed the dominant plane on 2 of the 13 stereo pairs of the demo */
 #define PLANE_TRIALS 200
 #define PLANE_REFITS 2       /* least-squares refits of the plane on its members */
-#define PARALLAX_TRIALS 1000 /* 2-point samples of the epipole, at most */
+#define PARALLAX_TRIALS 1000 /* 2-point samples of the epipole (all drawn: search_epipole) */
 /* Samples are scored on at most this many consensus matches (the plane) or off-plane matches
    (the epipole), the first ones in the engine's random order, and the winner on all: on aloe
    (8801 matches, 7000 in the consensus, 2000 off the plane) the analysis took most of the time
    when every trial scored every match. */
 #define PLANE_EVAL 512
 #define PARALLAX_EVAL 512
-#define PARALLAX_CONFIDENCE 0.999
-#define EPIPOLE_REFITS 3 /* reweighted least-squares refits of the best epipole */
+#define EPIPOLE_REFITS 3 /* reweighted least-squares refits of a sampled epipole */
+#define LO_ROUNDS 4      /* 8-point refits of the full F in the local optimisation */
 
 /* ---- a small generator: splitmix64 is enough for drawing indices, and keeps no global state */
 static uint64_t next_random(uint64_t *x)
@@ -210,14 +213,55 @@ static size_t plane_count(const double *x1, const double *x2, const double H[9],
     return count;
 }
 
+/* B = [l1 p1, l2 p2, l3 p3] with p4 = l1 p1 + l2 p2 + l3 p3 (a projective basis): the
+   homography taking (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1) to the four points. */
+static int projective_basis(const double *x, const size_t idx[4], double B[9])
+{
+    double P[9], Pi[9], l[3];
+    int k, i;
+    for (k = 0; k < 3; k++) {
+        P[k] = x[2 * idx[k]];
+        P[3 + k] = x[2 * idx[k] + 1];
+        P[6 + k] = 1;
+    }
+    if (!tvg__inv3(P, Pi))
+        return 0;
+    for (i = 0; i < 3; i++)
+        l[i] = Pi[3 * i] * x[2 * idx[3]] + Pi[3 * i + 1] * x[2 * idx[3] + 1] + Pi[3 * i + 2];
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 3; k++)
+            B[3 * i + k] = P[3 * i + k] * l[k];
+    return l[0] != 0 && l[1] != 0 && l[2] != 0;
+}
+
+/* The homography through four matches, B2 B1^-1; 0 when three of them are collinear. */
+static int four_point_h(const double *x1, const double *x2, const size_t idx[4], double H[9])
+{
+    double B1[9], B2[9], B1i[9];
+    int i, j, k;
+    if (!projective_basis(x1, idx, B1) || !projective_basis(x2, idx, B2) || !tvg__inv3(B1, B1i))
+        return 0;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            H[3 * i + j] = 0;
+            for (k = 0; k < 3; k++)
+                H[3 * i + j] += B2[3 * i + k] * B1i[3 * k + j];
+        }
+    return tvg__unit_norm(H, 9) > 0;
+}
+
 /* The plane of the consensus: 3-point samples of homographies compatible with F, the one with
-   the most consensus members, refitted by least squares on all its members. Returns 0 when no
-   plane was found. */
+   the most consensus members; when that is not a dominant plane, also 4-point samples of any
+   homography (an F fitted to matches of a small plane patch explains them within t without
+   being compatible with their homography: in a synthetic rig with 200 matches on a patch of a
+   tenth of the image and 50 off it, the F compatible planes of a wrong consensus held 36 of its
+   197 matches, and the wrong F was returned as not plane-dominated). The winner is refitted by
+   least squares on all its members. Returns 0 when no plane was found. */
 static int find_plane(tvg__degensac *d, const double *x1, const double *x2, const double F[9],
                       const unsigned char *cons, double tp2, uint64_t *rng)
 {
     double e2[3], A[9], H[9];
-    size_t *idx = d->off, m = 0, i, best = 0;
+    size_t *idx = d->off, m = 0, i, best = 0, me, members;
     int trial, round;
     if (!left_epipole(F, e2))
         return 0;
@@ -227,6 +271,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
             idx[m++] = i;
     if (m < 4)
         return 0;
+    me = m < PLANE_EVAL ? m : PLANE_EVAL;
     for (trial = 0; trial < PLANE_TRIALS; trial++) {
         size_t s[3], count;
         s[0] = idx[below(rng, m)];
@@ -234,7 +279,23 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
         s[2] = idx[below(rng, m)];
         if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2] || !compatible_h(A, e2, x1, x2, s, H))
             continue;
-        count = plane_count(x1, x2, H, tp2, idx, m < PLANE_EVAL ? m : PLANE_EVAL);
+        count = plane_count(x1, x2, H, tp2, idx, me);
+        if (count > best) {
+            best = count;
+            memcpy(d->H, H, sizeof H);
+        }
+    }
+    for (trial = 0; trial < PLANE_TRIALS && (double)best < TVG__PLANE_DOMINANT * (double)me;
+         trial++) {
+        size_t s[4], count;
+        s[0] = idx[below(rng, m)];
+        s[1] = idx[below(rng, m)];
+        s[2] = idx[below(rng, m)];
+        s[3] = idx[below(rng, m)];
+        if (s[0] == s[1] || s[0] == s[2] || s[0] == s[3] || s[1] == s[2] || s[1] == s[3] ||
+            s[2] == s[3] || !four_point_h(x1, x2, s, H))
+            continue;
+        count = plane_count(x1, x2, H, tp2, idx, me);
         if (count > best) {
             best = count;
             memcpy(d->H, H, sizeof H);
@@ -242,23 +303,28 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
     }
     if (best < 4)
         return 0;
+    members = plane_members(d, x1, x2, d->H, tp2, NULL, d->plane);
     for (round = 0; round < PLANE_REFITS; round++) {
-        size_t k = 0;
-        if (plane_members(d, x1, x2, d->H, tp2, NULL, d->plane) < 4)
-            return 0;
+        size_t k = 0, count;
         for (i = 0; i < d->n; i++)
             if (d->plane[i]) {
                 memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
                 memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
                 k++;
             }
-        /* the points are normalised already: f0 = 1 */
-        if (tvg__ls_quick(d->g1, d->g2, k, 1.0, H) != TVG_OK)
-            return 0;
+        /* Hartley's normalisation, not the f0-normalised least squares: about the image's
+           origin, the latter tilted the plane of a patch a tenth of the image wide (in the
+           synthetic rig above: from 192 members to 36) */
+        if (k < 4 || tvg__dlt(d->g1, d->g2, k, H) != TVG_OK || !(tvg__unit_norm(H, 9) > 0))
+            break;
+        count = plane_members(d, x1, x2, H, tp2, NULL, d->trial);
+        if (count < members)
+            break;
+        members = count;
         memcpy(d->H, H, sizeof H);
+        memcpy(d->plane, d->trial, d->n);
     }
-    plane_members(d, x1, x2, d->H, tp2, NULL, d->plane);
-    return 1;
+    return members >= 4;
 }
 
 /* ---- the epipole ---------------------------------------------------------------------------- */
@@ -331,15 +397,14 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
     return c1 < c2 ? c1 : c2;
 }
 
-/* The off-plane matches within t of F = [e]x H: their count, and in *own how many of them are
-   not flagged in `against` (NULL: all of them). */
-static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                              const double e[3], const unsigned char *against, double t2,
-                              double F[9], unsigned char *flag, size_t *own)
+/* The off-plane matches within t of F: their count, and in *own how many of them are not flagged
+   in `against` (NULL: all of them). flag (NULL: scratch) receives the support. */
+static size_t support_of(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                         const double F[9], const unsigned char *against, double t2,
+                         unsigned char *flag, size_t *own)
 {
     unsigned char *in = flag ? flag : d->in;
     size_t k, count;
-    skew_times(e, d->H, F);
     for (k = 0; k < m; k++) {
         const size_t i = d->off[k];
         in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
@@ -353,6 +418,15 @@ static size_t epipole_support(const tvg__degensac *d, const double *x1, const do
         d->in[k] = in[k] && !against[k];
     *own = distinct(d, d->in, m);
     return count;
+}
+
+/* The same for the plane-and-parallax F = [e]x H (written to F). */
+static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                              const double e[3], const unsigned char *against, double t2,
+                              double F[9], unsigned char *flag, size_t *own)
+{
+    skew_times(e, d->H, F);
+    return support_of(d, x1, x2, m, F, against, t2, flag, own);
 }
 
 /* A rival must be supported mostly by matches of its own: at least half of its support is not
@@ -390,58 +464,123 @@ static int refit_epipole(const tvg__degensac *d, const double *x1, const double 
     return smallest_eigenvector3(S, e);
 }
 
-/* The best-supported epipole of the off-plane matches (an admissible rival of `against` when
-   that is not NULL): 2-point samples, then reweighted least squares on the winner's support.
-   Returns its support; e and flag (the support, per off-plane match) are written when it is
-   nonzero. */
+/* A candidate of the search: a full F (normalised, unit norm), its support and its flags. */
+typedef struct {
+    double F[9];
+    size_t count;
+    unsigned char *flag; /* per off-plane match */
+} candidate;
+
+/* Local optimisation of a candidate in the full family of F (Chum, Matas and Kittler, "Locally
+   optimized RANSAC", DAGM 2003): the 8-point F of all matches within t of it (the plane and its
+   off-plane support), while the off-plane support grows. The plane-and-parallax F = [e]x H
+   inherits the error of H, which grows away from the plane's matches: on the demo's stereo pairs
+   the true epipole in that family kept a third to a half of the off-plane support of the
+   consensus's (unconstrained) F. */
+static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                     const unsigned char *against, double t2, candidate *c)
+{
+    const tvg__fopt fopt = {0, 1.0, 0};
+    int round;
+    for (round = 0; round < LO_ROUNDS; round++) {
+        double F[9];
+        size_t i, k = 0, count, own;
+        for (i = 0; i < d->n; i++)
+            if (tvg__sampson_f(c->F, x1 + 2 * i, x2 + 2 * i) < t2) {
+                memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
+                memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
+                k++;
+            }
+        /* normalised points: f0 = 1 */
+        if (k < 8 || tvg__fundamental_fit(d->g1, d->g2, k, TVG_FUNDAMENTAL_8POINT, &fopt, F, NULL,
+                                          NULL) != TVG_OK)
+            return;
+        count = support_of(d, x1, x2, m, F, against, t2, d->trial, &own);
+        if (count <= c->count || !admissible(count, own, against))
+            return;
+        c->count = count;
+        memcpy(c->F, F, sizeof F);
+        memcpy(c->flag, d->trial, m);
+    }
+}
+
+/* The plane-and-parallax candidate of epipole e, refined: reweighted least squares of e on its
+   support, then the local optimisation of the full F. */
+static void parallax_candidate(tvg__degensac *d, const double *x1, const double *x2, size_t m,
+                               const unsigned char *against, double t2, const double e[3],
+                               candidate *c)
+{
+    double er[3], F[9];
+    size_t own, count;
+    int round;
+    c->count = epipole_support(d, x1, x2, m, e, against, t2, c->F, c->flag, &own);
+    if (!admissible(c->count, own, against)) {
+        c->count = 0;
+        return;
+    }
+    memcpy(er, e, sizeof er);
+    for (round = 0; round < EPIPOLE_REFITS; round++) {
+        if (!refit_epipole(d, x1, x2, m, c->flag, er))
+            break;
+        count = epipole_support(d, x1, x2, m, er, against, t2, F, d->trial, &own);
+        if (count < c->count || !admissible(count, own, against))
+            break;
+        c->count = count;
+        memcpy(c->F, F, sizeof F);
+        memcpy(c->flag, d->trial, m);
+    }
+    optimise(d, x1, x2, m, against, t2, c);
+}
+
+/* The best-supported F of the off-plane matches (an admissible rival of `against` when that is
+   not NULL), started from `start` (the consensus's F; NULL: none): 2-point samples of the
+   epipole in the family [e]x H, every sample better than the previous ones refined (LO). All
+   PARALLAX_TRIALS samples are drawn: two lines of a nearly rectified rig meet far off, and most
+   pairs of true off-plane matches give an epipole that few lines pass near, so a stop at the
+   confidence of the sample's inlier ratio ended the search early on the demo's stereo pairs (on
+   some seeds with a third of the support of the true epipole). Returns the support; F and flag
+   are written when it is nonzero. */
 static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                             const unsigned char *against, double t2, uint64_t *rng, double e[3],
-                             unsigned char *flag)
+                             const unsigned char *against, const double *start, double t2,
+                             uint64_t *rng, double F[9], unsigned char *flag)
 {
     const size_t me = m < PARALLAX_EVAL ? m : PARALLAX_EVAL;
-    size_t best = 0, own;
-    double F[9], need = PARALLAX_TRIALS;
-    int trial, round;
+    size_t best_sample = 0, own;
+    candidate best = {{0}, 0, flag}, c = {{0}, 0, d->cand};
+    int trial;
     if (m < 2)
         return 0;
-    for (trial = 0; trial < PARALLAX_TRIALS && trial < need; trial++) {
+    memset(flag, 0, m);
+    if (start) {
+        memcpy(best.F, start, sizeof best.F);
+        best.count = support_of(d, x1, x2, m, start, against, t2, best.flag, &own);
+        optimise(d, x1, x2, m, against, t2, &best);
+    }
+    for (trial = 0; trial < PARALLAX_TRIALS; trial++) {
         const size_t a = below(rng, me), b = below(rng, me);
-        double c[3];
+        double e[3], Fs[9];
         size_t count;
         if (a == b)
             continue;
-        cross(d->lines + 3 * a, d->lines + 3 * b, c);
-        if (!(tvg__unit_norm(c, 3) > 0))
+        cross(d->lines + 3 * a, d->lines + 3 * b, e);
+        if (!(tvg__unit_norm(e, 3) > 0))
             continue;
-        count = epipole_support(d, x1, x2, me, c, against, t2, F, NULL, &own);
-        if (count > best && admissible(count, own, against)) {
-            const double w = (double)count / (double)me;
-            best = count;
-            memcpy(e, c, sizeof c);
-            need = w < 1 ? log(1 - PARALLAX_CONFIDENCE) / log1p(-w * w) : 1;
+        count = epipole_support(d, x1, x2, me, e, against, t2, Fs, NULL, &own);
+        if (count <= best_sample || !admissible(count, own, against))
+            continue;
+        best_sample = count;
+        parallax_candidate(d, x1, x2, m, against, t2, e, &c);
+        if (c.count > best.count) {
+            best.count = c.count;
+            memcpy(best.F, c.F, sizeof best.F);
+            memcpy(best.flag, c.flag, m);
         }
     }
-    if (best == 0)
-        return 0;
-    best = epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
-    if (!admissible(best, own, against)) {
-        memset(flag, 0, m);
-        return 0;
+    if (best.count > 0) {
+        memcpy(F, best.F, sizeof best.F);
+        tvg__unit_norm(F, 9);
     }
-    for (round = 0; round < EPIPOLE_REFITS; round++) {
-        double er[3];
-        size_t count;
-        memcpy(er, e, sizeof er);
-        if (!refit_epipole(d, x1, x2, m, flag, er))
-            break;
-        count = epipole_support(d, x1, x2, m, er, against, t2, F, NULL, &own);
-        if (count < best || !admissible(count, own, against))
-            break;
-        best = count;
-        memcpy(e, er, sizeof er);
-        epipole_support(d, x1, x2, m, e, against, t2, F, flag, &own);
-    }
-    return best;
+    return best.count;
 }
 
 /* ---- the analysis --------------------------------------------------------------------------- */
@@ -450,7 +589,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     memset(d, 0, sizeof *d);
     d->n = n;
     d->verdict = TVG__DG_PENDING;
-    d->plane = malloc(6 * n);
+    d->plane = malloc(8 * n);
     d->off = malloc(4 * n * sizeof *d->off);
     d->lines = malloc(7 * n * sizeof *d->lines);
     d->keys = malloc(n * sizeof *d->keys);
@@ -463,6 +602,8 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->seen1 = d->plane + 3 * n;
     d->seen2 = d->plane + 4 * n;
     d->in = d->plane + 5 * n;
+    d->cand = d->plane + 6 * n;
+    d->trial = d->plane + 7 * n;
     d->group1 = d->off + 2 * n;
     d->group2 = d->off + 3 * n;
     d->g1 = d->lines + 3 * n;
@@ -478,6 +619,7 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->keys);
     d->keys = NULL;
     d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
+    d->cand = d->trial = NULL;
     d->off = d->group1 = d->group2 = NULL;
     d->lines = d->g1 = d->g2 = NULL;
 }
@@ -490,29 +632,44 @@ static size_t count_flags(const unsigned char *f, size_t n)
     return k;
 }
 
-/* The off-plane support of the consensus's F, counted as the parallax's is. */
-static size_t consensus_support(const tvg__degensac *d, const double *x1, const double *x2,
-                                size_t m, const double F[9], double t2)
+/* McNemar's test of two supports of the same off-plane matches: with b the distinct points only
+   `a` supports and c those only `other` supports, each match that tells the two apart is, when
+   they are equally good, equally likely to be either's, and b - c has standard deviation
+   sqrt(b + c). `a` is better beyond that noise when b - c >= z sqrt(b + c). Matches both
+   support say nothing about which is right. */
+static int clearly_more(tvg__degensac *d, size_t m, const unsigned char *a,
+                        const unsigned char *other)
 {
-    size_t k;
-    for (k = 0; k < m; k++) {
-        const size_t i = d->off[k];
-        d->in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+    size_t k, b, c;
+    for (k = 0; k < m; k++)
+        d->trial[k] = a[k] && !other[k];
+    b = distinct(d, d->trial, m);
+    for (k = 0; k < m; k++)
+        d->trial[k] = other[k] && !a[k];
+    c = distinct(d, d->trial, m);
+    return (double)b - (double)c >= TVG__RIVAL_Z * sqrt((double)(b + c)) && b > c;
+}
+
+/* The MSAC cost of F on all matches at the threshold t: sum min(d^2, t^2). */
+static double msac_cost(const tvg__degensac *d, const double *x1, const double *x2,
+                        const double F[9], double t2)
+{
+    double cost = 0;
+    size_t i;
+    for (i = 0; i < d->n; i++) {
+        const double e2 = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
+        cost += e2 < t2 ? e2 : t2;
     }
-    return distinct(d, d->in, m);
+    return cost;
 }
 
-/* best - other >= z sqrt(best + other): best is more than other beyond the counts' noise. */
-static int clearly_more(size_t best, size_t other)
-{
-    const double s = (double)best, r = (double)other;
-    return s - r >= TVG__RIVAL_Z * sqrt(s + r);
-}
-
-/* The rule of TVG__RIVAL_RATIO and TVG__RIVAL_Z. */
+/* The rule of TVG__RIVAL_RATIO and TVG__RIVAL_Z: S - R >= z sqrt(S + R), the difference of two
+   independent counts, as the rival's support is mostly its own; it is the more cautious test,
+   and both counts are the best of a search. */
 static int rival_comparable(size_t best, size_t rival)
 {
-    return (double)rival >= TVG__RIVAL_RATIO * (double)best || !clearly_more(best, rival);
+    const double s = (double)best, r = (double)rival;
+    return r >= TVG__RIVAL_RATIO * s || s - r < TVG__RIVAL_Z * sqrt(s + r);
 }
 
 int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, size_t n,
@@ -520,11 +677,12 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
 {
     const double tp = TVG__PLANE_FACTOR * t, tq = TVG__PARALLAX_FACTOR * t;
     uint64_t rng = seed ^ 0x5bd1e9955bd1e995ULL;
-    double e_rival[3];
-    size_t m, i;
+    double F_rival[9];
+    size_t m, i, own;
+    int distinct_answer;
     d->verdict = TVG__DG_FREE;
     d->n_consensus = count_flags(cons, n);
-    d->n_plane = d->n_off = d->n_support = d->n_rival = 0;
+    d->n_plane = d->n_off = d->n_support = d->n_rival = d->n_cons_support = 0;
     if (!find_plane(d, x1, x2, F, cons, tp * tp, &rng))
         return TVG_OK;
     for (i = 0; i < n; i++)
@@ -534,25 +692,34 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     m = d->n_off = off_plane(d, x1, x2, tq * tq);
     group_points(d, x1, m, TVG__SAME_POINT * t, d->group1);
     group_points(d, x2, m, TVG__SAME_POINT * t, d->group2);
-    memset(d->support, 0, n);
-    d->n_support = search_epipole(d, x1, x2, m, NULL, t * t, &rng, d->e2, d->support);
-    skew_times(d->e2, d->H, d->F);
-    tvg__unit_norm(d->F, 9);
-    if (d->n_support < TVG__OFF_MIN) {
+    d->n_support = search_epipole(d, x1, x2, m, NULL, F, t * t, &rng, d->F, d->support);
+    if (d->n_support < TVG__OFF_MIN || !left_epipole(d->F, d->e2)) {
         d->verdict = TVG__DG_NO_PARALLAX;
         return TVG_OK;
     }
-    memset(d->rival, 0, n);
-    d->n_rival = search_epipole(d, x1, x2, m, d->support, t * t, &rng, e_rival, d->rival);
+    d->n_rival = search_epipole(d, x1, x2, m, d->support, NULL, t * t, &rng, F_rival, d->rival);
+    /* the consensus's own F is an answer too: when most of its off-plane support is not the
+       best's, it is a rival like the searched one */
+    d->n_cons_support = support_of(d, x1, x2, m, F, d->support, t * t, d->cand, &own);
+    distinct_answer = admissible(d->n_cons_support, own, d->support);
+    if (distinct_answer && d->n_cons_support > d->n_rival)
+        d->n_rival = d->n_cons_support;
     if (rival_comparable(d->n_support, d->n_rival)) {
         d->verdict = TVG__DG_AMBIGUOUS;
         return TVG_OK;
     }
-    /* the parallax's F replaces the consensus's only with clearly more off-plane support (the
-       rule of the rival): on aloe (8801 SIFT matches, 77 % inliers), seeds 3 and 5, a
-       replacement by a few more off-plane matches cost 26 % and 42 % more at the scoring
-       threshold than the consensus's model, and the refit from it ended 10-23 px off the true F */
-    if (!clearly_more(d->n_support, consensus_support(d, x1, x2, m, F, t * t))) {
+    /* the parallax's F replaces the consensus's, when that is the same answer, only when it is
+       clearly better supported off the plane or better by the engine's own objective (the MSAC
+       cost on all matches at t): on aloe (8801 SIFT matches, 77 % inliers) a replacement by a
+       few more off-plane matches cost 26 % and 42 % more at the scoring threshold than the
+       consensus's model (seeds 3 and 5), and the refit from it ended 10-23 px off the true F.
+       The support test is paired: on the demo's stereo 08, seed 0, a consensus 13 px off the
+       true F had C = 41 against S = 55, not apart by 3 sqrt(S + C), but of the matches telling
+       them apart 16 were the best's and 2 the consensus's (z = 3.3); on seeds 13, 18, 23, 39 and
+       47 (z = 1.2-2.0) the consensus cost 6-10 % more than the parallax's F, and its refit ended
+       12-14 px off */
+    if (!distinct_answer && !clearly_more(d, m, d->support, d->cand) &&
+        !(msac_cost(d, x1, x2, d->F, t * t) < msac_cost(d, x1, x2, F, t * t))) {
         d->verdict = TVG__DG_AGREE;
         return TVG_OK;
     }

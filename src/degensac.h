@@ -4,7 +4,7 @@
    a consensus lies on one plane, any F compatible with that plane's homography H explains most
    of it, and the score cannot tell a wrong epipole from the right one. The epipole is then
    searched in the plane-and-parallax family F = [e2]x H, supported by the matches off the plane
-   only, and the data are judged ambiguous when nothing off the plane supports an epipole, or when
+   only, the promising epipoles refined as full F, and the data are judged ambiguous when nothing off the plane supports an epipole, or when
    a second epipole, supported by other off-plane matches, has comparable support. All points and
    thresholds are f0-normalised. */
 #ifndef TVG_DEGENSAC_H
@@ -17,8 +17,8 @@
    distance |x2 - H x1| in image 2, against t, the caller's threshold. */
 /* On the plane: transfer distance below 2 t. */
 #define TVG__PLANE_FACTOR 2.0
-/* Off the plane: transfer distance of at least 4 t (a smaller parallax fits nearly every epipole
-   within t). */
+/* Off the plane: transfer distance of at least 16 t (a smaller parallax fits a wide fan of
+   epipoles within t). */
 #define TVG__PARALLAX_FACTOR 16.0
 /* A consensus is plane-dominated when at least this fraction of it is on one plane. */
 #define TVG__PLANE_DOMINANT 0.3
@@ -37,15 +37,21 @@
    difference as counts, S - R < z sqrt(S + R) (the difference of two Poisson counts): on the
    demo's stereo pairs, a rival made of mismatches that happen to agree (a keypoint matched by a
    row of keypoints) had R = 15-30 % of S in right answers and the wrong epipoles won by S = 21-23
-   against R = 10-14. */
+   against R = 10-14. With the search of the full F (seeds 0-9): right answers z = 2.96-14.9 (the
+   2.96 refused, stereo 08), the wrong epipoles of stereo 02-05 z = 0-2.88. McNemar's test on
+   the matches only one of the two supports (b - c >= z sqrt(b + c), below) is the sharper test,
+   but both supports are the best of a search, and it accepted stereo 03's wrong epipole on 6 of
+   200 seeds; this one on none. The paired test decides only whether the parallax's F replaces a
+   consensus that is the same answer (most of its off-plane support shared). */
 #define TVG__RIVAL_Z 3.0
 
 enum tvg__degensac_verdict {
     TVG__DG_PENDING = -1,    /* not analysed yet (set by tvg__degensac_init) */
     TVG__DG_FREE = 0,        /* the consensus is not plane-dominated */
-    TVG__DG_AGREE = 1,       /* plane-dominated; the consensus's F has at least the off-plane
-                             support of the parallax's */
-    TVG__DG_REPLACED = 2,    /* plane-dominated; the parallax's F has more, and replaces it */
+    TVG__DG_AGREE = 1,       /* plane-dominated; the consensus's F is the parallax's answer, and
+                                not clearly worse supported */
+    TVG__DG_REPLACED = 2,    /* plane-dominated; the parallax's F is clearly better supported,
+                                and replaces it */
     TVG__DG_NO_PARALLAX = 3, /* plane-dominated, and no epipole has TVG__OFF_MIN off-plane
                                 matches */
     TVG__DG_AMBIGUOUS = 4    /* plane-dominated, and a rival epipole has comparable support */
@@ -60,12 +66,14 @@ typedef struct tvg__degensac {
     double *g1, *g2;                        /* 2n each: gathered points */
     size_t *group1, *group2; /* per off-plane match: the first off-plane match at its point */
     unsigned char *seen1, *seen2, *in; /* n flags each: scratch of the distinct counts */
+    unsigned char *cand, *trial;       /* n flags each: scratch of the search */
     struct tvg__dg_key *keys;          /* n: scratch of the grouping */
     int verdict;                       /* a tvg__degensac_verdict */
     size_t n_consensus, n_plane, n_off, n_support, n_rival;
-    double H[9];  /* the plane, normalised */
-    double F[9];  /* the parallax's F = [e2]x H, normalised, unit norm */
-    double e2[3]; /* its epipole in image 2, unit */
+    size_t n_cons_support; /* the consensus's F's off-plane support, counted as the others */
+    double H[9];           /* the plane, normalised */
+    double F[9];           /* the parallax's F (from [e2]x H, refined), normalised, unit norm */
+    double e2[3];          /* its epipole in image 2, unit */
 } tvg__degensac;
 
 /* A tvg status: TVG_OK or TVG_ENOMEM. tvg__degensac_free accepts a zeroed struct. */

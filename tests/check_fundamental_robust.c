@@ -168,6 +168,101 @@ START_TEST(test_robust_rows_of_mismatches_count_once)
 }
 END_TEST
 
+/* A nearly rectified rig (baseline along x, the epipole 2 10^4 px off the image) looking at a
+   plane patch in the centre of the image (a chessboard), the off-plane matches spread over the
+   whole image at depths 3-30: the layout of the demo's stereo-calibration pairs. A homography
+   fitted on the patch errs more and more towards the image edges, where most off-plane matches
+   lie, so in the family F = [e]x H the true epipole keeps only part of their support; and F
+   fitted to a small patch explains it within the threshold without being compatible with its
+   homography. `patch` scales the patch: 0.5 is a sixth of the image wide. */
+static void add_rig_point(scene *s, sim_rng *r, int kind, double patch)
+{
+    for (;;) {
+        double X[4], a[2], b[2];
+        const size_t i = s->n;
+        if (kind == 1) {
+            X[0] = patch * (1.6 * sim_uniform(r) - 0.8);
+            X[1] = patch * (1.2 * sim_uniform(r) - 0.6);
+            X[2] = 6 + 0.4 * X[0] + 0.3 * X[1];
+        } else {
+            X[2] = 3 + 27 * sim_uniform(r);
+            X[0] = (1.1 * sim_uniform(r) - 0.55) * X[2];
+            X[1] = (0.9 * sim_uniform(r) - 0.45) * X[2];
+        }
+        X[3] = 1;
+        sim_project(s->P1, X, a);
+        sim_project(s->P2, X, b);
+        if (!in_image(a) || !in_image(b))
+            continue;
+        memcpy(s->t1 + 2 * i, a, sizeof a);
+        memcpy(s->t2 + 2 * i, b, sizeof b);
+        s->p1[2 * i] = a[0] + 0.5 * sim_gauss(r);
+        s->p1[2 * i + 1] = a[1] + 0.5 * sim_gauss(r);
+        s->p2[2 * i] = b[0] + 0.5 * sim_gauss(r);
+        s->p2[2 * i + 1] = b[1] + 0.5 * sim_gauss(r);
+        s->kind[i] = (unsigned char)kind;
+        s->n++;
+        return;
+    }
+}
+
+static void make_rig(scene *s, sim_rng *r, int n_plane, int n_off, int n_out, double patch)
+{
+    static const double C[3] = {-1.0, 0.02, 0.05};
+    const int total = n_plane + n_off + n_out;
+    int k;
+    memset(s, 0, sizeof *s);
+    cameras(s, C, 0.004);
+    for (k = 0; k < total; k++) {
+        const double u = sim_uniform(r) * (double)(total - k);
+        if (u < n_plane)
+            add_rig_point(s, r, 1, patch), n_plane--;
+        else if (u < n_plane + n_off)
+            add_rig_point(s, r, 2, patch), n_off--;
+        else
+            add_outlier(s, r), n_out--;
+    }
+}
+
+/* Never a wrong F, and right on at least 3/4 of the runs. Measured (these seeds): 40 of 40 right;
+   the analysis before the local optimisation of the full F, the 4-point planes and the plane's
+   refit by the normalised DLT refused 25. */
+START_TEST(test_robust_rectified_rig_dominant_plane)
+{
+    static const struct {
+        int plane, off, out;
+        double patch;
+    } cfg[2] = {{150, 90, 80, 0.5}, {200, 50, 80, 0.4}};
+    static scene s;
+    static unsigned char mask[NMAX];
+    sim_rng r;
+    int c, scn, t, right = 0, total = 0;
+    sim_seed(&r, 710);
+    for (c = 0; c < 2; c++)
+        for (scn = 0; scn < 4; scn++) {
+            make_rig(&s, &r, cfg[c].plane, cfg[c].off, cfg[c].out, cfg[c].patch);
+            for (t = 0; t < 5; t++) {
+                double F[9];
+                tvg_robust_result res;
+                const int st = robust(&s, (uint64_t)t, F, mask, &res);
+                total++;
+                ck_assert_msg(st == TVG_OK || st == TVG_EDEGENERATE, "status %d", st);
+                if (st != TVG_OK)
+                    continue;
+                ck_assert_msg(!wrong_epipole(&s, F, 1.0),
+                              "%d/%d/%d scene %d seed %d: rms %.3f off %.3f", cfg[c].plane,
+                              cfg[c].off, cfg[c].out, scn, t, true_rms(&s, F, 0),
+                              true_rms(&s, F, 2));
+                right++;
+            }
+        }
+    printf("robust F, nearly rectified rig with a dominant plane patch: %d of %d right, the rest "
+           "refused\n",
+           right, total);
+    ck_assert_msg(right >= total * 3 / 4, "only %d of %d decided", right, total);
+}
+END_TEST
+
 /* No plane: the inliers are found and F is at the accuracy of the noise. */
 START_TEST(test_robust_general_scene)
 {
@@ -433,6 +528,7 @@ Suite *fundamental_robust_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, test_robust_dominant_plane_right_or_degenerate);
     tcase_add_test(tc, test_robust_rows_of_mismatches_count_once);
+    tcase_add_test(tc, test_robust_rectified_rig_dominant_plane);
     tcase_add_test(tc, test_robust_general_scene);
     tcase_add_test(tc, test_robust_planar_scene_is_degenerate);
     tcase_add_test(tc, test_robust_same_seed_same_result);
