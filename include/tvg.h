@@ -554,26 +554,34 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * plane's homography H explains them, and a wrong epipole can collect as much support as the true
  * one. So the consensus of the best model is analysed before the refit, with t = opt->threshold:
  *  - the plane: the homography compatible with F through three consensus matches that carries the
- *    most consensus matches (transfer distance |x2 - H x1| below 2 t), refitted by least squares
- *    on all matches within 2 t of it. The consensus is plane-dominated when at least 30 % of it
- *    lies on that plane; otherwise it is kept as it is.
+ *    most consensus matches (transfer distance |x2 - H x1| below 2 t) or, when that is not 30 %
+ *    of them, the homography through four (an F fitted to a small plane patch explains it
+ *    without being compatible with its homography); refitted by the normalised DLT on all
+ *    matches within 2 t of it while that keeps them. The consensus is plane-dominated when at
+ *    least 30 % of it lies on that plane; otherwise it is kept as it is.
  *  - the parallax: the matches at least 16 t off the plane (a smaller parallax fits a wide fan
- *    of epipoles within t) each put the epipole e2 on the line through x2 and H x1; the epipole
- *    of F = [e2]x H supported by the most of them (Sampson distance below t) is found by 2-point
- *    samples and refined by least squares: its support S. Then the same search for a rival
- *    epipole, supported mostly by other matches (at least half of its support not in S, so that
- *    it lies far from the first), gives the rival's support R.
+ *    of epipoles within t) each put the epipole e2 on the line through x2 and H x1. 1000 2-point
+ *    samples of e2; every sample with more support than those before (Sampson distance of
+ *    [e2]x H below t) is refined, e2 by least squares and then the full F by 8-point fits on
+ *    all matches within t of it while its off-plane support grows (Chum, Matas and Kittler,
+ *    "Locally optimized RANSAC", DAGM 2003: [e2]x H carries the error of H, which grows away
+ *    from the plane's matches), and so is the consensus's F; the best-supported F has support
+ *    S. Then the same search for a rival, supported mostly by other matches (at least half of
+ *    its support not in S), gives the rival's support R; the consensus's F, when at least half
+ *    of its off-plane support C is not in S, is a rival too (R = max(R, C)).
  *  - supports are counted in distinct points: matches whose points coincide (within 0.1 t in x
  *    and y) in image 1, or in image 2, are one piece of evidence, and a support is the smaller of
  *    its numbers of distinct points in image 1 and in image 2 (a keypoint matched by a row of
  *    keypoints of the other image otherwise supports every epipole on that row's line).
  *  - TVG_EDEGENERATE when S < 10 (nothing off the plane supports any F: a planar scene, a pure
  *    rotation), or when the rival is comparable: R >= S / 2, or S - R < 3 sqrt(S + R) (the two
- *    counts not apart by three standard deviations of their difference). Otherwise the consensus
- *    stands unless S is clearly more than the C off-plane matches within t of its F (counted the
- *    same way): S - C >= 3 sqrt(S + C), the rule of the rival; then it is replaced by the matches
- *    within t of [e2]x H. The refit follows, from the matches
- *    within t of that model.
+ *    counts not apart by three standard deviations of their difference). Otherwise a consensus
+ *    that is a rival is replaced by the best; one that is the same answer stands unless the
+ *    best is clearly better supported by McNemar's test on the off-plane matches only one of
+ *    the two supports (b of them the best's, c the consensus's: b - c >= 3 sqrt(b + c)) or has
+ *    the lower MSAC cost sum min(d^2, t^2) over all matches. A replaced consensus becomes the
+ *    matches within t of the best F. The refit follows, from the matches within t of that
+ *    model.
  *
  * @param[in]  p1,p2  n points each, interleaved, pixels; n >= 8.
  * @param[in]  opt    robust options, or NULL for the defaults. threshold: pixels of Sampson

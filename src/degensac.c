@@ -717,7 +717,7 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
        true F had C = 41 against S = 55, not apart by 3 sqrt(S + C), but of the matches telling
        them apart 16 were the best's and 2 the consensus's (z = 3.3); on seeds 13, 18, 23, 39 and
        47 (z = 1.2-2.0) the consensus cost 6-10 % more than the parallax's F, and its refit ended
-       12-14 px off */
+       12-16 px off */
     if (!distinct_answer && !clearly_more(d, m, d->support, d->cand) &&
         !(msac_cost(d, x1, x2, d->F, t * t) < msac_cost(d, x1, x2, F, t * t))) {
         d->verdict = TVG__DG_AGREE;
