@@ -255,8 +255,8 @@ static int four_point_h(const double *x1, const double *x2, const size_t idx[4],
    homography (an F fitted to matches of a small plane patch explains them within t without
    being compatible with their homography: in a synthetic rig with 200 matches on a patch of a
    tenth of the image and 50 off it, the F compatible planes of a wrong consensus held 36 of its
-   197 matches, and the wrong F was returned as not plane-dominated). The winner is refitted by
-   least squares on all its members. Returns 0 when no plane was found. */
+   197 matches, and the wrong F was returned as not plane-dominated). The winner is refitted on
+   all its members while that keeps them. Returns 0 when no plane was found. */
 static int find_plane(tvg__degensac *d, const double *x1, const double *x2, const double F[9],
                       const unsigned char *cons, double tp2, uint64_t *rng)
 {
@@ -475,8 +475,8 @@ typedef struct {
    optimized RANSAC", DAGM 2003): the 8-point F of all matches within t of it (the plane and its
    off-plane support), while the off-plane support grows. The plane-and-parallax F = [e]x H
    inherits the error of H, which grows away from the plane's matches: on the demo's stereo pairs
-   the true epipole in that family kept a third to a half of the off-plane support of the
-   consensus's (unconstrained) F. */
+   the true epipole in that family kept, on many seeds, a third to two thirds of the off-plane
+   support of the consensus's (unconstrained) F. */
 static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_t m,
                      const unsigned char *against, double t2, candidate *c)
 {
