@@ -377,6 +377,33 @@ typedef struct score {
     size_t count;
 } score;
 
+/* The block of len points from point i scored from the model's residuals: what
+   tvg__model.score_block computes when the model has it. */
+static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, size_t len,
+                                 unsigned char *mask, double *block_cost, size_t *in_block)
+{
+    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
+    tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
+    double d2[BLOCK + 1];
+    size_t k;
+    c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
+    for (k = len; k % TVG__LANES; k++)
+        d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
+    for (k = 0; k < len; k += TVG__LANES) {
+        const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
+        const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
+        vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
+        vin += TVG__SELECT(in, one);
+    }
+    *in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+    /* the padded lane was counted as an outlier at ts2: take it out again */
+    *block_cost = TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
+                  (double)(len % TVG__LANES) * c->ts2;
+    if (mask)
+        for (k = 0; k < len; k++)
+            mask[k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
+}
+
 /* Scores model m into *sc and, when mask is not NULL, flags each point: bit 0 within the scoring
    threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero, the points
    within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
@@ -385,30 +412,19 @@ typedef struct score {
 static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
                 score *sc)
 {
-    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
-    double d2[BLOCK + 1], cost = 0, log_lambda = 0;
-    size_t i, k, cnt = 0;
+    double cost = 0, log_lambda = 0;
+    size_t i, cnt = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
-        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
+        double block_cost;
         size_t in_block;
-        c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
-        for (k = len; k % TVG__LANES; k++)
-            d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
-        for (k = 0; k < len; k += TVG__LANES) {
-            const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
-            const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
-            vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
-            vin += TVG__SELECT(in, one);
-        }
-        in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+        if (c->model->score_block) /* the model's fused scoring, the same to the last bit */
+            c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, len, c->ts2, c->t2,
+                                  mask ? mask + i : NULL, &block_cost, &in_block);
+        else
+            block_from_residuals(c, m, i, len, mask ? mask + i : NULL, &block_cost, &in_block);
         cnt += in_block;
-        /* the padded lane was counted as an outlier at ts2: take it out again */
-        cost += TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
-                (double)(len % TVG__LANES) * c->ts2;
-        if (mask)
-            for (k = 0; k < len; k++)
-                mask[i + k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
+        cost += block_cost;
         log_lambda += (double)in_block * c->sprt_log_in +
                       (double)(len - in_block) * c->sprt_log_out;
         if (cost > bail || (sprt && log_lambda > c->sprt_log_a)) {

@@ -3,6 +3,7 @@
    the Sampson distance for scoring, least squares for local optimisation, and the caller's
    method for the final refit. Distances are those of f0-normalised points. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "consensus.h"
@@ -75,23 +76,18 @@ static int solve(const double *x1, const double *x2, double *h)
     return tvg__unit_norm(h, 9) > 0;
 }
 
-/* Squared Sampson distance of x1 -> x2 from h, from the first two rows of x2 x (h x1) and their
-   2x4 Jacobian (Hartley-Zisserman 4.2.6): the first-order joint distance, cheap enough for every
-   point of every sample. Two points at a time (src/simd.h); +inf where the Jacobian is rank
-   deficient. */
-TVG__INLINE tvg__vec sampson2(const double h[9], tvg__vec x, tvg__vec y, tvg__vec u, tvg__vec v)
-{
-    const tvg__vec y0 = h[0] * x + h[1] * y + h[2], y1 = h[3] * x + h[4] * y + h[5];
-    const tvg__vec y2 = h[6] * x + h[7] * y + h[8];
-    const tvg__vec e0 = v * y2 - y1, e1 = y0 - u * y2;
-    const tvg__vec j0 = v * h[6] - h[3], j1 = v * h[7] - h[4], k0 = h[0] - u * h[6],
-                   k1 = h[1] - u * h[7];
-    const tvg__vec y22 = y2 * y2;
-    const tvg__vec p = j0 * j0 + j1 * j1 + y22, q = j0 * k0 + j1 * k1, r = k0 * k0 + k1 * k1 + y22;
-    const tvg__vec det = p * r - q * q, num = r * e0 * e0 - 2.0 * q * e0 * e1 + p * e1 * e1;
-    const tvg__mask bad = TVG__NOT_GT(det, TVG__VDUP(0.0));
-    return TVG__SELECT(TVG__NOT(bad), num / det) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
-}
+/* The Sampson distance, two points at a time (src/simd.h). GCC's generic vector comparison
+   becomes a blend of constants, or without SSE4.1 a loop over the lanes: the compare
+   instruction is the mask itself. */
+#if defined(__SSE2__)
+#  define KNOT_GT(a, b) ((tvg__mask)_mm_cmpngt_pd((a), (b)))
+#else
+#  define KNOT_GT(a, b) TVG__NOT_GT(a, b)
+#endif
+#define KFN(name) name##_sse2
+#include "model_h_sampson.h"
+#undef KFN
+#undef KNOT_GT
 
 static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
 {
@@ -99,16 +95,16 @@ static void residuals(const double *h, const double *x1, const double *x2, size_
 #if TVG__LANES == 2
     for (; i + 2 <= n; i += 2) {
         const double *a = x1 + 2 * i, *b = x2 + 2 * i;
-        const tvg__vec d = sampson2(h, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
-                                    tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
+        const tvg__vec d = sampson_sse2(h, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
+                                        tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
         d2[i] = TVG__LANE(d, 0);
         d2[i + 1] = TVG__LANE(d, 1);
     }
 #endif
     for (; i < n; i++) {
         const double *a = x1 + 2 * i, *b = x2 + 2 * i;
-        const tvg__vec d = sampson2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(b[0]),
-                                    TVG__VDUP(b[1]));
+        const tvg__vec d = sampson_sse2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(b[0]),
+                                        TVG__VDUP(b[1]));
         d2[i] = TVG__LANE(d, 0);
     }
 }
@@ -299,5 +295,160 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     return TVG_OK;
 }
 
-const tvg__model tvg__model_homography = {4,   MIN_SUPPORT, degenerate, solve, residuals,
-                                          fit, refit,       1.0,        0,     0};
+/* ---- fused scoring: the Sampson distance and the MSAC sums in registers --------------------- */
+/* (two lanes or more: one lane keeps msac's residuals path) */
+#if TVG__LANES == 2
+
+/* The running sums of a block (tvg__model.score_block): the costs and the counts of the points
+   alternately in lanes 0 and 1, as msac forms them from residuals. */
+typedef tvg__vec tvg__vec2; /* the name of two lanes where AVX2 renames tvg__vec */
+typedef struct block_sums {
+    tvg__vec2 cost, in;
+} block_sums;
+
+TVG__INLINE void add_pair(tvg__vec d, double ts2, block_sums *b)
+{
+    const tvg__vec vts2 = TVG__VDUP(ts2);
+    const tvg__mask in = TVG__LT(d, vts2);
+    b->cost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), vts2);
+    b->in += TVG__SELECT(in, TVG__VDUP(1.0));
+}
+
+/* Points k0 to len - 1 of the block two at a time into b; an odd last point's partner is +inf,
+   as msac pads it. */
+TVG__INLINE void score_pairs(const double *h, const double *x1, const double *x2, size_t k0,
+                             size_t len, double ts2, double t2, unsigned char *mask, block_sums *b)
+{
+    size_t k;
+    for (k = k0; k < len; k += 2) {
+        const double *a = x1 + 2 * k, *c = x2 + 2 * k;
+        tvg__vec d;
+        if (k + 1 < len)
+            d = sampson_sse2(h, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]), tvg__vset(c[0], c[2]),
+                             tvg__vset(c[1], c[3]));
+        else {
+            d = sampson_sse2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(c[0]), TVG__VDUP(c[1]));
+            TVG__LANE(d, 1) = HUGE_VAL;
+        }
+        add_pair(d, ts2, b);
+        if (mask) {
+            mask[k] = (unsigned char)((TVG__LANE(d, 0) < ts2) | (TVG__LANE(d, 0) < t2) << 1);
+            if (k + 1 < len)
+                mask[k + 1] = (unsigned char)((TVG__LANE(d, 1) < ts2) | (TVG__LANE(d, 1) < t2)
+                                                                            << 1);
+        }
+    }
+}
+
+static void block_result(const block_sums *b, size_t len, double ts2, double *cost, size_t *count)
+{
+    *count = (size_t)(TVG__LANE(b->in, 0) + TVG__LANE(b->in, 1));
+    *cost = TVG__LANE(b->cost, 0) + TVG__LANE(b->cost, 1) - (double)(len % 2) * ts2;
+}
+
+static void score_block_sse2(const double *h, const double *x1, const double *x2, size_t len,
+                             double ts2, double t2, unsigned char *mask, double *cost,
+                             size_t *count)
+{
+    block_sums b = {TVG__VDUP(0.0), TVG__VDUP(0.0)};
+    score_pairs(h, x1, x2, 0, len, ts2, t2, mask, &b);
+    block_result(&b, len, ts2, cost, count);
+}
+
+/* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per block when the processor
+   and the system support it: four points at a time, the same results (the four lanes' costs are
+   added to the two-lane sums in the SSE2 order). */
+#  if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&   \
+      !defined(TVG_NO_AVX2)
+#    define HAVE_AVX2 1
+#    if defined(__clang__)
+#      pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#    else
+#      pragma GCC push_options
+#      pragma GCC target("avx2")
+#    endif
+#    include "simd_avx2.h"
+#    define KNOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((a), (b), _CMP_NGT_UQ))
+#    define KFN(name) name##_avx2
+#    include "model_h_sampson.h"
+#    undef KFN
+#    undef KNOT_GT
+
+/* Points k to k + 3 of interleaved p as x and y lanes in order. */
+TVG__INLINE void load4(const double *p, tvg__vec *x, tvg__vec *y)
+{
+    const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p)),
+                                           _mm_loadu_pd(p + 4), 1);
+    const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2)),
+                                           _mm_loadu_pd(p + 6), 1);
+    *x = (tvg__vec)_mm256_unpacklo_pd(a, b);
+    *y = (tvg__vec)_mm256_unpackhi_pd(a, b);
+}
+
+/* The flag bytes of four points from the bits of their two comparisons (little-endian x86). */
+static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
+                                     0x00010000, 0x00010001, 0x00010100, 0x00010101,
+                                     0x01000000, 0x01000001, 0x01000100, 0x01000101,
+                                     0x01010000, 0x01010001, 0x01010100, 0x01010101};
+
+static void score_block_avx2(const double *h, const double *x1, const double *x2, size_t len,
+                             double ts2, double t2, unsigned char *mask, double *cost,
+                             size_t *count)
+{
+    const tvg__vec vts2 = TVG__VDUP(ts2), vt2 = TVG__VDUP(t2);
+    __m128d sum_cost = _mm_setzero_pd(), sum_in = _mm_setzero_pd();
+    block_sums b;
+    size_t k;
+    for (k = 0; k + 4 <= len; k += 4) {
+        tvg__vec x, y, u, v, d, c, one;
+        tvg__mask in;
+        load4(x1 + 2 * k, &x, &y);
+        load4(x2 + 2 * k, &u, &v);
+        d = sampson_avx2(h, x, y, u, v);
+        in = TVG__LT(d, vts2);
+        c = TVG__BLEND(in, d, vts2);
+        one = TVG__SELECT(in, TVG__VDUP(1.0));
+        sum_cost = _mm_add_pd(sum_cost, _mm256_castpd256_pd128((__m256d)c));
+        sum_cost = _mm_add_pd(sum_cost, _mm256_extractf128_pd((__m256d)c, 1));
+        sum_in = _mm_add_pd(sum_in, _mm256_castpd256_pd128((__m256d)one));
+        sum_in = _mm_add_pd(sum_in, _mm256_extractf128_pd((__m256d)one, 1));
+        if (mask) {
+            const int s = _mm256_movemask_pd((__m256d)in);
+            const int t = _mm256_movemask_pd((__m256d)TVG__LT(d, vt2));
+            const uint32_t bytes = SPREAD4[s] | SPREAD4[t] << 1;
+            memcpy(mask + k, &bytes, 4);
+        }
+    }
+    b.cost = (tvg__vec2)sum_cost;
+    b.in = (tvg__vec2)sum_in;
+    score_pairs(h, x1, x2, k, len, ts2, t2, mask, &b);
+    block_result(&b, len, ts2, cost, count);
+}
+#    if defined(__clang__)
+#      pragma clang attribute pop
+#    else
+#      pragma GCC pop_options
+#    endif
+#  else
+#    define HAVE_AVX2 0
+#  endif
+
+static void score_block(const double *h, const double *x1, const double *x2, size_t len, double ts2,
+                        double t2, unsigned char *mask, double *cost, size_t *count)
+{
+#  if HAVE_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        score_block_avx2(h, x1, x2, len, ts2, t2, mask, cost, count);
+        return;
+    }
+#  endif
+    score_block_sse2(h, x1, x2, len, ts2, t2, mask, cost, count);
+}
+
+#  define SCORE_BLOCK score_block
+#else
+#  define SCORE_BLOCK NULL
+#endif
+
+const tvg__model tvg__model_homography = {4,     MIN_SUPPORT, degenerate, solve, residuals,  fit,
+                                          refit, 1.0,         0,          0,     SCORE_BLOCK};
