@@ -131,9 +131,12 @@ static void dlt_normal(const tvg__consensus *c, const unsigned char *mask, doubl
     double t[4][6];
     size_t i, m = 0, pick[LO_POINTS + 1];
     int w, j, k, l;
-    for (i = 0; i < c->n && m < LO_POINTS; i++)
-        if (mask[i])
-            pick[m++] = i;
+    /* without a branch: the mask's bytes are random, and mispredicted branches took a third of
+       the time of fit */
+    for (i = 0; i < c->n && m < LO_POINTS; i++) {
+        pick[m] = i;
+        m += mask[i] != 0;
+    }
     pick[m] = pick[0]; /* an odd count: the pair's second lane gets weight 0 */
     for (w = 0; w < 4; w++)
         for (k = 0; k < 6; k++)
