@@ -217,10 +217,19 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
     }
 }
 
-int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
-             double hn[9], int *iterations)
+/* Iterations that shrink the step by at least this factor are taken as converging linearly (the
+   FNS iteration near its limit: the step falls by 1e-2 to 1e-4 per iteration on graf1 -> graf3
+   and on the synthetic sets of make bench) when predicting the steps to come. */
+#define PREDICT_RATE 0.1
+
+/* FNS from hn (in place); with predict, the iteration also stops once the steps still to come,
+   predicted from the last two as a geometric series s r / (1 - r) with r = s_k / s_{k-1}, sum
+   below tol: the iterate is then within about tol of the limit, as after a step below tol, one
+   iteration earlier (the iteration that would only confirm the convergence). */
+static int fns_iterate(const double *p1, const double *p2, size_t n, double f0, int max_iter,
+                       double tol, int predict, double hn[9], int *iterations)
 {
-    double X[81], h[9], d2, dot;
+    double X[81], h[9], d2, dot, step, last = HUGE_VAL;
     int it, i, st;
     for (it = 1; it <= max_iter; it++) {
         tvg__fns_accumulate(p1, p2, n, f0, hn, 1, X, NULL, NULL);
@@ -237,8 +246,27 @@ int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_it
             hn[i] = hi;
         }
         *iterations = it;
-        if (tol >= 0 && sqrt(d2) < tol)
+        step = sqrt(d2);
+        if (tol >= 0 && step < tol)
             return TVG_OK;
+        if (tol >= 0 && predict && it > 1 && step < PREDICT_RATE * last) {
+            const double r = step / last;
+            if (step * r / (1 - r) < tol)
+                return TVG_OK;
+        }
+        last = step;
     }
     return tol < 0 ? TVG_OK : TVG_ENOCONVERGE;
+}
+
+int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
+             double hn[9], int *iterations)
+{
+    return fns_iterate(p1, p2, n, f0, max_iter, tol, 0, hn, iterations);
+}
+
+int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
+                  double hn[9], int *iterations)
+{
+    return fns_iterate(p1, p2, n, f0, max_iter, tol, 1, hn, iterations);
 }

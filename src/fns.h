@@ -17,4 +17,10 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
              double hn[9], int *iterations);
 
+/* tvg__fns from a start near the minimum (a refit): the same limit to FNS's tolerance, with one
+   iteration fewer where the steps shrink geometrically (it stops once the steps still to come,
+   predicted from the last two, sum below tol, instead of after a step below tol). */
+int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
+                  double hn[9], int *iterations);
+
 #endif /* TVG_FNS_H */

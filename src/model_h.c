@@ -267,7 +267,7 @@ static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, doubl
             return TVG_EDEGENERATE;
     } else if (!tvg__h_to_normalised(c->refit_start, 1.0, hn))
         return TVG_EDEGENERATE;
-    st = tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, &iterations);
+    st = tvg__fns_warm(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, &iterations);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
     if (!tvg__h_to_normalised(hn, 1.0, hn) || !tvg__h_to_pixels(hn, o->f0, Hp))
