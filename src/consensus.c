@@ -80,6 +80,11 @@ static size_t rng_below(uint64_t s[4], size_t n)
 #define REFIT_ROUNDS 8 /* basin and final refit: re-evaluations until the inlier set is stable */
 /* Scoring tests the bail-out and the SPRT every BLOCK points. */
 #define BLOCK 16
+/* A model's fused scoring (tvg__model.score_block) is called for this many blocks at a time: the
+   call's overhead was a third of the scoring's time with one block; the blocks past a rejection
+   are a little wasted work (a model rejected by the SPRT reads 64 points on average on
+   graf1 -> graf3). */
+#define CHUNK 4
 
 /* ---- early rejection of bad models: SPRT ------------------------------------------------- */
 /* The sequential probability ratio test of Matas and Chum ("Randomized RANSAC with sequential
@@ -412,16 +417,23 @@ static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, s
 static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
                 score *sc)
 {
-    double cost = 0, log_lambda = 0;
-    size_t i, cnt = 0;
+    double cost = 0, log_lambda = 0, chunk_cost[CHUNK];
+    size_t i, cnt = 0, chunk_count[CHUNK], b = 0, nb = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
         double block_cost;
         size_t in_block;
-        if (c->model->score_block) /* the model's fused scoring, the same to the last bit */
-            c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, len, c->ts2, c->t2,
-                                  mask ? mask + i : NULL, &block_cost, &in_block);
-        else
+        if (c->model->score_block) { /* the model's fused scoring, the same to the last bit */
+            if (b == nb) {
+                const size_t span = c->n - i < CHUNK * BLOCK ? c->n - i : CHUNK * BLOCK;
+                c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, span, BLOCK, c->ts2, c->t2,
+                                      mask ? mask + i : NULL, chunk_cost, chunk_count);
+                nb = (span + BLOCK - 1) / BLOCK;
+                b = 0;
+            }
+            block_cost = chunk_cost[b];
+            in_block = chunk_count[b++];
+        } else
             block_from_residuals(c, m, i, len, mask ? mask + i : NULL, &block_cost, &in_block);
         cnt += in_block;
         cost += block_cost;

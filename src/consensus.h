@@ -62,14 +62,15 @@ typedef struct tvg__model {
        model's is not refined (unless it is the best sample yet); 0 means the engine's
        SAME_BASIN, above 1 refines every near-best sample */
     double same_basin;
-    /* the scoring of one block of len points (x1, x2 from the block's first point) fused with
-       residuals, bit-identical to what msac computes from residuals: *cost the sum of
-       min(d2, ts2) summed as msac sums it (two lanes: the points alternately, in order, the lanes
-       added at the end; an odd last point's partner counted at ts2 and taken out again), *count
-       the points with d2 < ts2, and, when mask is not NULL, mask[k] = (d2 < ts2) | (d2 < t2) << 1;
-       NULL: msac calls residuals */
-    void (*score_block)(const double *m, const double *x1, const double *x2, size_t len, double ts2,
-                        double t2, unsigned char *mask, double *cost, size_t *count);
+    /* the scoring of len points (x1, x2 from the first) in blocks of `block` points (the last
+       may be shorter), fused with residuals, bit-identical to what msac computes from residuals:
+       per block b, cost[b] the sum of min(d2, ts2) summed as msac sums it (two lanes: the points
+       alternately, in order, the lanes added at the end; an odd last point's partner counted at
+       ts2 and taken out again) and count[b] the points with d2 < ts2; when mask is not NULL,
+       mask[k] = (d2 < ts2) | (d2 < t2) << 1. NULL: msac calls residuals */
+    void (*score_block)(const double *m, const double *x1, const double *x2, size_t len,
+                        size_t block, double ts2, double t2, unsigned char *mask, double *cost,
+                        size_t *count);
 } tvg__model;
 
 /* The state of one call. Models read it; only the engine writes it. */

@@ -350,12 +350,16 @@ static void block_result(const block_sums *b, size_t len, double ts2, double *co
 }
 
 static void score_block_sse2(const double *h, const double *x1, const double *x2, size_t len,
-                             double ts2, double t2, unsigned char *mask, double *cost,
+                             size_t block, double ts2, double t2, unsigned char *mask, double *cost,
                              size_t *count)
 {
-    block_sums b = {TVG__VDUP(0.0), TVG__VDUP(0.0)};
-    score_pairs(h, x1, x2, 0, len, ts2, t2, mask, &b);
-    block_result(&b, len, ts2, cost, count);
+    size_t i, b;
+    for (i = 0, b = 0; i < len; i += block, b++) {
+        const size_t m = len - i < block ? len - i : block;
+        block_sums s = {TVG__VDUP(0.0), TVG__VDUP(0.0)};
+        score_pairs(h, x1 + 2 * i, x2 + 2 * i, 0, m, ts2, t2, mask ? mask + i : NULL, &s);
+        block_result(&s, m, ts2, cost + b, count + b);
+    }
 }
 
 /* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per block when the processor
@@ -394,9 +398,10 @@ static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000
                                      0x01000000, 0x01000001, 0x01000100, 0x01000101,
                                      0x01010000, 0x01010001, 0x01010100, 0x01010101};
 
-static void score_block_avx2(const double *h, const double *x1, const double *x2, size_t len,
-                             double ts2, double t2, unsigned char *mask, double *cost,
-                             size_t *count)
+/* One block of len points. */
+TVG__INLINE void score_one_avx2(const double *h, const double *x1, const double *x2, size_t len,
+                                double ts2, double t2, unsigned char *mask, double *cost,
+                                size_t *count)
 {
     const tvg__vec vts2 = TVG__VDUP(ts2), vt2 = TVG__VDUP(t2);
     __m128d sum_cost = _mm_setzero_pd(), sum_in = _mm_setzero_pd();
@@ -424,8 +429,19 @@ static void score_block_avx2(const double *h, const double *x1, const double *x2
     }
     b.cost = (tvg__vec2)sum_cost;
     b.in = (tvg__vec2)sum_in;
-    score_pairs(h, x1, x2, k, len, ts2, t2, mask, &b);
+    if (k < len)
+        score_pairs(h, x1, x2, k, len, ts2, t2, mask, &b);
     block_result(&b, len, ts2, cost, count);
+}
+
+static void score_block_avx2(const double *h, const double *x1, const double *x2, size_t len,
+                             size_t block, double ts2, double t2, unsigned char *mask, double *cost,
+                             size_t *count)
+{
+    size_t i, b;
+    for (i = 0, b = 0; i < len; i += block, b++)
+        score_one_avx2(h, x1 + 2 * i, x2 + 2 * i, len - i < block ? len - i : block, ts2, t2,
+                       mask ? mask + i : NULL, cost + b, count + b);
 }
 #    if defined(__clang__)
 #      pragma clang attribute pop
@@ -436,16 +452,17 @@ static void score_block_avx2(const double *h, const double *x1, const double *x2
 #    define HAVE_AVX2 0
 #  endif
 
-static void score_block(const double *h, const double *x1, const double *x2, size_t len, double ts2,
-                        double t2, unsigned char *mask, double *cost, size_t *count)
+static void score_block(const double *h, const double *x1, const double *x2, size_t len,
+                        size_t block, double ts2, double t2, unsigned char *mask, double *cost,
+                        size_t *count)
 {
 #  if HAVE_AVX2
     if (__builtin_cpu_supports("avx2")) {
-        score_block_avx2(h, x1, x2, len, ts2, t2, mask, cost, count);
+        score_block_avx2(h, x1, x2, len, block, ts2, t2, mask, cost, count);
         return;
     }
 #  endif
-    score_block_sse2(h, x1, x2, len, ts2, t2, mask, cost, count);
+    score_block_sse2(h, x1, x2, len, block, ts2, t2, mask, cost, count);
 }
 
 #  define SCORE_BLOCK score_block
