@@ -676,6 +676,7 @@ static int refit_until_stable(tvg__consensus *c, double *out)
             return TVG_EDEGENERATE;
         c->refit_prev = round == 0 ? NULL : prev;
         c->refit_start = start;
+        c->refit_last = round + 1 == REFIT_ROUNDS;
         st = c->model->refit(c, c->mask, out, c->d2);
         c->refit_prev = c->refit_start = NULL;
         if (st != TVG_OK)

@@ -104,6 +104,9 @@ struct tvg__consensus {
     /* during the final refit: the settled basin's model (normalised, as residuals takes it),
        from which an iterative refit may start its first round */
     const double *refit_start;
+    /* during the final refit: 1 in the last round the engine allows (its result is returned even
+       if its inlier set differs from the one fitted), else 0 */
+    int refit_last;
     /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
     double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
     /* PROSAC (src/consensus.c), when the caller gave qualities; else rank is NULL. rank[k]: the

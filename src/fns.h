@@ -19,8 +19,10 @@ int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_it
 
 /* tvg__fns from a start near the minimum (a refit): the same limit to FNS's tolerance, with one
    iteration fewer where the steps shrink geometrically (it stops once the steps still to come,
-   predicted from the last two, sum below tol, instead of after a step below tol). */
+   predicted from the last two, sum below tol, instead of after a step below tol); *predicted
+   says whether it stopped so (then hn is within about tol of the minimum, and tvg__fns from it
+   takes the iteration tvg__fns would have taken) or by tvg__fns's rule. */
 int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
-                  double hn[9], int *iterations);
+                  double hn[9], int *iterations, int *predicted);
 
 #endif /* TVG_FNS_H */

@@ -257,22 +257,63 @@ static int fit(const tvg__consensus *c, const unsigned char *mask, double *h)
 /* FNS from a nearby start instead of from HyperLS: the previous round's H (pixels), where the few
    points that entered or left the inlier set move the minimum little, or in the first round the
    settled basin's model (normalised). It converges in fewer iterations, to the same minimum of
-   the Sampson cost, to FNS's tolerance. */
-static int fns_warm(const tvg__consensus *c, const tvg__hopt *o, size_t m, double Hp[9])
+   the Sampson cost, to FNS's tolerance. hn: the start on entry, FNS's iterate (f0-normalised) on
+   return. */
+static int fns_from_start(const tvg__consensus *c, const tvg__hopt *o, size_t m, int predict,
+                          double hn[9], int *iterations, int *predicted)
 {
-    double hn[9];
-    int iterations, st;
     if (c->refit_prev) {
         if (!tvg__h_to_normalised(c->refit_prev, o->f0, hn))
             return TVG_EDEGENERATE;
     } else if (!tvg__h_to_normalised(c->refit_start, 1.0, hn))
         return TVG_EDEGENERATE;
-    st = tvg__fns_warm(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, &iterations);
+    *predicted = 0;
+    return predict ? tvg__fns_warm(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, iterations,
+                                   predicted)
+                   : tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, iterations);
+}
+
+/* Pixel H of FNS's iterate hn and the distances d2 of all points from it. */
+static int fns_result(const tvg__consensus *c, const tvg__hopt *o, const double hn[9], double Hp[9],
+                      double *d2)
+{
+    double hu[9], hs[9];
+    if (!tvg__h_to_normalised(hn, 1.0, hu) || !tvg__h_to_pixels(hu, o->f0, Hp) ||
+        !tvg__h_to_normalised(Hp, c->f0, hs))
+        return TVG_EDEGENERATE;
+    residuals(hs, c->x1, c->x2, c->n, d2);
+    return TVG_OK;
+}
+
+/* 1 when the points within the inlier threshold by d2 are not exactly those of mask. */
+static int set_changes(const tvg__consensus *c, const unsigned char *mask, const double *d2)
+{
+    size_t i, changed = 0;
+    for (i = 0; i < c->n; i++)
+        changed += (d2[i] < c->t2) != (mask[i] != 0);
+    return changed > 0;
+}
+
+/* The warm FNS refit. A round whose inlier set then changes is refitted again, and only its set
+   matters: it stops one iteration early (tvg__fns_warm: within about tol of the minimum). A round
+   whose set stays (or the last round) goes on with FNS's own stopping rule, so that the returned
+   H is FNS's minimum of its inliers to FNS's precision, not only to tol (the same iterate as
+   tvg__fns from the same start). */
+static int refit_warm(const tvg__consensus *c, const tvg__hopt *o, const unsigned char *mask,
+                      size_t m, double Hp[9], double *d2)
+{
+    double hn[9];
+    int iterations, more, predicted, st;
+    st = fns_from_start(c, o, m, !c->refit_last, hn, &iterations, &predicted);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
-    if (!tvg__h_to_normalised(hn, 1.0, hn) || !tvg__h_to_pixels(hn, o->f0, Hp))
-        return TVG_EDEGENERATE;
-    return TVG_OK;
+    st = fns_result(c, o, hn, Hp, d2);
+    if (st != TVG_OK || !predicted || set_changes(c, mask, d2) || iterations >= o->max_iter)
+        return st;
+    st = tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter - iterations, o->tol, hn, &more);
+    if (st != TVG_OK && st != TVG_ENOCONVERGE)
+        return st;
+    return fns_result(c, o, hn, Hp, d2);
 }
 
 /* The caller's method on the inliers; the distances of all points from it are the scoring's
@@ -284,11 +325,15 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
     const size_t m = tvg__consensus_gather(c, mask);
     double Hp[9], hn[9];
     int iterations, st;
-    if ((c->refit_prev || c->refit_start) && ctx->refine_method == TVG_HOMOGRAPHY_FNS)
-        st = fns_warm(c, &ctx->hopt, m, Hp);
-    else
-        st = tvg__homography_fit(c->g1, c->g2, m, ctx->refine_method, &ctx->hopt, Hp, NULL,
-                                 &iterations);
+    if ((c->refit_prev || c->refit_start) && ctx->refine_method == TVG_HOMOGRAPHY_FNS) {
+        st = refit_warm(c, &ctx->hopt, mask, m, Hp, d2);
+        if (st != TVG_OK)
+            return st;
+        memcpy(H, Hp, sizeof Hp);
+        return TVG_OK;
+    }
+    st = tvg__homography_fit(c->g1, c->g2, m, ctx->refine_method, &ctx->hopt, Hp, NULL,
+                             &iterations);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
     if (!tvg__h_to_normalised(Hp, c->f0, hn))
