@@ -89,7 +89,8 @@ static int solve(const double *x1, const double *x2, double *h)
 #undef KFN
 #undef KNOT_GT
 
-static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
+static void residuals_sse2(const double *h, const double *x1, const double *x2, size_t n,
+                           double *d2)
 {
     size_t i = 0;
 #if TVG__LANES == 2
@@ -108,6 +109,9 @@ static void residuals(const double *h, const double *x1, const double *x2, size_
         d2[i] = TVG__LANE(d, 0);
     }
 }
+
+/* The scoring distance of n points (tvg__model.residuals): AVX2 where it runs, else SSE2. */
+static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2);
 
 static int degenerate(const tvg__consensus *c, const double *s1, const double *s2)
 {
@@ -443,6 +447,20 @@ static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000
                                      0x01000000, 0x01000001, 0x01000100, 0x01000101,
                                      0x01010000, 0x01010001, 0x01010100, 0x01010101};
 
+static void residuals_avx2(const double *h, const double *x1, const double *x2, size_t n,
+                           double *d2)
+{
+    size_t k;
+    for (k = 0; k + 4 <= n; k += 4) {
+        tvg__vec x, y, u, v;
+        load4(x1 + 2 * k, &x, &y);
+        load4(x2 + 2 * k, &u, &v);
+        _mm256_storeu_pd(d2 + k, (__m256d)sampson_avx2(h, x, y, u, v));
+    }
+    if (k < n)
+        residuals_sse2(h, x1 + 2 * k, x2 + 2 * k, n - k, d2 + k);
+}
+
 /* One block of len points. */
 TVG__INLINE void score_one_avx2(const double *h, const double *x1, const double *x2, size_t len,
                                 double ts2, double t2, unsigned char *mask, double *cost,
@@ -497,6 +515,17 @@ static void score_block_avx2(const double *h, const double *x1, const double *x2
 #    define HAVE_AVX2 0
 #  endif
 
+static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
+{
+#  if HAVE_AVX2
+    if (__builtin_cpu_supports("avx2")) {
+        residuals_avx2(h, x1, x2, n, d2);
+        return;
+    }
+#  endif
+    residuals_sse2(h, x1, x2, n, d2);
+}
+
 static void score_block(const double *h, const double *x1, const double *x2, size_t len,
                         size_t block, double ts2, double t2, unsigned char *mask, double *cost,
                         size_t *count)
@@ -512,6 +541,11 @@ static void score_block(const double *h, const double *x1, const double *x2, siz
 
 #  define SCORE_BLOCK score_block
 #else
+static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
+{
+    residuals_sse2(h, x1, x2, n, d2);
+}
+
 #  define SCORE_BLOCK NULL
 #endif
 
