@@ -224,10 +224,11 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
 
 /* FNS from hn (in place). With predict (not NULL), the iteration also stops once the steps
    still to come, predicted from the last two as a geometric series s r / (1 - r) with
-   r = s_k / s_{k-1}, sum below tol, and sets *predict to 2: the iterate is then within about tol
-   of the limit, one iteration before a step below tol would have confirmed it. */
+   r = s_k / s_{k-1}, sum below predict_tol, and sets *predict to 2: the iterate is then within
+   about predict_tol of the limit (with predict_tol = tol: one iteration before a step below tol
+   would have confirmed it). */
 static int fns_iterate(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                       double tol, int *predict, double hn[9], int *iterations)
+                       double tol, int *predict, double predict_tol, double hn[9], int *iterations)
 {
     double X[81], h[9], d2, dot, step, last = HUGE_VAL;
     int it, i, st;
@@ -251,7 +252,7 @@ static int fns_iterate(const double *p1, const double *p2, size_t n, double f0, 
             return TVG_OK;
         if (tol >= 0 && predict && it > 1 && step < PREDICT_RATE * last) {
             const double r = step / last;
-            if (step * r / (1 - r) < tol) {
+            if (step * r / (1 - r) < predict_tol) {
                 *predict = 2;
                 return TVG_OK;
             }
@@ -264,14 +265,14 @@ static int fns_iterate(const double *p1, const double *p2, size_t n, double f0, 
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
              double hn[9], int *iterations)
 {
-    return fns_iterate(p1, p2, n, f0, max_iter, tol, NULL, hn, iterations);
+    return fns_iterate(p1, p2, n, f0, max_iter, tol, NULL, 0, hn, iterations);
 }
 
 int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
-                  double hn[9], int *iterations, int *predicted)
+                  double predict_tol, double hn[9], int *iterations, int *predicted)
 {
     int flag = 1;
-    const int st = fns_iterate(p1, p2, n, f0, max_iter, tol, &flag, hn, iterations);
+    const int st = fns_iterate(p1, p2, n, f0, max_iter, tol, &flag, predict_tol, hn, iterations);
     *predicted = flag == 2;
     return st;
 }

@@ -17,12 +17,11 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
 int tvg__fns(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
              double hn[9], int *iterations);
 
-/* tvg__fns from a start near the minimum (a refit): the same limit to FNS's tolerance, with one
-   iteration fewer where the steps shrink geometrically (it stops once the steps still to come,
-   predicted from the last two, sum below tol, instead of after a step below tol); *predicted
-   says whether it stopped so (then hn is within about tol of the minimum, and tvg__fns from it
-   takes the iteration tvg__fns would have taken) or by tvg__fns's rule. */
+/* tvg__fns from a start near the minimum (a refit), which also stops once the steps still to
+   come, predicted from the last two as a geometric series where the steps shrink by 10 or more,
+   sum below predict_tol; *predicted says whether it stopped so (hn then within about predict_tol
+   of the limit; tvg__fns from it goes on to FNS's own stop) or by tvg__fns's rule. */
 int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter, double tol,
-                  double hn[9], int *iterations, int *predicted);
+                  double predict_tol, double hn[9], int *iterations, int *predicted);
 
 #endif /* TVG_FNS_H */

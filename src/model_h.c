@@ -258,6 +258,13 @@ static int fit(const tvg__consensus *c, const unsigned char *mask, double *h)
     return TVG_OK;
 }
 
+/* A refit round whose inlier set changes only decides the next set, and its FNS stops within
+   about this (unit h) of its minimum: 1e-8 is 2 iterations from the start on graf1 -> graf3
+   instead of 3, and the same sets and results (H within 1e-12 of FNS run to its tolerance in
+   every round, 100 seeds, graf and the synthetic sets). The round whose set stays goes on to
+   FNS's tolerance. */
+#define SET_TOL 1e-8
+
 /* FNS from a nearby start instead of from HyperLS: the previous round's H (pixels), where the few
    points that entered or left the inlier set move the minimum little, or in the first round the
    settled basin's model (normalised). It converges in fewer iterations, to the same minimum of
@@ -272,8 +279,8 @@ static int fns_from_start(const tvg__consensus *c, const tvg__hopt *o, size_t m,
     } else if (!tvg__h_to_normalised(c->refit_start, 1.0, hn))
         return TVG_EDEGENERATE;
     *predicted = 0;
-    return predict ? tvg__fns_warm(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, iterations,
-                                   predicted)
+    return predict ? tvg__fns_warm(c->g1, c->g2, m, o->f0, o->max_iter, o->tol,
+                                   o->tol > SET_TOL ? o->tol : SET_TOL, hn, iterations, predicted)
                    : tvg__fns(c->g1, c->g2, m, o->f0, o->max_iter, o->tol, hn, iterations);
 }
 
