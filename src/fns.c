@@ -21,25 +21,12 @@
 /* Index of the pair (i, j), i <= j, of a symmetric 3x3 matrix. */
 static const int PAIR[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-/* Adds s [y]x^T P [y]x (packed symmetric): the Gram matrix of the first two rows of [y]x. */
-static inline void add_cross_gram(const tvg__vec y[3], double s, tvg__vec V[6])
-{
-    V[0] += s * y[2] * y[2];
-    V[2] -= s * y[0] * y[2];
-    V[3] += s * y[2] * y[2];
-    V[4] -= s * y[1] * y[2];
-    V[5] += s * (y[0] * y[0] + y[1] * y[1]);
-}
-
-static inline void add_outer_sym(const tvg__vec g[3], tvg__vec V[6])
-{
-    V[0] += g[0] * g[0];
-    V[1] += g[0] * g[1];
-    V[2] += g[0] * g[2];
-    V[3] += g[1] * g[1];
-    V[4] += g[1] * g[2];
-    V[5] += g[2] * g[2];
-}
+/* V_a, two points at a time */
+#define KFN(name) name##_sse2
+#include "fns_kernel.h"
+#undef KFN
+#define add_cross_gram add_cross_gram_sse2
+#define add_outer_sym add_outer_sym_sse2
 
 /* S = [w]x^T W [w]x for w = (u, v, 1) and the packed symmetric W, written out: S_ij = c_i^T W c_j
    with c_0 = (0, 1, -v), c_1 = (-1, 0, u), c_2 = (v, -u, 0). */
@@ -84,31 +71,12 @@ typedef struct lane_pair {
 TVG__INLINE void pair_covariance(const double *p1, const double *p2, size_t a, size_t b, double s,
                                  const double hn[9], lane_pair *q)
 {
-    tvg__vec x, y, u, v, g0[3], g1[3];
-    int i;
-    q->x = x = tvg__vset(p1[2 * a], p1[2 * b]) * s;
-    q->y = y = tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s;
-    q->u = u = tvg__vset(p2[2 * a], p2[2 * b]) * s;
-    q->v = v = tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s;
+    q->x = tvg__vset(p1[2 * a], p1[2 * b]) * s;
+    q->y = tvg__vset(p1[2 * a + 1], p1[2 * b + 1]) * s;
+    q->u = tvg__vset(p2[2 * a], p2[2 * b]) * s;
+    q->v = tvg__vset(p2[2 * a + 1], p2[2 * b + 1]) * s;
     q->wt = tvg__vset(1.0, b == a ? 0.0 : 1.0);
-    q->hz[0] = hn[0] * x + hn[1] * y + hn[2];
-    q->hz[1] = hn[3] * x + hn[4] * y + hn[5];
-    q->hz[2] = hn[6] * x + hn[7] * y + hn[8];
-    /* e = w x Hz; g_m = w x (column m of H), m = 0, 1 */
-    q->e[0] = v * q->hz[2] - q->hz[1];
-    q->e[1] = q->hz[0] - u * q->hz[2];
-    q->e[2] = u * q->hz[1] - v * q->hz[0];
-    g0[0] = v * hn[6] - hn[3];
-    g0[1] = hn[0] - u * hn[6];
-    g0[2] = u * hn[3] - v * hn[0];
-    g1[0] = v * hn[7] - hn[4];
-    g1[1] = hn[1] - u * hn[7];
-    g1[2] = u * hn[4] - v * hn[1];
-    for (i = 0; i < 6; i++)
-        q->V[i] = TVG__VDUP(0.0);
-    add_outer_sym(g0, q->V);
-    add_outer_sym(g1, q->V);
-    add_cross_gram(q->hz, 1, q->V);
+    covariance_sse2(q->x, q->y, q->u, q->v, hn, q->hz, q->e, q->V);
 }
 
 TVG__INLINE void pair_pinv(lane_pair *q)
@@ -168,12 +136,43 @@ static void expand_kronecker(tvg__vec acc[6][6], const tvg__vec accr[6], int wan
                 }
 }
 
+/* The lane pairs of points a to a + 2 PAIRS_PER_STEP - 1 (those below n) with their V_a and
+   pseudo-inverses, and the points of each pair's lanes; returns how many pairs. */
+static int pairs_sse2(const double *p1, const double *p2, size_t n, size_t a, double s,
+                      const double hn[9], lane_pair *pr, size_t *first, size_t *second)
+{
+    int k, npairs = 0;
+    for (k = 0; k < PAIRS_PER_STEP && a + (size_t)k * TVG__LANES < n; k++) {
+        first[k] = a + (size_t)k * TVG__LANES;
+        second[k] = TVG__LANES > 1 && first[k] + 1 < n ? first[k] + 1 : first[k];
+        pair_covariance(p1, p2, first[k], second[k], s, hn, &pr[k]);
+        npairs++;
+    }
+    for (k = 0; k < npairs; k++)
+        pair_pinv(&pr[k]);
+    return npairs;
+}
+
+/* The same with four lanes: the pairs' values to the last bit (each lane's are), half the
+   instructions (AVX2, src/fns.c's end). */
+#if TVG__LANES == 2 && (defined(__GNUC__) || defined(__clang__)) &&                                \
+    (defined(__x86_64__) || defined(__i386__)) && !defined(TVG_NO_AVX2)
+#  define FNS_AVX2 1
+static int pairs_avx2(const double *p1, const double *p2, size_t n, size_t a, double s,
+                      const double hn[9], lane_pair *pr, size_t *first, size_t *second);
+#else
+#  define FNS_AVX2 0
+#endif
+
 void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0,
                          const double hn[9], int want_l, double X[81], double *sampson,
                          double *d2_each)
 {
     tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
     const double s = 1.0 / f0;
+#if FNS_AVX2
+    const int avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
     size_t a;
     int p, q;
     for (p = 0; p < 6; p++) {
@@ -188,15 +187,13 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
     for (a = 0; a < n; a += PAIRS_PER_STEP * TVG__LANES) {
         lane_pair pr[PAIRS_PER_STEP];
         size_t first[PAIRS_PER_STEP], second[PAIRS_PER_STEP];
-        int k, npairs = 0;
-        for (k = 0; k < PAIRS_PER_STEP && a + (size_t)k * TVG__LANES < n; k++) {
-            first[k] = a + (size_t)k * TVG__LANES;
-            second[k] = TVG__LANES > 1 && first[k] + 1 < n ? first[k] + 1 : first[k];
-            pair_covariance(p1, p2, first[k], second[k], s, hn, &pr[k]);
-            npairs++;
-        }
-        for (k = 0; k < npairs; k++)
-            pair_pinv(&pr[k]);
+        int k, npairs;
+#if FNS_AVX2
+        if (avx2)
+            npairs = pairs_avx2(p1, p2, n, a, s, hn, pr, first, second);
+        else
+#endif
+            npairs = pairs_sse2(p1, p2, n, a, s, hn, pr, first, second);
         for (k = 0; k < npairs; k++) {
             const tvg__vec di = pair_accumulate(&pr[k], want_l, acc, accr);
             d2 += pr[k].wt * di;
@@ -276,3 +273,96 @@ int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int m
     *predicted = flag == 2;
     return st;
 }
+
+#if FNS_AVX2
+/* ---- four lanes with AVX2 ------------------------------------------------------------------ */
+typedef tvg__vec tvg__vec2; /* the name of two lanes where AVX2 renames tvg__vec */
+typedef tvg__mask tvg__mask2;
+#  if defined(__clang__)
+#    pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#  else
+#    pragma GCC push_options
+#    pragma GCC target("avx2")
+#  endif
+#  include "simd_avx2.h"
+#  define KFN(name) name##_avx2
+#  include "fns_kernel.h"
+#  undef KFN
+/* The pseudo-inverse of sym3.h once more, for four lanes under its names with _avx2 (sym3.h is
+   written for any lane count but guarded for one inclusion). */
+#  undef TVG_SYM3_H
+#  define tvg__adjugate_sym tvg__adjugate_sym_avx2
+#  define tvg__sym3_pinv2_fast tvg__sym3_pinv2_fast_avx2
+#  define tvg__vabs(x) ((tvg__vec)((tvg__mask)(x) & ~(tvg__mask)TVG__VDUP(-0.0)))
+#  undef TVG__NOT_GT /* the compare instruction, not GCC's blend of constants */
+#  define TVG__NOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((__m256d)(a), (__m256d)(b), _CMP_NGT_UQ))
+#  include "sym3.h"
+#  undef tvg__vabs
+
+TVG__INLINE tvg__vec2 low2(tvg__vec v)
+{
+    return (tvg__vec2)_mm256_castpd256_pd128((__m256d)v);
+}
+
+TVG__INLINE tvg__vec2 high2(tvg__vec v)
+{
+    return (tvg__vec2)_mm256_extractf128_pd((__m256d)v, 1);
+}
+
+/* Lanes 2 h, 2 h + 1 of the four-lane values as the lane pair q. */
+#  define PART(v, h) ((h) ? high2(v) : low2(v))
+TVG__INLINE void split_pair(tvg__vec x, tvg__vec y, tvg__vec u, tvg__vec v, tvg__vec wt,
+                            const tvg__vec *e, const tvg__vec *V, const tvg__vec *W, int h,
+                            lane_pair *q)
+{
+    int i;
+    q->x = PART(x, h);
+    q->y = PART(y, h);
+    q->u = PART(u, h);
+    q->v = PART(v, h);
+    q->wt = PART(wt, h);
+    for (i = 0; i < 3; i++)
+        q->e[i] = PART(e[i], h);
+    for (i = 0; i < 6; i++) {
+        q->V[i] = PART(V[i], h);
+        q->W[i] = PART(W[i], h);
+    }
+}
+
+static int pairs_avx2(const double *p1, const double *p2, size_t n, size_t a, double s,
+                      const double hn[9], lane_pair *pr, size_t *first, size_t *second)
+{
+    int k, npairs = 0;
+    for (k = 0; k < PAIRS_PER_STEP / 2 && a + 4 * (size_t)k < n; k++) {
+        const size_t i0 = a + 4 * (size_t)k, i1 = i0 + 1 < n ? i0 + 1 : i0;
+        const size_t i2 = i0 + 2 < n ? i0 + 2 : i0, i3 = i0 + 3 < n ? i0 + 3 : i2;
+        const size_t idx[4] = {i0, i1, i2, i3};
+        tvg__vec x, y, u, v, wt, hz[3], e[3], V[6], W[6];
+        int bad, h;
+        x = TVG__GATHER(p1, idx, 0) * s;
+        y = TVG__GATHER(p1, idx, 1) * s;
+        u = TVG__GATHER(p2, idx, 0) * s;
+        v = TVG__GATHER(p2, idx, 1) * s;
+        wt = (tvg__vec){1.0, i1 == i0 ? 0.0 : 1.0, 1.0, i3 == i2 ? 0.0 : 1.0};
+        covariance_avx2(x, y, u, v, hn, hz, e, V);
+        bad = _mm256_movemask_pd((__m256d)tvg__sym3_pinv2_fast_avx2(V, W));
+        for (h = 0; h < 2 && (h == 0 || i0 + 2 < n); h++) {
+            lane_pair *q = &pr[npairs];
+            split_pair(x, y, u, v, wt, e, V, W, h, q);
+            first[npairs] = idx[2 * h];
+            second[npairs] = idx[2 * h + 1];
+            if (bad >> 2 * h & 3) {
+                tvg__mask2 m = {bad >> 2 * h & 1 ? -1 : 0, bad >> 2 * h & 2 ? -1 : 0};
+                pinv2_fix_lanes(q->V, q->W, m);
+            }
+            npairs++;
+        }
+    }
+    return npairs;
+}
+#  if defined(__clang__)
+#    pragma clang attribute pop
+#  else
+#    pragma GCC pop_options
+#  endif
+#endif
