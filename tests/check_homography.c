@@ -5,9 +5,11 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "consensus.h"
 #include "fns.h"
 #include "homography_fit.h"
 #include "hyperls.h"
+#include "model_h.h"
 #include "linalg.h"
 #include "small.h"
 
@@ -899,6 +901,92 @@ START_TEST(test_error_measure)
 }
 END_TEST
 
+/* tvg__fns_warm stops on the predicted steps to come, so with predict_tol = tol it takes one
+   iteration fewer than tvg__fns where the steps shrink geometrically, and tvg__fns from its
+   iterate takes the iteration tvg__fns would have taken: the same H to the last bit. */
+START_TEST(test_fns_warm_is_fns_one_iteration_early)
+{
+    double q1[2 * SIM_N], q2[2 * SIM_N], H[9], h0[9], ref[9], warm[9];
+    const double f0 = 600;
+    sim_rng r;
+    int seed, early = 0;
+    for (seed = 0; seed < 5; seed++) {
+        int it_ref, it_warm, more = 0, predicted;
+        sim_seed(&r, 40 + (uint64_t)seed);
+        noisy_a(&r, q1, q2, 1.0);
+        ck_assert_int_eq(tvg_homography_estimate(q1, q2, SIM_N, TVG_HOMOGRAPHY_LS, NULL, H, NULL),
+                         TVG_OK);
+        ck_assert(tvg__h_to_normalised(H, f0, h0));
+        memcpy(ref, h0, sizeof h0);
+        memcpy(warm, h0, sizeof h0);
+        ck_assert_int_eq(tvg__fns(q1, q2, SIM_N, f0, 100, 1e-10, ref, &it_ref), TVG_OK);
+        ck_assert_int_eq(tvg__fns_warm(q1, q2, SIM_N, f0, 100, 1e-10, 1e-10, warm, &it_warm,
+                                       &predicted),
+                         TVG_OK);
+        if (predicted) {
+            early++;
+            ck_assert_int_eq(tvg__fns(q1, q2, SIM_N, f0, 100, 1e-10, warm, &more), TVG_OK);
+            ck_assert_int_eq(more, 1);
+        }
+        ck_assert_int_eq(it_warm + more, it_ref);
+        ck_assert_msg(memcmp(warm, ref, sizeof ref) == 0, "seed %d", seed);
+    }
+    ck_assert_int_gt(early, 0);
+}
+END_TEST
+
+/* The homography model's fused scoring (tvg__model.score_block) is the MSAC of its residuals
+   as the engine sums it, to the last bit: per block of 16, min(d2, ts2) summed alternately in two
+   lanes, the lanes added, an odd block's missing partner counted at ts2 and taken out again;
+   the count below ts2 and the flags of both thresholds. */
+START_TEST(test_fused_scoring_is_msac_of_the_residuals)
+{
+    enum { N = 203 };
+    static const size_t lens[] = {1, 2, 3, 5, 15, 16, 17, 33, 64, 203};
+    static double x1[2 * N], x2[2 * N], d2[N];
+    const double h[9] = {1.02, 0.03, 0.01, -0.02, 0.97, 0.02, 0.05, -0.04, 1};
+    const double ts2 = 2.5e-5, t2 = 1e-4;
+    const tvg__model *model = &tvg__model_homography;
+    sim_rng r;
+    size_t i, li, off;
+    sim_seed(&r, 77);
+    for (i = 0; i < N; i++) {
+        double w;
+        x1[2 * i] = 2 * sim_uniform(&r) - 1;
+        x1[2 * i + 1] = 2 * sim_uniform(&r) - 1;
+        w = h[6] * x1[2 * i] + h[7] * x1[2 * i + 1] + h[8];
+        x2[2 * i] = (h[0] * x1[2 * i] + h[1] * x1[2 * i + 1] + h[2]) / w + 0.01 * sim_gauss(&r);
+        x2[2 * i + 1] = (h[3] * x1[2 * i] + h[4] * x1[2 * i + 1] + h[5]) / w + 0.01 * sim_gauss(&r);
+    }
+    ck_assert(model->score_block != NULL);
+    for (li = 0; li < sizeof lens / sizeof lens[0]; li++)
+        for (off = 0; off + lens[li] <= N; off += 37) {
+            const size_t len = lens[li];
+            double cost[N / 16 + 1];
+            size_t count[N / 16 + 1], b, k;
+            unsigned char mask[N];
+            model->residuals(h, x1 + 2 * off, x2 + 2 * off, len, d2);
+            model->score_block(h, x1 + 2 * off, x2 + 2 * off, len, 16, ts2, t2, mask, cost, count);
+            for (b = 0; 16 * b < len; b++) {
+                const size_t m = len - 16 * b < 16 ? len - 16 * b : 16;
+                double lane[2] = {0, 0};
+                size_t in = 0;
+                for (k = 0; k < m; k++) {
+                    const double d = d2[16 * b + k];
+                    lane[k % 2] += d < ts2 ? d : ts2;
+                    in += d < ts2;
+                    ck_assert_int_eq(mask[16 * b + k], (d < ts2) | (d < t2) << 1);
+                }
+                if (m % 2)
+                    lane[1] += ts2;
+                ck_assert_uint_eq(count[b], in);
+                ck_assert_msg(cost[b] == lane[0] + lane[1] - (double)(m % 2) * ts2,
+                              "len %zu block %zu", len, b);
+            }
+        }
+}
+END_TEST
+
 Suite *homography_suite(void)
 {
     Suite *s = suite_create("homography");
@@ -912,6 +1000,8 @@ Suite *homography_suite(void)
     tcase_add_test(tc, test_kcr_is_inverse_fisher_information);
     tcase_add_test(tc, test_residual_is_sampson_distance);
     tcase_add_test(tc, test_fns_options);
+    tcase_add_test(tc, test_fns_warm_is_fns_one_iteration_early);
+    tcase_add_test(tc, test_fused_scoring_is_msac_of_the_residuals);
     tcase_add_test(tc, test_linalg_fallbacks);
     tcase_add_loop_test(tc, test_bad_input, 0, N_HBAD);
     tcase_add_loop_test(tc, test_kcr_bad_input, 0, N_KBAD);
