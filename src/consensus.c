@@ -80,6 +80,11 @@ static size_t rng_below(uint64_t s[4], size_t n)
 #define REFIT_ROUNDS 8 /* basin and final refit: re-evaluations until the inlier set is stable */
 /* Scoring tests the bail-out and the SPRT every BLOCK points. */
 #define BLOCK 16
+/* A model's fused scoring (tvg__model.score_block) is called for this many blocks at a time: the
+   call's overhead was a third of the scoring's time with one block; the blocks past a rejection
+   are a little wasted work (a model rejected by the SPRT reads 64 points on average on
+   graf1 -> graf3). */
+#define CHUNK 4
 
 /* ---- early rejection of bad models: SPRT ------------------------------------------------- */
 /* The sequential probability ratio test of Matas and Chum ("Randomized RANSAC with sequential
@@ -377,6 +382,33 @@ typedef struct score {
     size_t count;
 } score;
 
+/* The block of len points from point i scored from the model's residuals: what
+   tvg__model.score_block computes when the model has it. */
+static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, size_t len,
+                                 unsigned char *mask, double *block_cost, size_t *in_block)
+{
+    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
+    tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
+    double d2[BLOCK + 1];
+    size_t k;
+    c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
+    for (k = len; k % TVG__LANES; k++)
+        d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
+    for (k = 0; k < len; k += TVG__LANES) {
+        const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
+        const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
+        vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
+        vin += TVG__SELECT(in, one);
+    }
+    *in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+    /* the padded lane was counted as an outlier at ts2: take it out again */
+    *block_cost = TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
+                  (double)(len % TVG__LANES) * c->ts2;
+    if (mask)
+        for (k = 0; k < len; k++)
+            mask[k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
+}
+
 /* Scores model m into *sc and, when mask is not NULL, flags each point: bit 0 within the scoring
    threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero, the points
    within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
@@ -385,30 +417,26 @@ typedef struct score {
 static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
                 score *sc)
 {
-    const tvg__vec ts2 = TVG__VDUP(c->ts2), one = TVG__VDUP(1.0);
-    double d2[BLOCK + 1], cost = 0, log_lambda = 0;
-    size_t i, k, cnt = 0;
+    double cost = 0, log_lambda = 0, chunk_cost[CHUNK];
+    size_t i, cnt = 0, chunk_count[CHUNK], b = 0, nb = 0;
     for (i = 0; i < c->n; i += BLOCK) {
         const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
-        tvg__vec vcost = TVG__VDUP(0.0), vin = TVG__VDUP(0.0);
+        double block_cost;
         size_t in_block;
-        c->model->residuals(m, c->x1 + 2 * i, c->x2 + 2 * i, len, d2);
-        for (k = len; k % TVG__LANES; k++)
-            d2[k] = HUGE_VAL; /* pad the last pair: an outlier of zero weight below */
-        for (k = 0; k < len; k += TVG__LANES) {
-            const tvg__vec d = tvg__vset(d2[k], d2[k + TVG__LANES - 1]);
-            const tvg__mask in = TVG__NOT(TVG__NOT_GT(ts2, d));
-            vcost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), ts2);
-            vin += TVG__SELECT(in, one);
-        }
-        in_block = (size_t)(TVG__LANE(vin, 0) + TVG__LANE(vin, TVG__LANES - 1) * (TVG__LANES - 1));
+        if (c->model->score_block) { /* the model's fused scoring, the same to the last bit */
+            if (b == nb) {
+                const size_t span = c->n - i < CHUNK * BLOCK ? c->n - i : CHUNK * BLOCK;
+                c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, span, BLOCK, c->ts2, c->t2,
+                                      mask ? mask + i : NULL, chunk_cost, chunk_count);
+                nb = (span + BLOCK - 1) / BLOCK;
+                b = 0;
+            }
+            block_cost = chunk_cost[b];
+            in_block = chunk_count[b++];
+        } else
+            block_from_residuals(c, m, i, len, mask ? mask + i : NULL, &block_cost, &in_block);
         cnt += in_block;
-        /* the padded lane was counted as an outlier at ts2: take it out again */
-        cost += TVG__LANE(vcost, 0) + TVG__LANE(vcost, TVG__LANES - 1) * (TVG__LANES - 1) -
-                (double)(len % TVG__LANES) * c->ts2;
-        if (mask)
-            for (k = 0; k < len; k++)
-                mask[i + k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
+        cost += block_cost;
         log_lambda += (double)in_block * c->sprt_log_in +
                       (double)(len - in_block) * c->sprt_log_out;
         if (cost > bail || (sprt && log_lambda > c->sprt_log_a)) {
@@ -649,6 +677,7 @@ static int refit_until_stable(tvg__consensus *c, double *out)
             return TVG_EDEGENERATE;
         c->refit_prev = round == 0 ? NULL : prev;
         c->refit_start = start;
+        c->refit_last = round + 1 == REFIT_ROUNDS;
         st = c->model->refit(c, c->mask, out, c->d2);
         c->refit_prev = c->refit_start = NULL;
         if (st != TVG_OK)

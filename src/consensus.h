@@ -62,6 +62,15 @@ typedef struct tvg__model {
        model's is not refined (unless it is the best sample yet); 0 means the engine's
        SAME_BASIN, above 1 refines every near-best sample */
     double same_basin;
+    /* the scoring of len points (x1, x2 from the first) in blocks of `block` points (the last
+       may be shorter), fused with residuals, bit-identical to what msac computes from residuals:
+       per block b, cost[b] the sum of min(d2, ts2) summed as msac sums it (two lanes: the points
+       alternately, in order, the lanes added at the end; an odd last point's partner counted at
+       ts2 and taken out again) and count[b] the points with d2 < ts2; when mask is not NULL,
+       mask[k] = (d2 < ts2) | (d2 < t2) << 1. NULL: msac calls residuals */
+    void (*score_block)(const double *m, const double *x1, const double *x2, size_t len,
+                        size_t block, double ts2, double t2, unsigned char *mask, double *cost,
+                        size_t *count);
 } tvg__model;
 
 /* The state of one call. Models read it; only the engine writes it. */
@@ -98,6 +107,9 @@ struct tvg__consensus {
     /* 1 while the basin of the final model is settled (its fits want every flagged point), 0
        during the search (where a fit may use a subset) */
     int fit_all;
+    /* during the final refit: 1 in the last round the engine allows (its result is returned even
+       if its inlier set differs from the one fitted), else 0 */
+    int refit_last;
     /* the SPRT (src/consensus.c): good and bad inlier ratios, the log steps, the log threshold */
     double sprt_eps, sprt_delta, sprt_models, sprt_log_in, sprt_log_out, sprt_log_a;
     /* PROSAC (src/consensus.c), when the caller gave qualities; else rank is NULL. rank[k]: the
