@@ -24,7 +24,7 @@
 /* Two points of a sample closer than this (squared, relative to the points' mean squared spread)
    coincide: the seven constraints are then dependent. */
 #define SAMPLE_COINCIDE 1e-12
-/* The search of F is three times as long as the confidence needs, and refines every near-best
+/* The search of F is twice as long as the confidence needs, and refines every near-best
    sample, also those whose inliers are mostly the best model's: at 77 % inliers (aloe) the right
    basin and a tilted one share most inliers, and with the engine's defaults the search of seeds 0
    and 3 ended in the tilted basin (MSAC cost 2626 and 2749 against 2362-2377 in units of the
@@ -36,9 +36,12 @@
    / 3 with it, 30 / 6 / 4 with the engine's same-basin rule); the factor on the trials buys right
    runs on the small stereo pairs, whose searches end at max_trials or a few hundred trials:
    factor 1, 1.5, 2, 3: 275 / 6 / 279, 279 / 5 / 276, 282 / 5 / 273, 282 / 5 / 273, and on seeds
-   0-9 63 / 1 / 76, 64 / 0 / 76, 67 / 0 / 73, 68 / 0 / 72. Factor 2 would cost a third less search
-   for the same counts over the 600 runs; 3 keeps the demo's seeds 0-9 as they were. */
-#define TRIALS_FACTOR 3.0
+   0-9 63 / 1 / 76, 64 / 0 / 76, 67 / 0 / 73, 68 / 0 / 72.
+   With the plane analysis that refines the full F of every improving sample (src/degensac.c),
+   seeds 0-59 of the demo's 14 pairs with a true F (840 runs): factor 2 and 3 both 595 / 0 / 245,
+   run for run the same letters; factor 1 589 / 1 / 250 (stereo 09, seed 0, wrong). So 2: a
+   quarter to a third less time on the small pairs, about 5 % on aloe. */
+#define TRIALS_FACTOR 2.0
 #define SAME_BASIN_F 2.0
 
 static int coincide(const double *s, double scale2)
