@@ -543,7 +543,7 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
 /**
  * Robust fundamental matrix: sample consensus over minimal 7-point samples (the cubic
  * det(F1 + a F2) = 0 of the sample's two-dimensional null space: one to three F per sample),
- * scored by MSAC on the Sampson distance with three times the trial count the confidence needs,
+ * scored by MSAC on the Sampson distance with twice the trial count the confidence needs,
  * every near-best model locally refined by the 8-point algorithm on its inliers (also those whose
  * inliers are mostly the best model's: at a high inlier ratio a slightly tilted basin shares most
  * inliers with the right one); then the inliers are refitted
