@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "correction.h"
+#include "avx2.h"
 #include "simd.h"
 #include "tvg.h"
 #include "validate.h"
@@ -76,28 +77,14 @@ static void write_point(const tvg__correction *c, size_t a, lane_out *r, double 
 
 /* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per call when the processor
    and the system support it: four lanes instead of two, the same results. */
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&     \
-    !defined(TVG_NO_AVX2)
-#  define TVG__HAVE_AVX2 1
-#  if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#  else
-#    pragma GCC push_options
-#    pragma GCC target("avx2")
-#  endif
-#  include "simd_avx2.h"
+#if TVG__AVX2_BUILD
+#  include "avx2_begin.h"
 #  define KFN(name) name##_avx2
 #  define KSLOTS 3
 #  include "correction_kernel.h"
 #  undef KSLOTS
 #  undef KFN
-#  if defined(__clang__)
-#    pragma clang attribute pop
-#  else
-#    pragma GCC pop_options
-#  endif
-#else
-#  define TVG__HAVE_AVX2 0
+#  include "avx2_end.h"
 #endif
 
 int tvg__correct_method_ok(int m)
@@ -178,11 +165,7 @@ static void hartley_sturm_points(const tvg__correction *c, size_t i, size_t coun
 
 int tvg__correction_simd_avx2(void)
 {
-#if TVG__HAVE_AVX2
-    return __builtin_cpu_supports("avx2") != 0;
-#else
-    return 0;
-#endif
+    return tvg__avx2_runs();
 }
 
 void tvg__correction_run(const tvg__correction *c, double *q1, double *q2, double *sq_err,
@@ -193,7 +176,7 @@ void tvg__correction_run(const tvg__correction *c, double *q1, double *q2, doubl
     stats->n_failed = stats->n_exact = 0;
     stats->max_passes = 0;
     if (c->method != TVG_CORRECT_HARTLEY_STURM) {
-#if TVG__HAVE_AVX2
+#if TVG__AVX2_BUILD
         if (c->avx2) {
             correct_points_avx2(c, 0, c->n, q1, q2, sq_err, point_status, stats);
             return;

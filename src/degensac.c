@@ -424,7 +424,7 @@ static size_t flag_within_sse2(const tvg__degensac *d, const double *x1, const d
 }
 
 /* Four at a time with AVX2 where the processor has it: the same values again. */
-#if TVG__SAMPSON_AVX2
+#if TVG__AVX2_BUILD
 __attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degensac *d,
                                                                const double *x1, const double *x2,
                                                                size_t m, const double F[9],
@@ -451,8 +451,8 @@ __attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degens
 static size_t flag_within(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
                           const double F[9], double t2, unsigned char *in)
 {
-#if TVG__SAMPSON_AVX2
-    if (__builtin_cpu_supports("avx2"))
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
         return flag_within_avx2(d, x1, x2, m, F, t2, in);
 #endif
     return flag_within_sse2(d, x1, x2, 0, m, F, t2, in);

@@ -13,6 +13,7 @@
 
 #include "fns.h"
 #include "linalg.h"
+#include "avx2.h"
 #include "simd.h"
 #include "small.h"
 #include "sym3.h"
@@ -155,8 +156,7 @@ static int pairs_sse2(const double *p1, const double *p2, size_t n, size_t a, do
 
 /* The same with four lanes: the pairs' values to the last bit (each lane's are), half the
    instructions (AVX2, src/fns.c's end). */
-#if TVG__LANES == 2 && (defined(__GNUC__) || defined(__clang__)) &&                                \
-    (defined(__x86_64__) || defined(__i386__)) && !defined(TVG_NO_AVX2)
+#if TVG__LANES == 2 && TVG__AVX2_BUILD
 #  define FNS_AVX2 1
 static int pairs_avx2(const double *p1, const double *p2, size_t n, size_t a, double s,
                       const double hn[9], lane_pair *pr, size_t *first, size_t *second);
@@ -171,7 +171,7 @@ void tvg__fns_accumulate(const double *p1, const double *p2, size_t n, double f0
     tvg__vec acc[6][6], accr[6], d2 = TVG__VDUP(0.0);
     const double s = 1.0 / f0;
 #if FNS_AVX2
-    const int avx2 = __builtin_cpu_supports("avx2") != 0;
+    const int avx2 = tvg__avx2_runs();
 #endif
     size_t a;
     int p, q;
@@ -278,13 +278,7 @@ int tvg__fns_warm(const double *p1, const double *p2, size_t n, double f0, int m
 /* ---- four lanes with AVX2 ------------------------------------------------------------------ */
 typedef tvg__vec tvg__vec2; /* the name of two lanes where AVX2 renames tvg__vec */
 typedef tvg__mask tvg__mask2;
-#  if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#  else
-#    pragma GCC push_options
-#    pragma GCC target("avx2")
-#  endif
-#  include "simd_avx2.h"
+#  include "avx2_begin.h"
 #  define KFN(name) name##_avx2
 #  include "fns_kernel.h"
 #  undef KFN
@@ -360,9 +354,5 @@ static int pairs_avx2(const double *p1, const double *p2, size_t n, size_t a, do
     }
     return npairs;
 }
-#  if defined(__clang__)
-#    pragma clang attribute pop
-#  else
-#    pragma GCC pop_options
-#  endif
+#  include "avx2_end.h"
 #endif

@@ -86,7 +86,7 @@ static void residuals_sse2(const double *F, const double *x1, const double *x2, 
 
 /* Four points at a time with AVX2 where the processor has it (chosen per call, as the correction
    kernel of src/correction.c); the same values. */
-#if TVG__SAMPSON_AVX2
+#if TVG__AVX2_BUILD
 __attribute__((target("avx2"))) static void residuals_avx2(const double *F, const double *x1,
                                                            const double *x2, size_t n, double *d2)
 {
@@ -104,8 +104,8 @@ __attribute__((target("avx2"))) static void residuals_avx2(const double *F, cons
 
 static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
 {
-#if TVG__SAMPSON_AVX2
-    if (__builtin_cpu_supports("avx2")) {
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs()) {
         residuals_avx2(F, x1, x2, n, d2);
         return;
     }

@@ -11,6 +11,7 @@
 #include "homography_fit.h"
 #include "hyperls.h"
 #include "model_h.h"
+#include "avx2.h"
 #include "simd.h"
 #include "small.h"
 #include "tvg.h"
@@ -421,16 +422,8 @@ static void score_block_sse2(const double *h, const double *x1, const double *x2
 /* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per block when the processor
    and the system support it: four points at a time, the same results (the four lanes' costs are
    added to the two-lane sums in the SSE2 order). */
-#  if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&   \
-      !defined(TVG_NO_AVX2)
-#    define HAVE_AVX2 1
-#    if defined(__clang__)
-#      pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#    else
-#      pragma GCC push_options
-#      pragma GCC target("avx2")
-#    endif
-#    include "simd_avx2.h"
+#  if TVG__AVX2_BUILD
+#    include "avx2_begin.h"
 #    define KNOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((a), (b), _CMP_NGT_UQ))
 #    define KFN(name) name##_avx2
 #    include "model_h_sampson.h"
@@ -513,19 +506,13 @@ static void score_block_avx2(const double *h, const double *x1, const double *x2
         score_one_avx2(h, x1 + 2 * i, x2 + 2 * i, len - i < block ? len - i : block, ts2, t2,
                        mask ? mask + i : NULL, cost + b, count + b);
 }
-#    if defined(__clang__)
-#      pragma clang attribute pop
-#    else
-#      pragma GCC pop_options
-#    endif
-#  else
-#    define HAVE_AVX2 0
+#    include "avx2_end.h"
 #  endif
 
 static void residuals(const double *h, const double *x1, const double *x2, size_t n, double *d2)
 {
-#  if HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) {
+#  if TVG__AVX2_BUILD
+    if (tvg__avx2_runs()) {
         residuals_avx2(h, x1, x2, n, d2);
         return;
     }
@@ -537,8 +524,8 @@ static void score_block(const double *h, const double *x1, const double *x2, siz
                         size_t block, double ts2, double t2, unsigned char *mask, double *cost,
                         size_t *count)
 {
-#  if HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) {
+#  if TVG__AVX2_BUILD
+    if (tvg__avx2_runs()) {
         score_block_avx2(h, x1, x2, len, block, ts2, t2, mask, cost, count);
         return;
     }

@@ -7,6 +7,7 @@
 
 #include <math.h>
 
+#include "avx2.h"
 #include "simd.h"
 
 /* (u, v, 1) F (x, y, 1)^T squared over the squared norm of its gradient in (x, y, u, v), for the
@@ -24,11 +25,9 @@ TVG__INLINE tvg__vec tvg__sampson_f2(const double F[9], tvg__vec x, tvg__vec y, 
 }
 
 /* Four lanes with AVX2 where the compiler can target it (GCC, Clang on x86): for functions
-   compiled for AVX2 and called only where the processor has it (__builtin_cpu_supports). The
+   compiled for AVX2 and called only where the processor has it (tvg__avx2_runs, src/avx2.h). The
    same operations again, never FMA, so the same values. */
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) &&     \
-    !defined(TVG_NO_AVX2)
-#  define TVG__SAMPSON_AVX2 1
+#if TVG__AVX2_BUILD
 typedef double tvg__v4d __attribute__((vector_size(32)));
 typedef long long tvg__v4m __attribute__((vector_size(32)));
 
@@ -44,8 +43,6 @@ tvg__sampson_f4(const double F[9], tvg__v4d x, tvg__v4d y, tvg__v4d u, tvg__v4d 
     const tvg__v4m ok = (tvg__v4m)(den > zero);
     return (tvg__v4d)((tvg__v4m)(e * e / den) & ok) + (tvg__v4d)((tvg__v4m)inf & ~ok);
 }
-#else
-#  define TVG__SAMPSON_AVX2 0
 #endif
 
 #endif /* TVG_SAMPSON_F_H */

@@ -1,8 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Four lanes of double with AVX2 for the correction kernel (src/correction_kernel.h): the names of
-   simd.h redefined for 256-bit vectors. Included by correction.c only inside a region compiled
-   for AVX2 (a target pragma) and only where TVG__HAVE_AVX2; the includer undefines the names
-   again afterwards. Never FMA: see correction_kernel.h. */
+/* Four lanes of double with AVX2 for the kernels (correction, FNS, homography scoring): the names of
+   simd.h redefined for 256-bit vectors. Included by src/avx2_begin.h only, inside a region compiled for
+   AVX2 and only where TVG__AVX2_BUILD (src/avx2.h). Never FMA: see correction_kernel.h. */
 #ifndef TVG_SIMD_AVX2_H
 #  define TVG_SIMD_AVX2_H
 
