@@ -262,23 +262,30 @@ static int eight_point_matrix(const double *p1, const double *p2, size_t n, doub
    factor. The rank-one update raises all but one eigenvalue of A, so its smallest eigenvalue is
    at most w_1 (whatever z), and the factor shows w_1 > tau: determined (tr A >= w_8) and, for
    planar > 0, w_2 >= w_1 > planar w_0 (lambda >= w_0). 0 when unclear: the eigenvalues decide. */
-static int eight_point_clear(const double A[81], double planar, double z[9])
+int tvg__f_smallest_clear(const double A[81], double planar, double tol, double z[9])
 {
     double L[81], B[81], lambda, c = 0, tau;
     int i, j;
     if (!tvg__spd9_cholesky(A, L))
         return 0;
-    for (i = 0; i < 9; i++) {
-        z[i] = 1.0 / 3.0;
+    for (i = 0; i < 9; i++)
         c += A[10 * i];
-    }
-    if (!tvg__spd9_smallest(A, L, CLEAR_TOL, z, &lambda))
+    if (!tvg__spd9_smallest(A, L, tol, z, &lambda))
         return 0;
     tau = fmax(TVG__F_DETERMINED * c, planar * lambda);
     for (i = 0; i < 9; i++)
         for (j = 0; j < 9; j++)
             B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j] - (i == j ? tau : 0);
     return tvg__spd9_cholesky(B, L);
+}
+
+/* The same from the start z = (1/3, ..., 1/3), to CLEAR_TOL (z is a start or a test's). */
+static int eight_point_clear(const double A[81], double planar, double z[9])
+{
+    int i;
+    for (i = 0; i < 9; i++)
+        z[i] = 1.0 / 3.0;
+    return tvg__f_smallest_clear(A, planar, CLEAR_TOL, z);
 }
 
 static int eight_point_eig(const double *p1, const double *p2, size_t n, double c1[2], double *s1,

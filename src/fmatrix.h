@@ -49,6 +49,13 @@ void tvg__fundamental_weighted_m(const double *p1, const double *p2, size_t n, d
    moments S1 = u1 u1^T, S2 = u2 u2^T (3x3), or any weighted sum of them for sums of V0. */
 void tvg__v0_kron(const double S2[9], const double S1[9], double V[81]);
 
+/* 1 when the 9x9 moment matrix A of the 8-point algorithm is clearly positive definite, clearly
+   determines its smallest eigenvector (second eigenvalue above TVG__F_DETERMINED tr A) and, for
+   planar > 0, clearly has that second eigenvalue above planar times the smallest, all without an
+   eigen-decomposition; z (in: the start of inverse iteration, unit) then holds the eigenvector,
+   to tol. 0 when that is not clear (then let the eigenvalues decide). */
+int tvg__f_smallest_clear(const double A[81], double planar, double tol, double z[9]);
+
 /* TVG_OK when the n points determine F (the test of TVG__F_DETERMINED), else TVG_EDEGENERATE;
    TVG_ELAPACK. */
 int tvg__fundamental_determined(const double *p1, const double *p2, size_t n);

@@ -12,7 +12,6 @@
 #include "fquick.h"
 #include "linalg.h"
 #include "small.h"
-#include "spd9.h"
 #include "tvg.h"
 #include "validate.h"
 
@@ -130,25 +129,6 @@ static void from_hartley(const normaliser *q, const double G[9], double F[9])
     }
 }
 
-/* The smallest eigenvector z of A (in: the start) when the test of TVG__F_DETERMINED is clear
-   without the eigenvalues: A and A + c z z^T - tau I (c = tr A, tau = TVG__F_DETERMINED c) have
-   Cholesky factors, so that w_1 > tau (the rank-one term raises every eigenvalue but one). */
-static int smallest_clear(const double A[81], double z[9])
-{
-    double L[81], B[81], lambda, c = 0;
-    int i, j;
-    if (!tvg__spd9_cholesky(A, L))
-        return 0;
-    if (!tvg__spd9_smallest(A, L, EIG_TOL, z, &lambda))
-        return 0;
-    for (i = 0; i < 9; i++)
-        c += A[10 * i];
-    for (i = 0; i < 9; i++)
-        for (j = 0; j < 9; j++)
-            B[9 * i + j] = A[9 * i + j] + c * z[i] * z[j] - (i == j ? TVG__F_DETERMINED * c : 0);
-    return tvg__spd9_cholesky(B, L);
-}
-
 /* The nearest rank-2 G (Frobenius): G (I - v v^T) for the eigenvector v of the smallest eigenvalue
    of G^T G. The rank matters even for a quick fit: with a dominant plane the unconstrained fit of
    the plane and a few matches off it is a rank-3 matrix that explains both without a common
@@ -188,7 +168,7 @@ int tvg__fquick_fit(const double *x1, const double *x2, size_t n, const unsigned
     if (!(tvg__unit_norm(z, 9) > 0))
         for (i = 0; i < 9; i++)
             z[i] = 1.0 / 3.0;
-    if (!smallest_clear(A, z)) {
+    if (!tvg__f_smallest_clear(A, 0, EIG_TOL, z)) { /* the test of TVG__F_DETERMINED */
         double w[9], Z[81];
         const int st = tvg__sym9_eig(A, w, Z);
         if (st != TVG_OK)
