@@ -360,12 +360,13 @@ TVG_API void tvg_correct_result_init(tvg_correct_result *res);
  *         (sq_err 0) and its status says why: TVG_EDEGENERATE (HARTLEY_STURM: a point at its
  *         epipole, where the method's rotation is undefined; OPTIMAL has no such singularity),
  *         TVG_ENOCONVERGE (the sextic's root finder, a companion-matrix QR iteration, reached its
- *         limit: not seen in tests); the call then returns the first such status, having still
- *         processed every point. Before any point is processed: TVG_EINVAL for NULL F/p1/p2/q1/q2,
- *         NaN/Inf in F or the points, an F that is zero, of rank 1 or of rank 3 (its smallest
- *         singular value above 1e-10 of its largest, taken on the f0-normalised F
- *         diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown method, bad
- *         options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is written.
+ *         limit: never on the tests' data; a test forces it); the call then returns the first such
+ *         status, having still processed every point. Before any point is processed: TVG_EINVAL
+ *         for NULL F/p1/p2/q1/q2, NaN/Inf in F or the points, an F that is zero, of rank 1 or of
+ *         rank 3 (its smallest singular value above 1e-10 of its largest, taken on the
+ *         f0-normalised F diag(f0, f0, 1) F diag(f0, f0, 1): enforce rank 2 first), an unknown
+ *         method, bad options or overlapping buffers; TVG_ESIZE; TVG_ELAPACK; then nothing is
+ *         written.
  * @note Precision (OPTIMAL, FIRST_ORDER), wherever the epipoles are (near, 1e8 px away or at
  *       infinity): OPTIMAL's pairs are on the constraint to rounding, a normalised residual
  *       |x2^T Fn x1| / (|Fn| |x1| |x2|) of a few 1e-16, with x = (qx / f0, qy / f0, 1),

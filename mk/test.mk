@@ -19,6 +19,11 @@ $(TEST_BIN): $(TEST_OBJ) $(STATIC)
 LAPACK_FAIL_BIN := $(B)/tests/lapack_fail
 $(eval $(call program,$(LAPACK_FAIL_BIN),tests/lapack_fail.c))
 
+# The root finder's iteration limit: the program compiles src/poly_roots.c with a budget of one
+# sweep per root, replacing the library's copy in the static link.
+ROOTS_FAIL_BIN := $(B)/tests/roots_fail
+$(eval $(call program,$(ROOTS_FAIL_BIN),tests/roots_fail.c,-Isrc))
+
 CERES_BIN := $(B)/tests/ceres_check
 $(eval $(call program,$(CERES_BIN),tests/ceres_check.cpp,-I/usr/include/eigen3,-lceres -lglog -lgflags))
 

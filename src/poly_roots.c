@@ -21,8 +21,10 @@
 
 /* Iterations allowed per eigenvalue (EISPACK's budget) and the iterations after which a stalled
    eigenvalue gets an exceptional shift, to break the cycles that fixed-point shifts can fall
-   into. */
-#define ITER_PER_ROOT 30
+   into. (Overridable only so that tests/roots_fail.c can exhaust it.) */
+#ifndef ITER_PER_ROOT
+#  define ITER_PER_ROOT 30
+#endif
 #define EXCEPTIONAL_AT_1 10
 #define EXCEPTIONAL_AT_2 20
 /* Balancing sweeps: each one changes scalings by powers of 2 only, and the process converges in
