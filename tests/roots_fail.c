@@ -57,7 +57,8 @@ int main(void)
     sim_noise(&r, s.p2, p2, SIM_N, 2.0);
 
     tvg_correct_result_init(&res);
-    st = tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_HARTLEY_STURM, NULL, q1, q2, e, ps, &res);
+    st = tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_HARTLEY_STURM, NULL, q1, q2, e, ps,
+                             &res);
     ost = tvg_correct_matches(F, p1, p2, SIM_N, TVG_CORRECT_OPTIMAL, NULL, o1, o2, oe, ops, NULL);
     expect(ost == TVG_OK, "OPTIMAL (no roots) corrects every point");
     for (i = 0; i < SIM_N; i++) {
@@ -76,12 +77,14 @@ int main(void)
                    "a corrected point is OPTIMAL's minimum");
         }
     }
-    expect(failed > 0 && failed < SIM_N, "some points fail and some do not (else change the budget)");
+    expect(failed > 0 && failed < SIM_N,
+           "some points fail and some do not (else change the budget)");
     expect(st == (failed ? TVG_ENOCONVERGE : TVG_OK), "the call returns the first point's status");
     expect(res.n_failed == failed, "n_failed counts the failed points");
     if (failures == 0)
-        printf("roots_fail: root finder at its limit: %zu of %d points TVG_ENOCONVERGE (first %zu), "
-               "q = p there, the others at OPTIMAL's minimum\n",
-               failed, SIM_N, first);
+        printf(
+            "roots_fail: root finder at its limit: %zu of %d points TVG_ENOCONVERGE (first %zu), "
+            "q = p there, the others at OPTIMAL's minimum\n",
+            failed, SIM_N, first);
     return failures != 0;
 }
