@@ -19,6 +19,12 @@
 #include "small.h"
 #include "tvg.h"
 
+#if TVG__AVX2_BUILD
+#  include <immintrin.h>
+/* The set bits of a 4-bit comparison mask. */
+static const unsigned char BITS4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+#endif
+
 /* 3-point samples for the plane of a consensus: a fixed count, as stopping at the confidence of
    the first good plane missed the dominant plane on 2 of the 13 stereo pairs of the demo */
 #define PLANE_TRIALS 200
@@ -204,14 +210,84 @@ static size_t plane_members(const tvg__degensac *d, const double *x1, const doub
     return count;
 }
 
-/* The matches idx[0..m) within tp of the plane H. */
-static size_t plane_count(const double *x1, const double *x2, const double H[9], double tp2,
-                          const size_t *idx, size_t m)
+/* The rows of d->soa: x1, y1, x2, y2 of the matches idx[0..m). */
+static void soa_fill(const tvg__degensac *d, const double *x1, const double *x2, const size_t *idx,
+                     size_t m)
 {
-    size_t k, count = 0;
-    for (k = 0; k < m; k++)
-        count += transfer2(H, x1 + 2 * idx[k], x2 + 2 * idx[k]) < tp2;
+    const size_t s = d->n + 4;
+    size_t k;
+    for (k = 0; k < m; k++) {
+        d->soa[k] = x1[2 * idx[k]];
+        d->soa[s + k] = x1[2 * idx[k] + 1];
+        d->soa[2 * s + k] = x2[2 * idx[k]];
+        d->soa[3 * s + k] = x2[2 * idx[k] + 1];
+    }
+}
+
+/* Matches are counted in chunks of this many, after each of which a count that can no longer
+   pass `beat` stops */
+#define COUNT_CHUNK 32
+
+/* transfer2 of the soa row entry k, the same operations. */
+static double transfer2_soa(const tvg__degensac *d, const double H[9], size_t k)
+{
+    const size_t s = d->n + 4;
+    const double p[2] = {d->soa[k], d->soa[s + k]}, q[2] = {d->soa[2 * s + k], d->soa[3 * s + k]};
+    return transfer2(H, p, q);
+}
+
+static size_t plane_count_plain(const tvg__degensac *d, const double H[9], double tp2, size_t k0,
+                                size_t m, size_t count, size_t beat)
+{
+    size_t k;
+    for (k = k0; k < m; k++) {
+        if (k % COUNT_CHUNK == 0 && count + (m - k) <= beat)
+            return count;
+        count += transfer2_soa(d, H, k) < tp2;
+    }
     return count;
+}
+
+#if TVG__AVX2_BUILD
+/* Four at a time: the two divisions and the sums of transfer2, lane by lane. */
+__attribute__((target("avx2"))) static size_t
+plane_count_avx2(const tvg__degensac *d, const double H[9], double tp2, size_t m, size_t beat)
+{
+    const size_t s = d->n + 4;
+    const tvg__v4d zero = {0, 0, 0, 0}, t = {tp2, tp2, tp2, tp2};
+    size_t k, count = 0;
+    for (k = 0; k + 4 <= m; k += 4) {
+        tvg__v4d x, y, u, v, y0, y1, y2, du, dv;
+        tvg__v4m ok;
+        if (k % COUNT_CHUNK == 0 && count + (m - k) <= beat)
+            return count;
+        memcpy(&x, d->soa + k, sizeof x);
+        memcpy(&y, d->soa + s + k, sizeof y);
+        memcpy(&u, d->soa + 2 * s + k, sizeof u);
+        memcpy(&v, d->soa + 3 * s + k, sizeof v);
+        y0 = H[0] * x + H[1] * y + H[2];
+        y1 = H[3] * x + H[4] * y + H[5];
+        y2 = H[6] * x + H[7] * y + H[8];
+        du = y0 / y2 - u;
+        dv = y1 / y2 - v;
+        /* transfer2: HUGE_VAL where |y2| is not positive */
+        ok = (tvg__v4m)((y2 > zero) | (y2 < zero)) & (tvg__v4m)(du * du + dv * dv < t);
+        count += BITS4[_mm256_movemask_pd((__m256d)ok)];
+    }
+    return plane_count_plain(d, H, tp2, k, m, count, beat);
+}
+#endif
+
+/* The first m matches of the soa rows within tp of the plane H: their count, or, once it can no
+   longer exceed beat, a count <= beat. */
+static size_t plane_count(const tvg__degensac *d, const double H[9], double tp2, size_t m,
+                          size_t beat)
+{
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
+        return plane_count_avx2(d, H, tp2, m, beat);
+#endif
+    return plane_count_plain(d, H, tp2, 0, m, 0, beat);
 }
 
 /* B = [l1 p1, l2 p2, l3 p3] with p4 = l1 p1 + l2 p2 + l3 p3 (a projective basis): the
@@ -273,6 +349,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
     if (m < 4)
         return 0;
     me = m < PLANE_EVAL ? m : PLANE_EVAL;
+    soa_fill(d, x1, x2, idx, me);
     for (trial = 0; trial < PLANE_TRIALS; trial++) {
         size_t s[3], count;
         s[0] = idx[below(rng, m)];
@@ -280,7 +357,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
         s[2] = idx[below(rng, m)];
         if (s[0] == s[1] || s[0] == s[2] || s[1] == s[2] || !compatible_h(A, e2, x1, x2, s, H))
             continue;
-        count = plane_count(x1, x2, H, tp2, idx, me);
+        count = plane_count(d, H, tp2, me, best);
         if (count > best) {
             best = count;
             memcpy(d->H, H, sizeof H);
@@ -296,7 +373,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
         if (s[0] == s[1] || s[0] == s[2] || s[0] == s[3] || s[1] == s[2] || s[1] == s[3] ||
             s[2] == s[3] || !four_point_h(x1, x2, s, H))
             continue;
-        count = plane_count(x1, x2, H, tp2, idx, me);
+        count = plane_count(d, H, tp2, me, best);
         if (count > best) {
             best = count;
             memcpy(d->H, H, sizeof H);
@@ -342,6 +419,7 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
         cross(q, y, d->lines + 3 * m);
         d->off[m++] = i;
     }
+    soa_fill(d, x1, x2, d->off, m);
     return m;
 }
 
@@ -399,25 +477,25 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
 }
 
 /* Flags the off-plane matches k0 <= k < m within t of F (in[k]); returns how many. Two at a time
-   (src/sampson_f.h, the values of tvg__sampson_f): with the trials of search_epipole this was most
-   of the analysis's time. */
-static size_t flag_within_sse2(const tvg__degensac *d, const double *x1, const double *x2,
-                               size_t k0, size_t m, const double F[9], double t2, unsigned char *in)
+   (src/sampson_f.h, the values of tvg__sampson_f) from the soa rows: with the trials of
+   search_epipole this was most of the analysis's time. */
+static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, const double F[9],
+                               double t2, unsigned char *in)
 {
+    const double *x = d->soa, *y = x + d->n + 4, *u = y + d->n + 4, *v = u + d->n + 4;
     size_t k = k0, count = 0;
 #if TVG__LANES == 2
     for (; k + 2 <= m; k += 2) {
-        const size_t *i = d->off + k;
-        const tvg__vec s = tvg__sampson_f2(F, TVG__GATHER(x1, i, 0), TVG__GATHER(x1, i, 1),
-                                           TVG__GATHER(x2, i, 0), TVG__GATHER(x2, i, 1));
+        const tvg__vec s = tvg__sampson_f2(F, tvg__vset(x[k], x[k + 1]), tvg__vset(y[k], y[k + 1]),
+                                           tvg__vset(u[k], u[k + 1]), tvg__vset(v[k], v[k + 1]));
         in[k] = TVG__LANE(s, 0) < t2;
         in[k + 1] = TVG__LANE(s, 1) < t2;
         count += (size_t)in[k] + in[k + 1];
     }
 #endif
     for (; k < m; k++) {
-        const size_t i = d->off[k];
-        in[k] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i) < t2;
+        const double p[2] = {x[k], y[k]}, q[2] = {u[k], v[k]};
+        in[k] = tvg__sampson_f(F, p, q) < t2;
         count += in[k];
     }
     return count;
@@ -425,48 +503,59 @@ static size_t flag_within_sse2(const tvg__degensac *d, const double *x1, const d
 
 /* Four at a time with AVX2 where the processor has it: the same values again. */
 #if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degensac *d,
-                                                               const double *x1, const double *x2,
-                                                               size_t m, const double F[9],
-                                                               double t2, unsigned char *in)
+/* The flag bytes of four lanes from the bits of a comparison (little-endian x86). */
+static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
+                                     0x00010000, 0x00010001, 0x00010100, 0x00010101,
+                                     0x01000000, 0x01000001, 0x01000100, 0x01000101,
+                                     0x01010000, 0x01010001, 0x01010100, 0x01010101};
+
+__attribute__((target("avx2"))) static size_t
+flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2, unsigned char *in)
 {
+    const double *px = d->soa, *py = px + d->n + 4, *pu = py + d->n + 4, *pv = pu + d->n + 4;
+    const tvg__v4d t = {t2, t2, t2, t2};
     size_t k = 0, count = 0;
-    int j;
     for (; k + 4 <= m; k += 4) {
-        const size_t *i = d->off + k;
-        const tvg__v4d x = {x1[2 * i[0]], x1[2 * i[1]], x1[2 * i[2]], x1[2 * i[3]]};
-        const tvg__v4d y = {x1[2 * i[0] + 1], x1[2 * i[1] + 1], x1[2 * i[2] + 1], x1[2 * i[3] + 1]};
-        const tvg__v4d u = {x2[2 * i[0]], x2[2 * i[1]], x2[2 * i[2]], x2[2 * i[3]]};
-        const tvg__v4d v = {x2[2 * i[0] + 1], x2[2 * i[1] + 1], x2[2 * i[2] + 1], x2[2 * i[3] + 1]};
-        const tvg__v4d s = tvg__sampson_f4(F, x, y, u, v);
-        for (j = 0; j < 4; j++) {
-            in[k + (size_t)j] = s[j] < t2;
-            count += in[k + (size_t)j];
-        }
+        tvg__v4d x, y, u, v, s;
+        int bits;
+        memcpy(&x, px + k, sizeof x);
+        memcpy(&y, py + k, sizeof y);
+        memcpy(&u, pu + k, sizeof u);
+        memcpy(&v, pv + k, sizeof v);
+        s = tvg__sampson_f4(F, x, y, u, v);
+        bits = _mm256_movemask_pd((__m256d)(s < t));
+        memcpy(in + k, &SPREAD4[bits], 4);
+        count += BITS4[bits];
     }
-    return count + flag_within_sse2(d, x1, x2, k, m, F, t2, in);
+    return count + flag_within_sse2(d, k, m, F, t2, in);
 }
 #endif
 
-static size_t flag_within(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                          const double F[9], double t2, unsigned char *in)
+static size_t flag_within(const tvg__degensac *d, size_t m, const double F[9], double t2,
+                          unsigned char *in)
 {
 #if TVG__AVX2_BUILD
     if (tvg__avx2_runs())
-        return flag_within_avx2(d, x1, x2, m, F, t2, in);
+        return flag_within_avx2(d, m, F, t2, in);
 #endif
-    return flag_within_sse2(d, x1, x2, 0, m, F, t2, in);
+    return flag_within_sse2(d, 0, m, F, t2, in);
 }
 
 /* The off-plane matches within t of F: their count, and in *own how many of them are not flagged
-   in `against` (NULL: all of them). flag (NULL: scratch) receives the support. */
-static size_t support_of(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                         const double F[9], const unsigned char *against, double t2,
-                         unsigned char *flag, size_t *own)
+   in `against` (NULL: all of them). flag (NULL: scratch) receives the support. When fewer than
+   beat + 1 matches are within t, the count (in distinct points, at most the matches) cannot pass
+   beat: then that number of matches is returned as the count and as own (a search trial that
+   cannot beat the best needs neither; with beat 0 both are the exact 0). */
+static size_t support_of(const tvg__degensac *d, size_t m, const double F[9],
+                         const unsigned char *against, double t2, size_t beat, unsigned char *flag,
+                         size_t *own)
 {
     unsigned char *in = flag ? flag : d->in;
-    size_t k, count;
-    flag_within(d, x1, x2, m, F, t2, in);
+    size_t k, count = flag_within(d, m, F, t2, in);
+    if (count <= beat) {
+        *own = count;
+        return count;
+    }
     count = distinct(d, in, m);
     if (!against) {
         *own = count;
@@ -479,12 +568,12 @@ static size_t support_of(const tvg__degensac *d, const double *x1, const double 
 }
 
 /* The same for the plane-and-parallax F = [e]x H (written to F). */
-static size_t epipole_support(const tvg__degensac *d, const double *x1, const double *x2, size_t m,
-                              const double e[3], const unsigned char *against, double t2,
-                              double F[9], unsigned char *flag, size_t *own)
+static size_t epipole_support(const tvg__degensac *d, size_t m, const double e[3],
+                              const unsigned char *against, double t2, size_t beat, double F[9],
+                              unsigned char *flag, size_t *own)
 {
     skew_times(e, d->H, F);
-    return support_of(d, x1, x2, m, F, against, t2, flag, own);
+    return support_of(d, m, F, against, t2, beat, flag, own);
 }
 
 /* A rival must be supported mostly by matches of its own: at least half of its support is not
@@ -553,7 +642,7 @@ static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_
         if (k < 8 || tvg__fundamental_fit(d->g1, d->g2, k, TVG_FUNDAMENTAL_8POINT, &fopt, F, NULL,
                                           NULL) != TVG_OK)
             return;
-        count = support_of(d, x1, x2, m, F, against, t2, d->trial, &own);
+        count = support_of(d, m, F, against, t2, 0, d->trial, &own);
         if (count <= c->count || !admissible(count, own, against))
             return;
         c->count = count;
@@ -571,7 +660,7 @@ static void parallax_candidate(tvg__degensac *d, const double *x1, const double 
     double er[3], F[9];
     size_t own, count;
     int round;
-    c->count = epipole_support(d, x1, x2, m, e, against, t2, c->F, c->flag, &own);
+    c->count = epipole_support(d, m, e, against, t2, 0, c->F, c->flag, &own);
     if (!admissible(c->count, own, against)) {
         c->count = 0;
         return;
@@ -580,7 +669,7 @@ static void parallax_candidate(tvg__degensac *d, const double *x1, const double 
     for (round = 0; round < EPIPOLE_REFITS; round++) {
         if (!refit_epipole(d, x1, x2, m, c->flag, er))
             break;
-        count = epipole_support(d, x1, x2, m, er, against, t2, F, d->trial, &own);
+        count = epipole_support(d, m, er, against, t2, 0, F, d->trial, &own);
         if (count < c->count || !admissible(count, own, against))
             break;
         c->count = count;
@@ -611,7 +700,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
     memset(flag, 0, m);
     if (start) {
         memcpy(best.F, start, sizeof best.F);
-        best.count = support_of(d, x1, x2, m, start, against, t2, best.flag, &own);
+        best.count = support_of(d, m, start, against, t2, 0, best.flag, &own);
         optimise(d, x1, x2, m, against, t2, &best);
     }
     for (trial = 0; trial < PARALLAX_TRIALS; trial++) {
@@ -623,7 +712,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         cross(d->lines + 3 * a, d->lines + 3 * b, e);
         if (!(tvg__unit_norm(e, 3) > 0))
             continue;
-        count = epipole_support(d, x1, x2, me, e, against, t2, Fs, NULL, &own);
+        count = epipole_support(d, me, e, against, t2, best_sample, Fs, NULL, &own);
         if (count <= best_sample || !admissible(count, own, against))
             continue;
         best_sample = count;
@@ -651,7 +740,8 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->off = malloc(4 * n * sizeof *d->off);
     d->lines = malloc(7 * n * sizeof *d->lines);
     d->keys = malloc(n * sizeof *d->keys);
-    if (!d->plane || !d->off || !d->lines || !d->keys) {
+    d->soa = malloc(4 * (n + 4) * sizeof *d->soa);
+    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
     }
@@ -675,7 +765,9 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->off);
     free(d->lines);
     free(d->keys);
+    free(d->soa);
     d->keys = NULL;
+    d->soa = NULL;
     d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
     d->cand = d->trial = NULL;
     d->off = d->group1 = d->group2 = NULL;
@@ -758,7 +850,7 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     d->n_rival = search_epipole(d, x1, x2, m, d->support, NULL, t * t, &rng, F_rival, d->rival);
     /* the consensus's own F is an answer too: when most of its off-plane support is not the
        best's, it is a rival like the searched one */
-    d->n_cons_support = support_of(d, x1, x2, m, F, d->support, t * t, d->cand, &own);
+    d->n_cons_support = support_of(d, m, F, d->support, t * t, 0, d->cand, &own);
     distinct_answer = admissible(d->n_cons_support, own, d->support);
     if (distinct_answer && d->n_cons_support > d->n_rival)
         d->n_rival = d->n_cons_support;

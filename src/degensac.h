@@ -64,6 +64,10 @@ typedef struct tvg__degensac {
     size_t *off;                            /* indices of the off-plane matches */
     double *lines;                          /* 3 per off-plane match: x2 x (H x1), unit normal */
     double *g1, *g2;                        /* 2n each: gathered points */
+    /* 4 (n + 4): the coordinates x1, y1, x2, y2 of the off-plane matches as four contiguous
+       rows of stride n + 4 (during the plane search: of the consensus matches it scores), so
+       that the kernels load four points at a time instead of gathering them */
+    double *soa;
     size_t *group1, *group2; /* per off-plane match: the first off-plane match at its point */
     unsigned char *seen1, *seen2, *in; /* n flags each: scratch of the distinct counts */
     unsigned char *cand, *trial;       /* n flags each: scratch of the search */
