@@ -84,6 +84,52 @@ double tvg__sampson_f(const double F[9], const double *x1, const double *x2)
     return den > 0 ? e * e / den : HUGE_VAL;
 }
 
+/* Two points at a time (src/sampson_f.h): the same values as tvg__sampson_f. */
+static void sampson_all_sse2(const double *F, const double *x1, const double *x2, size_t n,
+                             double *d2)
+{
+    size_t i = 0;
+#if TVG__LANES == 2
+    for (; i + 2 <= n; i += 2) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__vec d = tvg__sampson_f2(F, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
+                                           tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
+        d2[i] = TVG__LANE(d, 0);
+        d2[i + 1] = TVG__LANE(d, 1);
+    }
+#endif
+    for (; i < n; i++)
+        d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
+}
+
+/* Four points at a time with AVX2 where the processor has it; the same values. */
+#if TVG__AVX2_BUILD
+__attribute__((target("avx2"))) static void sampson_all_avx2(const double *F, const double *x1,
+                                                             const double *x2, size_t n, double *d2)
+{
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
+        const tvg__v4d x = {a[0], a[2], a[4], a[6]}, y = {a[1], a[3], a[5], a[7]};
+        const tvg__v4d u = {b[0], b[2], b[4], b[6]}, v = {b[1], b[3], b[5], b[7]};
+        const tvg__v4d d = tvg__sampson_f4(F, x, y, u, v);
+        memcpy(d2 + i, &d, sizeof d);
+    }
+    sampson_all_sse2(F, x1 + 2 * i, x2 + 2 * i, n - i, d2 + i);
+}
+#endif
+
+void tvg__sampson_f_all(const double F[9], const double *x1, const double *x2, size_t n, double *d2)
+{
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs()) {
+        sampson_all_avx2(F, x1, x2, n, d2);
+        return;
+    }
+#endif
+    sampson_all_sse2(F, x1, x2, n, d2);
+}
+
 /* Squared transfer distance |x2 - H x1|^2 in image 2. */
 static double transfer2(const double H[9], const double *x1, const double *x2)
 {
@@ -632,8 +678,9 @@ static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_
     for (round = 0; round < LO_ROUNDS; round++) {
         double F[9];
         size_t i, k = 0, count, own;
+        tvg__sampson_f_all(c->F, x1, x2, d->n, d->d2);
         for (i = 0; i < d->n; i++)
-            if (tvg__sampson_f(c->F, x1 + 2 * i, x2 + 2 * i) < t2) {
+            if (d->d2[i] < t2) {
                 memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
                 memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
                 k++;
@@ -738,7 +785,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->verdict = TVG__DG_PENDING;
     d->plane = malloc(8 * n);
     d->off = malloc(4 * n * sizeof *d->off);
-    d->lines = malloc(7 * n * sizeof *d->lines);
+    d->lines = malloc(8 * n * sizeof *d->lines);
     d->keys = malloc(n * sizeof *d->keys);
     d->soa = malloc(4 * (n + 4) * sizeof *d->soa);
     if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
@@ -756,6 +803,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->group2 = d->off + 3 * n;
     d->g1 = d->lines + 3 * n;
     d->g2 = d->lines + 5 * n;
+    d->d2 = d->lines + 7 * n;
     return TVG_OK;
 }
 
@@ -771,7 +819,7 @@ void tvg__degensac_free(tvg__degensac *d)
     d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
     d->cand = d->trial = NULL;
     d->off = d->group1 = d->group2 = NULL;
-    d->lines = d->g1 = d->g2 = NULL;
+    d->lines = d->g1 = d->g2 = d->d2 = NULL;
 }
 
 static size_t count_flags(const unsigned char *f, size_t n)
@@ -806,10 +854,9 @@ static double msac_cost(const tvg__degensac *d, const double *x1, const double *
 {
     double cost = 0;
     size_t i;
-    for (i = 0; i < d->n; i++) {
-        const double e2 = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
-        cost += e2 < t2 ? e2 : t2;
-    }
+    tvg__sampson_f_all(F, x1, x2, d->n, d->d2);
+    for (i = 0; i < d->n; i++)
+        cost += d->d2[i] < t2 ? d->d2[i] : t2;
     return cost;
 }
 

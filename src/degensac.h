@@ -64,6 +64,7 @@ typedef struct tvg__degensac {
     size_t *off;                            /* indices of the off-plane matches */
     double *lines;                          /* 3 per off-plane match: x2 x (H x1), unit normal */
     double *g1, *g2;                        /* 2n each: gathered points */
+    double *d2;                             /* n: squared distances of all the matches */
     /* 4 (n + 4): the coordinates x1, y1, x2, y2 of the off-plane matches as four contiguous
        rows of stride n + 4 (during the plane search: of the consensus matches it scores), so
        that the kernels load four points at a time instead of gathering them */
@@ -95,5 +96,9 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
    (F x1)_2^2 + (F^T x2)_1^2 + (F^T x2)_2^2): the first-order joint distance of the pair to the
    nearest pair that satisfies F exactly. HUGE_VAL when F x1 and F^T x2 both vanish. */
 double tvg__sampson_f(const double F[9], const double *x1, const double *x2);
+/* d2[i] = tvg__sampson_f(F, x1 + 2 i, x2 + 2 i) for the n pairs, the same values, several at a
+   time (src/sampson_f.h). */
+void tvg__sampson_f_all(const double F[9], const double *x1, const double *x2, size_t n,
+                        double *d2);
 
 #endif /* TVG_DEGENSAC_H */

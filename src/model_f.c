@@ -71,51 +71,9 @@ static int solve(const double *s1, const double *s2, double *models)
     return tvg__seven_point(s1, s2, models);
 }
 
-/* Two points at a time (src/sampson_f.h): the same values as tvg__sampson_f. */
-static void residuals_sse2(const double *F, const double *x1, const double *x2, size_t n,
-                           double *d2)
-{
-    size_t i = 0;
-#if TVG__LANES == 2
-    for (; i + 2 <= n; i += 2) {
-        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
-        const tvg__vec d = tvg__sampson_f2(F, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
-                                           tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]));
-        d2[i] = TVG__LANE(d, 0);
-        d2[i + 1] = TVG__LANE(d, 1);
-    }
-#endif
-    for (; i < n; i++)
-        d2[i] = tvg__sampson_f(F, x1 + 2 * i, x2 + 2 * i);
-}
-
-/* Four points at a time with AVX2 where the processor has it (chosen per call, as the correction
-   kernel of src/correction.c); the same values. */
-#if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static void residuals_avx2(const double *F, const double *x1,
-                                                           const double *x2, size_t n, double *d2)
-{
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-        const double *a = x1 + 2 * i, *b = x2 + 2 * i;
-        const tvg__v4d x = {a[0], a[2], a[4], a[6]}, y = {a[1], a[3], a[5], a[7]};
-        const tvg__v4d u = {b[0], b[2], b[4], b[6]}, v = {b[1], b[3], b[5], b[7]};
-        const tvg__v4d d = tvg__sampson_f4(F, x, y, u, v);
-        memcpy(d2 + i, &d, sizeof d);
-    }
-    residuals_sse2(F, x1 + 2 * i, x2 + 2 * i, n - i, d2 + i);
-}
-#endif
-
 static void residuals(const double *F, const double *x1, const double *x2, size_t n, double *d2)
 {
-#if TVG__AVX2_BUILD
-    if (tvg__avx2_runs()) {
-        residuals_avx2(F, x1, x2, n, d2);
-        return;
-    }
-#endif
-    residuals_sse2(F, x1, x2, n, d2);
+    tvg__sampson_f_all(F, x1, x2, n, d2);
 }
 
 /* ---- fused scoring (tvg__model.score_block): the Sampson distance and msac's sums together ---- */
@@ -136,7 +94,7 @@ static unsigned char flags_of(double d, double ts2, double t2)
 }
 
 /* Points k0 to len - 1 of a block two at a time; an odd last point's partner is +inf, as msac
-   pads it, and its distance the scalar one, as residuals_sse2 gives it. */
+   pads it, and its distance the scalar one, as tvg__sampson_f_all gives it. */
 static void score_pairs(const double *F, const double *x1, const double *x2, size_t k0, size_t len,
                         double ts2, double t2, unsigned char *mask, tvg__vec *cost, tvg__vec *in)
 {
