@@ -559,17 +559,15 @@ __attribute__((target("avx2"))) static size_t
 flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2, unsigned char *in)
 {
     const double *px = d->soa, *py = px + d->n + 4, *pu = py + d->n + 4, *pv = pu + d->n + 4;
-    const tvg__v4d t = {t2, t2, t2, t2};
     size_t k = 0, count = 0;
     for (; k + 4 <= m; k += 4) {
-        tvg__v4d x, y, u, v, s;
+        tvg__v4d x, y, u, v;
         int bits;
         memcpy(&x, px + k, sizeof x);
         memcpy(&y, py + k, sizeof y);
         memcpy(&u, pu + k, sizeof u);
         memcpy(&v, pv + k, sizeof v);
-        s = tvg__sampson_f4(F, x, y, u, v);
-        bits = _mm256_movemask_pd((__m256d)(s < t));
+        bits = _mm256_movemask_pd((__m256d)tvg__sampson_f4_below(F, x, y, u, v, t2));
         memcpy(in + k, &SPREAD4[bits], 4);
         count += BITS4[bits];
     }

@@ -43,6 +43,19 @@ tvg__sampson_f4(const double F[9], tvg__v4d x, tvg__v4d y, tvg__v4d u, tvg__v4d 
     const tvg__v4m ok = (tvg__v4m)(den > zero);
     return (tvg__v4d)((tvg__v4m)(e * e / den) & ok) + (tvg__v4d)((tvg__v4m)inf & ~ok);
 }
+/* The lanes where the squared Sampson distance is below t2, without its division: e^2 < t2 den,
+   the comparison of tvg__sampson_f4's value with t2 but for a quotient within rounding of t2
+   (a zero gradient: never below). */
+__attribute__((target("avx2"))) static inline tvg__v4m
+tvg__sampson_f4_below(const double F[9], tvg__v4d x, tvg__v4d y, tvg__v4d u, tvg__v4d v, double t2)
+{
+    const tvg__v4d a0 = F[0] * x + F[1] * y + F[2], a1 = F[3] * x + F[4] * y + F[5];
+    const tvg__v4d a2 = F[6] * x + F[7] * y + F[8];
+    const tvg__v4d b0 = F[0] * u + F[3] * v + F[6], b1 = F[1] * u + F[4] * v + F[7];
+    const tvg__v4d e = u * a0 + v * a1 + a2;
+    const tvg__v4d den = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    return (tvg__v4m)(e * e < t2 * den);
+}
 #endif
 
 #endif /* TVG_SAMPSON_F_H */
