@@ -25,13 +25,16 @@ typedef struct normaliser {
 } normaliser;
 
 /* The first `limit` flagged points into pick; returns how many. One scan of the mask, whose
-   unpredictable branch cost more than the arithmetic when each pass below scanned it. */
+   unpredictable branch cost more than the arithmetic when each pass below scanned it, and
+   without a branch: every index is written, and the next overwrites it unless it is flagged
+   (m < limit and m <= i < n, so every write is within pick's min(n, limit)). */
 static size_t picked(const unsigned char *mask, size_t n, size_t limit, size_t *pick)
 {
     size_t i, m = 0;
-    for (i = 0; i < n && m < limit; i++)
-        if (mask[i])
-            pick[m++] = i;
+    for (i = 0; i < n && m < limit; i++) {
+        pick[m] = i;
+        m += mask[i] != 0;
+    }
     return m;
 }
 
