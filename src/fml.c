@@ -241,22 +241,6 @@ TVG__INLINE void lane_pair(tvg__vec x, tvg__vec w, tvg__vec kv, tvg__vec k2v, tv
 #  define ACC_D2 16 /* entries 0, 1, 2, 4, 5 */
 #  define ACC_H 21  /* the upper triangle, row by row */
 #  define ACC_N 66
-/* acc[h...] += z_i y_j for j = i..8, h advanced (unrolled: the loop's index arithmetic cost as
-   much as the products) */
-#  define ACC_ROW(i)                                                                               \
-    do {                                                                                           \
-      switch (i) {                                                                                 \
-      case 0: acc[h++] += z[i] * y[0]; /* fall through */                                          \
-      case 1: acc[h++] += z[i] * y[1]; /* fall through */                                          \
-      case 2: acc[h++] += z[i] * y[2]; /* fall through */                                          \
-      case 3: acc[h++] += z[i] * y[3]; /* fall through */                                          \
-      case 4: acc[h++] += z[i] * y[4]; /* fall through */                                          \
-      case 5: acc[h++] += z[i] * y[5]; /* fall through */                                          \
-      case 6: acc[h++] += z[i] * y[6]; /* fall through */                                          \
-      case 7: acc[h++] += z[i] * y[7]; /* fall through */                                          \
-      default: acc[h++] += z[i] * y[8];                                                            \
-      }                                                                                            \
-    } while (0)
 __attribute__((target("avx2"))) static size_t cost_avx2(const double *q, size_t n,
                                                         const double t[9], double *J, double *H,
                                                         double g9[9], double D1[9], double D2[9])
@@ -313,15 +297,16 @@ __attribute__((target("avx2"))) static size_t cost_avx2(const double *q, size_t 
         acc[ACC_D2 + 2] += k2 * x2, acc[ACC_D2 + 3] += k2 * y2 * y2;
         acc[ACC_D2 + 4] += k2 * y2;
         h = ACC_H;
-        ACC_ROW(0);
-        ACC_ROW(1);
-        ACC_ROW(2);
-        ACC_ROW(3);
-        ACC_ROW(4);
-        ACC_ROW(5);
-        ACC_ROW(6);
-        ACC_ROW(7);
-        ACC_ROW(8);
+        /* unrolled: the loops' index arithmetic cost as much as the products */
+#  if defined(__GNUC__) && !defined(__clang__)
+#    pragma GCC unroll 9
+#  endif
+        for (i = 0; i < 9; i++)
+#  if defined(__GNUC__) && !defined(__clang__)
+#    pragma GCC unroll 9
+#  endif
+            for (j = i; j < 9; j++)
+                acc[h++] += z[i] * y[j];
     }
     for (i = 0; i < ACC_N; i++) {
         _mm256_storeu_pd(lanes, acc[i]);
