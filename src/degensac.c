@@ -13,6 +13,7 @@
 #include "degensac.h"
 #include "dlt.h"
 #include "fmatrix.h"
+#include "fquick.h"
 #include "options.h"
 #include "sampson_f.h"
 #include "seven_point.h"
@@ -671,21 +672,15 @@ typedef struct {
 static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_t m,
                      const unsigned char *against, double t2, candidate *c)
 {
-    const tvg__fopt fopt = {0, 1.0, 0};
     int round;
     for (round = 0; round < LO_ROUNDS; round++) {
         double F[9];
-        size_t i, k = 0, count, own;
+        size_t i, count, own;
         tvg__sampson_f_all(c->F, x1, x2, d->n, d->d2);
         for (i = 0; i < d->n; i++)
-            if (d->d2[i] < t2) {
-                memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
-                memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
-                k++;
-            }
-        /* normalised points: f0 = 1 */
-        if (k < 8 || tvg__fundamental_fit(d->g1, d->g2, k, TVG_FUNDAMENTAL_8POINT, &fopt, F, NULL,
-                                          NULL) != TVG_OK)
+            d->in[i] = d->d2[i] < t2;
+        memcpy(F, c->F, sizeof F);
+        if (tvg__fquick_fit(x1, x2, d->n, d->in, d->n, d->off + d->n, F) != TVG_OK)
             return;
         count = support_of(d, m, F, against, t2, 0, d->trial, &own);
         if (count <= c->count || !admissible(count, own, against))
