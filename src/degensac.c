@@ -11,10 +11,8 @@
 #include <string.h>
 
 #include "degensac.h"
-#include "dlt.h"
-#include "fmatrix.h"
 #include "fquick.h"
-#include "options.h"
+#include "linalg.h"
 #include "sampson_f.h"
 #include "seven_point.h"
 #include "small.h"
@@ -374,6 +372,74 @@ static int four_point_h(const double *x1, const double *x2, const size_t idx[4],
     return tvg__unit_norm(H, 9) > 0;
 }
 
+/* The plane's homography of the matches flagged in d->plane by Hartley's normalised DLT (each
+   image's flagged points translated to their centroid and scaled to mean distance sqrt(2), as
+   src/dlt.c), from the normal equations of its 2N x 9 system instead of its SVD: with the
+   rows (0, -z, v z) and (z, 0, -u z) of a match (z = (x, y, 1) in image 1, (u, v) in image 2,
+   normalised) M = A^T A has the 3x3 blocks S, 0, -Su; S, -Sv; Sw for S = sum z z^T, Su =
+   sum u z z^T, Sv = sum v z z^T, Sw = sum (u^2 + v^2) z z^T, and h is its smallest
+   eigenvector. The SVD of the stacked system of a few thousand members was most of the plane
+   search's time (aloe: 3500). 0 when h is not determined (a second small singular value, as
+   tvg__dlt judges it: sigma_8 / sigma_1 <= 1e-6) or the eigen-decomposition fails. */
+static int plane_fit(const tvg__degensac *d, const double *x1, const double *x2, double H[9])
+{
+    double c[4] = {0, 0, 0, 0}, s1 = 0, s2 = 0, S[4][6] = {{0}}, M[81], w[9], Z[81], K[9];
+    size_t i, k = 0;
+    int a, b, j;
+    for (i = 0; i < d->n; i++)
+        if (d->plane[i]) {
+            c[0] += x1[2 * i], c[1] += x1[2 * i + 1];
+            c[2] += x2[2 * i], c[3] += x2[2 * i + 1];
+            k++;
+        }
+    if (k < 4)
+        return 0;
+    for (j = 0; j < 4; j++)
+        c[j] /= (double)k;
+    for (i = 0; i < d->n; i++)
+        if (d->plane[i]) {
+            const double a1 = x1[2 * i] - c[0], b1 = x1[2 * i + 1] - c[1];
+            const double a2 = x2[2 * i] - c[2], b2 = x2[2 * i + 1] - c[3];
+            s1 += sqrt(a1 * a1 + b1 * b1);
+            s2 += sqrt(a2 * a2 + b2 * b2);
+        }
+    s1 = s1 > 0 ? sqrt(2.0) * (double)k / s1 : 1;
+    s2 = s2 > 0 ? sqrt(2.0) * (double)k / s2 : 1;
+    for (i = 0; i < d->n; i++)
+        if (d->plane[i]) {
+            const double x = s1 * (x1[2 * i] - c[0]), y = s1 * (x1[2 * i + 1] - c[1]);
+            const double u = s2 * (x2[2 * i] - c[2]), v = s2 * (x2[2 * i + 1] - c[3]);
+            const double zz[6] = {x * x, x * y, x, y * y, y, 1}, f[4] = {1, u, v, u * u + v * v};
+            for (a = 0; a < 4; a++)
+                for (j = 0; j < 6; j++)
+                    S[a][j] += f[a] * zz[j];
+        }
+    memset(M, 0, sizeof M);
+    for (a = 0; a < 3; a++)
+        for (b = 0; b < 3; b++) {
+            static const int sym[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+            const int e = sym[a][b];
+            M[9 * a + b] = M[9 * (3 + a) + 3 + b] = S[0][e];
+            M[9 * a + 6 + b] = M[9 * (6 + b) + a] = -S[1][e];
+            M[9 * (3 + a) + 6 + b] = M[9 * (6 + b) + 3 + a] = -S[2][e];
+            M[9 * (6 + a) + 6 + b] = S[3][e];
+        }
+    if (tvg__sym9_eig(M, w, Z) != TVG_OK || !(w[8] > 0) || !(w[1] > 1e-12 * w[8]))
+        return 0;
+    /* H = T2^-1 Hn T1 with T = [[s, 0, -s cx], [0, s, -s cy], [0, 0, 1]] */
+    for (a = 0; a < 3; a++) {
+        K[3 * a] = Z[3 * a] * s1;
+        K[3 * a + 1] = Z[3 * a + 1] * s1;
+        K[3 * a + 2] = Z[3 * a + 2] - s1 * (Z[3 * a] * c[0] + Z[3 * a + 1] * c[1]);
+    }
+    for (a = 0; a < 3; a++) {
+        H[a] = K[a] / s2 + c[2] * K[6 + a];
+        H[3 + a] = K[3 + a] / s2 + c[3] * K[6 + a];
+        H[6 + a] = K[6 + a];
+    }
+    return tvg__unit_norm(H, 9) > 0;
+}
+
 /* The plane of the consensus: 3-point samples of homographies compatible with F, the one with
    the most consensus members; when that is not a dominant plane, also 4-point samples of any
    homography (an F fitted to matches of a small plane patch explains them within t without
@@ -430,17 +496,11 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
         return 0;
     members = plane_members(d, x1, x2, d->H, tp2, NULL, d->plane);
     for (round = 0; round < PLANE_REFITS; round++) {
-        size_t k = 0, count;
-        for (i = 0; i < d->n; i++)
-            if (d->plane[i]) {
-                memcpy(d->g1 + 2 * k, x1 + 2 * i, 2 * sizeof *x1);
-                memcpy(d->g2 + 2 * k, x2 + 2 * i, 2 * sizeof *x2);
-                k++;
-            }
+        size_t count;
         /* Hartley's normalisation, not the f0-normalised least squares: about the image's
            origin, the latter tilted the plane of a patch a tenth of the image wide (in the
            synthetic rig above: from 192 members to 36) */
-        if (k < 4 || tvg__dlt(d->g1, d->g2, k, H) != TVG_OK || !(tvg__unit_norm(H, 9) > 0))
+        if (!plane_fit(d, x1, x2, H))
             break;
         count = plane_members(d, x1, x2, H, tp2, NULL, d->trial);
         if (count < members)
@@ -778,7 +838,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->verdict = TVG__DG_PENDING;
     d->plane = malloc(8 * n);
     d->off = malloc(4 * n * sizeof *d->off);
-    d->lines = malloc(8 * n * sizeof *d->lines);
+    d->lines = malloc(4 * n * sizeof *d->lines);
     d->keys = malloc(n * sizeof *d->keys);
     d->soa = malloc(4 * (n + 4) * sizeof *d->soa);
     if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
@@ -794,9 +854,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->trial = d->plane + 7 * n;
     d->group1 = d->off + 2 * n;
     d->group2 = d->off + 3 * n;
-    d->g1 = d->lines + 3 * n;
-    d->g2 = d->lines + 5 * n;
-    d->d2 = d->lines + 7 * n;
+    d->d2 = d->lines + 3 * n;
     return TVG_OK;
 }
 
@@ -812,7 +870,7 @@ void tvg__degensac_free(tvg__degensac *d)
     d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
     d->cand = d->trial = NULL;
     d->off = d->group1 = d->group2 = NULL;
-    d->lines = d->g1 = d->g2 = d->d2 = NULL;
+    d->lines = d->d2 = NULL;
 }
 
 static size_t count_flags(const unsigned char *f, size_t n)

@@ -63,7 +63,6 @@ typedef struct tvg__degensac {
     unsigned char *plane, *support, *rival; /* n flags each */
     size_t *off;                            /* indices of the off-plane matches */
     double *lines;                          /* 3 per off-plane match: x2 x (H x1), unit normal */
-    double *g1, *g2;                        /* 2n each: gathered points */
     double *d2;                             /* n: squared distances of all the matches */
     /* 4 (n + 4): the coordinates x1, y1, x2, y2 of the off-plane matches as four contiguous
        rows of stride n + 4 (during the plane search: of the consensus matches it scores), so
