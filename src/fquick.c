@@ -43,6 +43,42 @@ static size_t picked(const unsigned char *mask, size_t n, size_t limit, size_t *
     return m;
 }
 
+#if TVG__AVX2_BUILD
+/* The sums of normalisation's distances from the centroids over the first m - m % 4 points, four
+   square roots at a time (AVX2) added one by one in order: the same sums. Returns the points
+   summed. */
+__attribute__((target("avx2"))) static size_t distances_avx2(const normaliser *q, const double *x1,
+                                                             const double *x2, const size_t *pick,
+                                                             size_t m, double *d1, double *d2)
+{
+    const __m256d c1x = _mm256_set1_pd(q->c1[0]), c1y = _mm256_set1_pd(q->c1[1]);
+    const __m256d c2x = _mm256_set1_pd(q->c2[0]), c2y = _mm256_set1_pd(q->c2[1]);
+    double r1[4], r2[4];
+    size_t k;
+    int j;
+    for (k = 0; k + 4 <= m; k += 4) {
+        const size_t *p = pick + k;
+        const __m256d a = _mm256_set_pd(x1[2 * p[3]], x1[2 * p[2]], x1[2 * p[1]], x1[2 * p[0]]) -
+                          c1x;
+        const __m256d b = _mm256_set_pd(x1[2 * p[3] + 1], x1[2 * p[2] + 1], x1[2 * p[1] + 1],
+                                        x1[2 * p[0] + 1]) -
+                          c1y;
+        const __m256d c = _mm256_set_pd(x2[2 * p[3]], x2[2 * p[2]], x2[2 * p[1]], x2[2 * p[0]]) -
+                          c2x;
+        const __m256d d = _mm256_set_pd(x2[2 * p[3] + 1], x2[2 * p[2] + 1], x2[2 * p[1] + 1],
+                                        x2[2 * p[0] + 1]) -
+                          c2y;
+        _mm256_storeu_pd(r1, _mm256_sqrt_pd(a * a + b * b));
+        _mm256_storeu_pd(r2, _mm256_sqrt_pd(c * c + d * d));
+        for (j = 0; j < 4; j++) {
+            *d1 += r1[j];
+            *d2 += r2[j];
+        }
+    }
+    return k;
+}
+#endif
+
 /* Hartley's normalisation of the m points pick (centroid c, scale s: mean distance sqrt(2) from
    c), as the 8-point algorithm's of OpenCV and of src/fmatrix.c; 1, or 0 when the points of an
    image coincide. One normalisation of all the points for every fit saved two passes but changed
@@ -64,7 +100,12 @@ static int normalisation(const double *x1, const double *x2, const size_t *pick,
     q->c1[1] = s1[1] / (double)m;
     q->c2[0] = s2[0] / (double)m;
     q->c2[1] = s2[1] / (double)m;
-    for (k = 0; k < m; k++) {
+    k = 0;
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
+        k = distances_avx2(q, x1, x2, pick, m, &d1, &d2);
+#endif
+    for (; k < m; k++) {
         const size_t i = pick[k];
         const double a = x1[2 * i] - q->c1[0], b = x1[2 * i + 1] - q->c1[1];
         const double c = x2[2 * i] - q->c2[0], d = x2[2 * i + 1] - q->c2[1];
