@@ -634,13 +634,14 @@ static double newton_decrement(const lm_state *s)
 
 /* One start: TVG_OK once the Newton step promises a decrease of J below tol J (near a
    nondegenerate minimum Newton's method converges quadratically and the promise is the remaining
-   gap), or no step of any damping decreases J; TVG_ENOCONVERGE at max_iter. */
+   gap), or no step of any damping decreases J; TVG_ENOCONVERGE at max_iter. The damping starts
+   at *damping and is left there as it ends. */
 static int lm_from(const double *p1, const double *p2, const double *q, size_t n, double f0,
-                   int max_iter, double tol, const double start[9], double t[9], double *J,
-                   int *iters)
+                   int max_iter, double tol, const double start[9], double *damping, double t[9],
+                   double *J, int *iters)
 {
     lm_state s, trial;
-    double lambda = LAMBDA_START, d[NP], tt[9];
+    double lambda = *damping, d[NP], tt[9];
     int st = orth_from_theta(start, &s.o), it;
     if (st != TVG_OK)
         return st;
@@ -671,6 +672,7 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
         }
     }
     *iters = it;
+    *damping = lambda;
     orth_theta(&s.o, t);
     *J = s.J;
     return st;
@@ -702,9 +704,10 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
     double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
     int k, total = 0, best_st = TVG_ELAPACK;
     for (k = 0; k < count; k++) {
-        double tk[9], J = HUGE_VAL; /* a start that fails early sets no J */
+        double tk[9], J = HUGE_VAL, lambda = LAMBDA_START; /* a failed start sets no J */
         int it = 0;
-        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, tk, &J, &it);
+        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, &lambda, tk, &J,
+                               &it);
         total += it;
         if (st == TVG_ELAPACK)
             continue;
@@ -718,4 +721,23 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
         free(q);
     *iterations = total;
     return best_st;
+}
+
+double tvg__fundamental_ml_damping(void)
+{
+    return LAMBDA_START;
+}
+
+int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter,
+                             double tol, const double start[9], double *damping, double t[9],
+                             int *iterations)
+{
+    double small[4 * SMALL_PAIRS], J = HUGE_VAL;
+    double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
+    int it = 0;
+    const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, start, damping, t, &J, &it);
+    if (q != small)
+        free(q);
+    *iterations = it;
+    return st;
 }

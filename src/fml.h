@@ -20,4 +20,13 @@
 int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
                         double tol, const double *starts, int count, double t[9], int *iterations);
 
+/* The same from one start whose basin is known (the robust F's refits, each from the previous
+   one's minimum), with Levenberg-Marquardt's damping starting at *damping and left where it
+   ended: a refit on a slightly changed set started near its minimum, where the damping of a
+   cold start (tvg__fundamental_ml_damping()) cost the tail of the iterations. */
+double tvg__fundamental_ml_damping(void);
+int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter,
+                             double tol, const double start[9], double *damping, double t[9],
+                             int *iterations);
+
 #endif /* TVG_FML_H */

@@ -245,6 +245,7 @@ int tvg__model_f_state_init(tvg__model_f_state *s, size_t n)
     s->mask = malloc(2 * n);
     s->prev = s->mask ? s->mask + n : NULL;
     s->pick = malloc(n * sizeof *s->pick);
+    s->damping = tvg__fundamental_ml_damping();
     st = tvg__degensac_init(&s->dg, n);
     if (st == TVG_OK && (!s->mask || !s->pick))
         st = TVG_ENOMEM;
@@ -295,8 +296,8 @@ static int ml_from(const tvg__consensus *c, const unsigned char *mask, const dou
         return st;
     if (!(tvg__unit_norm(start, 9) > 0))
         return TVG_EDEGENERATE;
-    st = tvg__fundamental_ml(c->g1, c->g2, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start, 1, t,
-                             &it);
+    st = tvg__fundamental_ml_warm(c->g1, c->g2, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start,
+                                  &ctx->state->damping, t, &it);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
     if (!tvg__f_to_pixels(t, c->f0, F))

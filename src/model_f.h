@@ -18,6 +18,7 @@ typedef struct tvg__model_f_state {
     double last[9];        /* normalised */
     double last_pixels[9]; /* the same, as returned */
     int refits;            /* ML fits so far */
+    double damping;        /* Levenberg-Marquardt's damping where the last ML fit ended */
     unsigned char *mask;   /* n flags: the matches of this refit */
     unsigned char *prev;   /* n flags: those of the last ML fit */
     size_t *pick;          /* n indices: scratch of the quick fit */
