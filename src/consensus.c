@@ -633,23 +633,26 @@ static void settle_basin(tvg__consensus *c, double *m)
     int round;
     memcpy(m, c->best, sizeof c->best);
     c->fit_all = 1;
+    mask_below(c, m);
     for (round = 0; round < REFIT_ROUNDS; round++) {
         double fitted[TVG__MODEL_MAX];
         size_t i, changed = 0;
         score sf;
-        mask_below(c, m);
         memcpy(fitted, m, sizeof fitted);
         if (c->model->fit(c, c->mask, fitted) != TVG_OK)
             break;
-        if (!msac(c, fitted, cost, 0, NULL, &sf))
+        /* the flags of the scoring are the next round's set (bit 0: within the scoring
+           threshold), as mask_below would find them again */
+        if (!msac(c, fitted, cost, 0, c->mask2, &sf))
             break;
-        c->model->residuals(fitted, c->x1, c->x2, c->n, c->d2);
         for (i = 0; i < c->n; i++)
-            changed += (c->d2[i] < c->ts2) != c->mask[i];
+            changed += (c->mask2[i] & 1) != c->mask[i];
         memcpy(m, fitted, sizeof fitted);
         cost = sf.cost;
         if (changed == 0)
             break;
+        for (i = 0; i < c->n; i++)
+            c->mask[i] = c->mask2[i] & 1;
     }
 }
 
