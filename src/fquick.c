@@ -8,12 +8,17 @@
 #include <math.h>
 #include <string.h>
 
+#include "avx2.h"
 #include "fmatrix.h"
 #include "fquick.h"
 #include "linalg.h"
 #include "small.h"
 #include "tvg.h"
 #include "validate.h"
+
+#if TVG__AVX2_BUILD
+#  include <immintrin.h>
+#endif
 
 /* Inverse iteration stops once a step moves the eigenvector by at most this: the eigenvector is
    the fit itself here, not only a start, so to rounding. */
@@ -25,15 +30,54 @@ typedef struct normaliser {
 } normaliser;
 
 /* The first `limit` flagged points into pick; returns how many. One scan of the mask, whose
-   unpredictable branch cost more than the arithmetic when each pass below scanned it. */
+   unpredictable branch cost more than the arithmetic when each pass below scanned it, and
+   without a branch: every index is written, and the next overwrites it unless it is flagged
+   (m < limit and m <= i < n, so every write is within pick's min(n, limit)). */
 static size_t picked(const unsigned char *mask, size_t n, size_t limit, size_t *pick)
 {
     size_t i, m = 0;
-    for (i = 0; i < n && m < limit; i++)
-        if (mask[i])
-            pick[m++] = i;
+    for (i = 0; i < n && m < limit; i++) {
+        pick[m] = i;
+        m += mask[i] != 0;
+    }
     return m;
 }
+
+#if TVG__AVX2_BUILD
+/* The sums of normalisation's distances from the centroids over the first m - m % 4 points, four
+   square roots at a time (AVX2) added one by one in order: the same sums. Returns the points
+   summed. */
+__attribute__((target("avx2"))) static size_t distances_avx2(const normaliser *q, const double *x1,
+                                                             const double *x2, const size_t *pick,
+                                                             size_t m, double *d1, double *d2)
+{
+    const __m256d c1x = _mm256_set1_pd(q->c1[0]), c1y = _mm256_set1_pd(q->c1[1]);
+    const __m256d c2x = _mm256_set1_pd(q->c2[0]), c2y = _mm256_set1_pd(q->c2[1]);
+    double r1[4], r2[4];
+    size_t k;
+    int j;
+    for (k = 0; k + 4 <= m; k += 4) {
+        const size_t *p = pick + k;
+        const __m256d a = _mm256_set_pd(x1[2 * p[3]], x1[2 * p[2]], x1[2 * p[1]], x1[2 * p[0]]) -
+                          c1x;
+        const __m256d b = _mm256_set_pd(x1[2 * p[3] + 1], x1[2 * p[2] + 1], x1[2 * p[1] + 1],
+                                        x1[2 * p[0] + 1]) -
+                          c1y;
+        const __m256d c = _mm256_set_pd(x2[2 * p[3]], x2[2 * p[2]], x2[2 * p[1]], x2[2 * p[0]]) -
+                          c2x;
+        const __m256d d = _mm256_set_pd(x2[2 * p[3] + 1], x2[2 * p[2] + 1], x2[2 * p[1] + 1],
+                                        x2[2 * p[0] + 1]) -
+                          c2y;
+        _mm256_storeu_pd(r1, _mm256_sqrt_pd(a * a + b * b));
+        _mm256_storeu_pd(r2, _mm256_sqrt_pd(c * c + d * d));
+        for (j = 0; j < 4; j++) {
+            *d1 += r1[j];
+            *d2 += r2[j];
+        }
+    }
+    return k;
+}
+#endif
 
 /* Hartley's normalisation of the m points pick (centroid c, scale s: mean distance sqrt(2) from
    c), as the 8-point algorithm's of OpenCV and of src/fmatrix.c; 1, or 0 when the points of an
@@ -56,7 +100,12 @@ static int normalisation(const double *x1, const double *x2, const size_t *pick,
     q->c1[1] = s1[1] / (double)m;
     q->c2[0] = s2[0] / (double)m;
     q->c2[1] = s2[1] / (double)m;
-    for (k = 0; k < m; k++) {
+    k = 0;
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
+        k = distances_avx2(q, x1, x2, pick, m, &d1, &d2);
+#endif
+    for (; k < m; k++) {
         const size_t i = pick[k];
         const double a = x1[2 * i] - q->c1[0], b = x1[2 * i + 1] - q->c1[1];
         const double c = x2[2 * i] - q->c2[0], d = x2[2 * i + 1] - q->c2[1];
@@ -68,15 +117,77 @@ static int normalisation(const double *x1, const double *x2, const size_t *pick,
     return isfinite(q->s1) && isfinite(q->s2) && d1 > 0 && d2 > 0;
 }
 
+#if TVG__AVX2_BUILD
+/* The upper triangle of A = sum r r^T over the first m - m % 4 points of pick, four points at a
+   time in the lanes (AVX2; each lane sums every fourth point, the lanes added at the end: the
+   products of a point written as scalars and read back as vectors by tvg__add_products9 stalled
+   on store forwarding). Returns the points summed. */
+__attribute__((target("avx2"))) static size_t moments_avx2(const normaliser *q, const double *x1,
+                                                           const double *x2, const size_t *pick,
+                                                           size_t m, double A[81])
+{
+    const __m256d c1x = _mm256_set1_pd(q->c1[0]), c1y = _mm256_set1_pd(q->c1[1]);
+    const __m256d c2x = _mm256_set1_pd(q->c2[0]), c2y = _mm256_set1_pd(q->c2[1]);
+    const __m256d s1 = _mm256_set1_pd(q->s1), s2 = _mm256_set1_pd(q->s2);
+    __m256d acc[45];
+    double lanes[4];
+    size_t k;
+    int i, j, h;
+    for (i = 0; i < 45; i++)
+        acc[i] = _mm256_setzero_pd();
+    for (k = 0; k + 4 <= m; k += 4) {
+        const size_t *p = pick + k;
+        const __m256d a = (_mm256_set_pd(x1[2 * p[3]], x1[2 * p[2]], x1[2 * p[1]], x1[2 * p[0]]) -
+                           c1x) *
+                          s1;
+        const __m256d b = (_mm256_set_pd(x1[2 * p[3] + 1], x1[2 * p[2] + 1], x1[2 * p[1] + 1],
+                                         x1[2 * p[0] + 1]) -
+                           c1y) *
+                          s1;
+        const __m256d c = (_mm256_set_pd(x2[2 * p[3]], x2[2 * p[2]], x2[2 * p[1]], x2[2 * p[0]]) -
+                           c2x) *
+                          s2;
+        const __m256d d = (_mm256_set_pd(x2[2 * p[3] + 1], x2[2 * p[2] + 1], x2[2 * p[1] + 1],
+                                         x2[2 * p[0] + 1]) -
+                           c2y) *
+                          s2;
+        const __m256d v[8] = {c * a, c * b, c, d * a, d * b, d, a, b};
+        h = 0;
+#  if defined(__GNUC__) && !defined(__clang__)
+#    pragma GCC unroll 8
+#  endif
+        for (i = 0; i < 8; i++) {
+#  if defined(__GNUC__) && !defined(__clang__)
+#    pragma GCC unroll 8
+#  endif
+            for (j = i; j < 8; j++)
+                acc[h++] += v[i] * v[j];
+            acc[h++] += v[i]; /* v[8] = 1 */
+        }
+    }
+    for (i = 0, h = 0; i < 9; i++)
+        for (j = i; j < 9; j++, h++) {
+            _mm256_storeu_pd(lanes, acc[h]);
+            A[9 * i + j] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
+        }
+    A[80] = (double)(k); /* sum of v[8] v[8] = 1 */
+    return k;
+}
+#endif
+
 /* A (full 9x9) of the m points pick. */
 static void moments(const normaliser *q, const double *x1, const double *x2, const size_t *pick,
                     size_t m, double A[81])
 {
     double r[TVG__BLOCK * 9];
-    size_t k;
+    size_t k = 0;
     int nb = 0, j, l;
     memset(A, 0, 81 * sizeof *A);
-    for (k = 0; k < m; k++) {
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
+        k = moments_avx2(q, x1, x2, pick, m, A);
+#endif
+    for (; k < m; k++) {
         const size_t i = pick[k];
         double *v = r + 9 * nb;
         const double a = (x1[2 * i] - q->c1[0]) * q->s1, b = (x1[2 * i + 1] - q->c1[1]) * q->s1;
