@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fepipole.h"
 #include "fmatrix.h"
 #include "fml.h"
 #include "fmoments.h"
@@ -698,152 +699,21 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
 
 /* ---- the choice of method -------------------------------------------------------------------- */
 
-/* Epipole starts for near-planar scenes: J then has several minima, one per valley of the
-   epipole, and the algebraic starts all fall into the same valley. For each epipole e of image 2
-   on a Fibonacci grid of the half sphere (e and -e give the same F), the F with F^T e = 0 of least
-   algebraic error (F = [b1 b2] C with b1, b2 a basis of e's orthogonal complement: the smallest
-   eigenvector of M in those six dimensions); those of lowest J, with epipoles apart, start LM. */
-#ifndef PARALLAX_GRID
-#  define PARALLAX_GRID 64
-#endif
 /* Pairs are nearly explained by one homography when the third smallest eigenvalue of the 8-point
    matrix is below this multiple of the smallest (measured, n = 100: 2-16 in the shallow scene of
-   SPEC section 8 at sigma 0.5-2 px, 20-4000 in the forward and converging ones). */
+   SPEC section 8 at sigma 0.5-2 px, 20-4000 in the forward and converging ones). J then has
+   several minima, one per valley of the epipole, and the algebraic starts all fall into one. */
 #define NEAR_PLANAR 25.0
-#define PARALLAX_SEPARATION                                                                        \
-  0.95 /* |cos| of the angle between the epipoles of two starts, at most */
-#define GOLDEN_ANGLE 2.399963229728653
-#define JACOBI_SWEEPS 30
+/* The starts of ML: the algebraic ones and those of the epipole search (src/fepipole.c). */
+#define ML_STARTS (3 + TVG__EPIPOLE_STARTS)
 
-/* The unit eigenvector of the smallest eigenvalue of the symmetric 6x6 A (cyclic Jacobi). */
-static void smallest_eigenvector6(const double A[36], double v[6])
-{
-    double a[36], e[36];
-    int sweep, p, q, k, best = 0;
-    memcpy(a, A, sizeof a);
-    for (k = 0; k < 36; k++)
-        e[k] = k % 7 == 0 ? 1.0 : 0.0;
-    for (sweep = 0; sweep < JACOBI_SWEEPS; sweep++) {
-        double off = 0, diag = 0;
-        for (p = 0; p < 6; p++) {
-            diag += a[7 * p] * a[7 * p];
-            for (q = p + 1; q < 6; q++)
-                off += a[6 * p + q] * a[6 * p + q];
-        }
-        if (off <= 1e-30 * diag)
-            break;
-        for (p = 0; p < 5; p++)
-            for (q = p + 1; q < 6; q++) {
-                const double apq = a[6 * p + q];
-                double th, t, c, sn;
-                if (apq == 0)
-                    continue;
-                th = (a[7 * q] - a[7 * p]) / (2 * apq);
-                t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1));
-                c = 1 / sqrt(t * t + 1);
-                sn = t * c;
-                for (k = 0; k < 6; k++) {
-                    const double akp = a[6 * k + p], akq = a[6 * k + q];
-                    a[6 * k + p] = c * akp - sn * akq;
-                    a[6 * k + q] = sn * akp + c * akq;
-                }
-                for (k = 0; k < 6; k++) {
-                    const double apk = a[6 * p + k], aqk = a[6 * q + k];
-                    a[6 * p + k] = c * apk - sn * aqk;
-                    a[6 * q + k] = sn * apk + c * aqk;
-                }
-                for (k = 0; k < 6; k++) {
-                    const double ekp = e[6 * k + p], ekq = e[6 * k + q];
-                    e[6 * k + p] = c * ekp - sn * ekq;
-                    e[6 * k + q] = sn * ekp + c * ekq;
-                }
-            }
-    }
-    for (k = 1; k < 6; k++)
-        if (a[7 * k] < a[7 * best])
-            best = k;
-    for (k = 0; k < 6; k++)
-        v[k] = e[6 * k + best];
-}
-
-static void grid_epipole(int k, double e[3])
-{
-    const double z = ((double)k + 0.5) / PARALLAX_GRID, r = sqrt(1 - z * z);
-    e[0] = r * cos(GOLDEN_ANGLE * k);
-    e[1] = r * sin(GOLDEN_ANGLE * k);
-    e[2] = z;
-}
-
-/* The least-algebraic-error unit theta with F^T e = 0 for the mean moment matrix M. */
-static void epipole_candidate(const double M[81], const double e[3], double t[9])
-{
-    double b[2][3], a[3] = {0, 0, 0}, M6[36], c[6];
-    int i, j, k, l, m, q;
-    a[fabs(e[0]) < fabs(e[1]) ? (fabs(e[0]) < fabs(e[2]) ? 0 : 2)
-                              : (fabs(e[1]) < fabs(e[2]) ? 1 : 2)] = 1;
-    b[0][0] = e[1] * a[2] - e[2] * a[1]; /* b1 = e x a, b2 = e x b1 */
-    b[0][1] = e[2] * a[0] - e[0] * a[2];
-    b[0][2] = e[0] * a[1] - e[1] * a[0];
-    tvg__unit_norm(b[0], 3);
-    b[1][0] = e[1] * b[0][2] - e[2] * b[0][1];
-    b[1][1] = e[2] * b[0][0] - e[0] * b[0][2];
-    b[1][2] = e[0] * b[0][1] - e[1] * b[0][0];
-    for (k = 0; k < 2; k++) /* M6[(k, j), (l, m)] = sum_{i, q} b_k[i] b_l[q] M[(i, j), (q, m)] */
-        for (j = 0; j < 3; j++)
-            for (l = 0; l < 2; l++)
-                for (m = 0; m < 3; m++) {
-                    double v = 0;
-                    for (i = 0; i < 3; i++)
-                        for (q = 0; q < 3; q++)
-                            v += b[k][i] * b[l][q] * M[9 * (3 * i + j) + 3 * q + m];
-                    M6[6 * (3 * k + j) + 3 * l + m] = v;
-                }
-    smallest_eigenvector6(M6, c);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            t[3 * i + j] = b[0][i] * c[j] + b[1][i] * c[3 + j];
-    tvg__unit_norm(t, 9);
-}
-
-static double normalised_cost(const double *p1, const double *p2, size_t n, double f0,
-                              const double t[9])
-{
-    double J = 0;
-    size_t a;
-    for (a = 0; a < n; a++) {
-        const double u1[2] = {p1[2 * a] / f0, p1[2 * a + 1] / f0};
-        const double u2[2] = {p2[2 * a] / f0, p2[2 * a + 1] / f0};
-        J += tvg__fundamental_sampson2(t, u1, u2);
-    }
-    return J;
-}
-
+/* The epipole search's starts, after the three algebraic ones (t0: the first of them). */
 static int parallax_starts(const double *p1, const double *p2, size_t n, double f0,
-                           double out[9 * TVG__ML_PARALLAX])
+                           const double t0[9], double out[9 * TVG__EPIPOLE_STARTS])
 {
-    double M[81], S1[9], S2[9], e[PARALLAX_GRID][3], J[PARALLAX_GRID], t[PARALLAX_GRID][9];
-    int k, s, best[TVG__ML_PARALLAX];
+    double M[81], S1[9], S2[9];
     first_moments(p1, p2, n, f0, M, S1, S2);
-    for (k = 0; k < PARALLAX_GRID; k++) {
-        grid_epipole(k, e[k]);
-        epipole_candidate(M, e[k], t[k]);
-        J[k] = normalised_cost(p1, p2, n, f0, t[k]);
-    }
-    for (s = 0; s < TVG__ML_PARALLAX; s++) { /* the lowest J away from the epipoles taken */
-        best[s] = -1;
-        for (k = 0; k < PARALLAX_GRID; k++) {
-            int q, far = 1;
-            for (q = 0; q < s && far; q++) {
-                const double c = e[k][0] * e[best[q]][0] + e[k][1] * e[best[q]][1] +
-                                 e[k][2] * e[best[q]][2];
-                far = fabs(c) < PARALLAX_SEPARATION;
-            }
-            if (far && (best[s] < 0 || J[k] < J[best[s]]))
-                best[s] = k;
-        }
-        memcpy(out + 9 * s, t[best[s] < 0 ? s : best[s]], 9 * sizeof *out);
-    }
-    return TVG_OK;
+    return tvg__epipole_starts(p1, p2, n, f0, M, t0, TVG__EPIPOLE_STARTS, out);
 }
 
 /* The starts of ML (unit normalised rank-2 theta): HyperLS + correction; when the pairs are
@@ -853,7 +723,7 @@ static int parallax_starts(const double *p1, const double *p2, size_t n, double 
    8-point matrix makes the determinacy and near-planarity tests (by eight_point_clear where it
    is clear, by its eigenvalues otherwise). */
 static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
-                     double starts[9 * TVG__ML_STARTS], int *count)
+                     double starts[9 * ML_STARTS], int *count)
 {
     double F8[9], w[9], t8[9], A[81], c1[2], c2[2], s1, s2;
     int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A), clear;
@@ -885,8 +755,8 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     tvg__unit_norm(starts + 9, 9);
     if (!tvg__f_to_normalised(F8, f0, starts + 18))
         return TVG_EDEGENERATE;
-    *count = 3 + TVG__ML_PARALLAX;
-    return parallax_starts(p1, p2, n, f0, starts + 27);
+    *count = ML_STARTS;
+    return parallax_starts(p1, p2, n, f0, starts, starts + 27);
 }
 
 /* The sum of squared Sampson distances of the pixel F, pixels^2. */
@@ -902,7 +772,7 @@ static double pixel_cost(const double *p1, const double *p2, size_t n, const dou
 static int estimate_normalised(const double *p1, const double *p2, size_t n, int method,
                                const tvg__fopt *o, double t[9], int *iters)
 {
-    double starts[9 * TVG__ML_STARTS];
+    double starts[9 * ML_STARTS];
     int st, count = 0;
     if (method == TVG_FUNDAMENTAL_ML) {
         st = ml_starts(p1, p2, n, o->f0, starts, &count);

@@ -5,14 +5,7 @@
 
 #include <stddef.h>
 
-/* The starting points of tvg__fundamental_ml: three algebraic and TVG__ML_PARALLAX
-   plane-and-parallax ones. */
-#ifndef TVG__ML_PARALLAX
-#  define TVG__ML_PARALLAX 2
-#endif
-#define TVG__ML_STARTS (3 + TVG__ML_PARALLAX)
-
-/* Levenberg-Marquardt on the orthonormal representation from each of the count <= TVG__ML_STARTS
+/* Levenberg-Marquardt on the orthonormal representation from each of the count
    starts (unit normalised rank-2 theta, 9 doubles each), at most max_iter iterations each; t gets the lowest minimum of
    J = sum (xi, t)^2 / (t, V0[xi] t) (normalised coordinates, scale f0), *iterations the iterations
    summed over the starts. TVG_OK, TVG_ENOCONVERGE (the chosen start reached max_iter; t written),

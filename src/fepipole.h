@@ -1,0 +1,33 @@
+/* SPDX-License-Identifier: MIT */
+/* The global search of ML over the epipole (src/fepipole.c): starts of tvg__fundamental_ml in the
+   valleys of the Sampson cost's epipole profile. */
+#ifndef TVG_FEPIPOLE_H
+#define TVG_FEPIPOLE_H
+
+#include <stddef.h>
+
+/* The profile is evaluated on a grid of TVG__EPIPOLE_GRID epipoles of the half sphere and at every
+   pair's second point; the TVG__EPIPOLE_STARTS starts are the lowest valleys of the grid, apart,
+   and the TVG__EPIPOLE_DIPS lowest of the points. */
+#ifndef TVG__EPIPOLE_GRID
+#  define TVG__EPIPOLE_GRID 256
+#endif
+#ifndef TVG__EPIPOLE_DIPS
+#  define TVG__EPIPOLE_DIPS 6
+#endif
+#ifndef TVG__EPIPOLE_STARTS
+#  define TVG__EPIPOLE_STARTS (6 + TVG__EPIPOLE_DIPS)
+#endif
+
+/* A basis b1, b2 (b[0..2], b[3..5]) of the orthogonal complement of the unit e: the F with
+   F^T e = 0 are F = [b1 b2] C, C 2x3. */
+void tvg__epipole_basis(const double e[3], double b[6]);
+
+/* The count <= TVG__EPIPOLE_STARTS starts (unit normalised theta, 9 doubles each) in the lowest
+   valleys of J*(e) = min J over F^T e = 0, for the pairs p1, p2 (pixels, n of them) with scale
+   f0: M is their mean moment matrix (1/n) sum xi xi^T (9x9), t0 any unit theta near the
+   estimates (the start of the inverse iterations). TVG_OK, TVG_ENOMEM. */
+int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
+                        const double t0[9], int count, double *starts);
+
+#endif /* TVG_FEPIPOLE_H */
