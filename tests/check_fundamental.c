@@ -186,8 +186,8 @@ END_TEST
 
 /* ML's J never above the lowest minimum an independent minimiser finds from three other starts
    (the true F, the reference HyperLS + correction, the reference 8-point estimate), and never
-   above the J of any other method's estimate. The shallow scene has several minima of J: there
-   only sigma = 0.5 px, where the starts of the library were measured to reach the lowest one.
+   above the J of any other method's estimate. The shallow scene has many minima of J: there
+   only sigma = 0.5 px, and test_ml_global_in_shallow_scene for 1 and 2 px.
    Under make sanitize / make valgrind (memcheck_run) the first trial of each case only: the
    literal reference minimiser makes this the slowest test there. */
 START_TEST(test_ml_at_reference_minimum)
@@ -235,6 +235,46 @@ START_TEST(test_ml_at_reference_minimum)
                 }
             }
     printf("fundamental: ML J / lowest reference minimum - 1 at most %.2g\n", worst);
+}
+END_TEST
+
+/* The shallow scene at sigma 1 and 2 px, where J has many local minima (a dip at every pair:
+   SPEC section 8): ML's J never above the lowest minimum of an independent global search
+   (tests/ref_fundamental.c: the profile over the epipole of image 1, scanned and refined by
+   Nelder-Mead; the library searches that of image 2 and refines by Levenberg-Marquardt), 40
+   fixed seeds each. The first trial of each sigma under make sanitize / make valgrind. */
+START_TEST(test_ml_global_in_shallow_scene)
+{
+    static const double sigmas[] = {1.0, 2.0};
+    double q1[2 * MAXN], q2[2 * MAXN], Ft[9], F[9], t[9], u[9], worst = -1, below = 0;
+    int k, trial, lower = 0;
+    for (k = 0; k < 2; k++)
+        for (trial = 0; trial < (memcheck_run() ? 1 : 40); trial++) {
+            const double f0 = 600.0;
+            tvg_fundamental_options o;
+            tvg_fundamental_result res;
+            double J, Jref;
+            tvg_fundamental_options_init(&o);
+            tvg_fundamental_result_init(&res);
+            o.f0 = f0;
+            noisy_scene(SIM_F_SHALLOW, 500 + 100 * (uint64_t)k + (uint64_t)trial, 100, sigmas[k],
+                        q1, q2, Ft);
+            ck_assert_int_eq(tvg_fundamental_estimate(q1, q2, 100, TVG_FUNDAMENTAL_ML, &o, F, &res),
+                             TVG_OK);
+            normalised(F, f0, u);
+            J = reff_j(q1, q2, 100, f0, u);
+            Jref = reff_ml_global(q1, q2, 100, f0, t);
+            worst = fmax(worst, J / Jref - 1);
+            if (J < Jref * (1 - 1e-9)) {
+                lower++;
+                below = fmax(below, 1 - J / Jref);
+            }
+            ck_assert_msg(J <= Jref * (1 + 1e-9), "sigma %g trial %d: J %.17g, global ref %.17g",
+                          sigmas[k], trial, J, Jref);
+        }
+    printf("fundamental: shallow scene, sigma 1 and 2: ML J / global reference minimum - 1 at most "
+           "%.2g; below it in %d trials (by up to %.2g)\n",
+           worst, lower, below);
 }
 END_TEST
 
@@ -814,6 +854,7 @@ Suite *fundamental_suite(void)
     tcase_add_test(tc, test_noise_free_recovery);
     tcase_add_test(tc, test_methods_match_reference);
     tcase_add_test(tc, test_ml_at_reference_minimum);
+    tcase_add_test(tc, test_ml_global_in_shallow_scene);
     tcase_add_test(tc, test_kcr_is_inverse_fisher_information);
     tcase_add_test(tc, test_error_measure);
     tcase_add_test(tc, test_cost_is_sampson);

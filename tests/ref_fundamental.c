@@ -423,3 +423,369 @@ double reff_ml(const double *p1, const double *p2, size_t n, double f0, const do
     free(Jc);
     return reff_j(p1, p2, n, f0, t);
 }
+
+/* ---- an independent global minimiser: the profile of J over the epipole of image 1 ---------- */
+/* Every rank-2 F has a right null vector e1 (F e1 = 0), and the F with F e1 = 0 are F = C B^T
+   (B = [b1 b2] a basis of e1's orthogonal complement, C 3x2): for fixed e1 a six-parameter
+   problem, solved here by FNS on the literal xi and T of SPEC section 8 (dsyev per step). Its
+   minimum over e1, the profile, is scanned on a regular pixel grid around image 1's points, a far
+   field of rings and at every x1 (where the profile dips: the pair then satisfies F x1 = 0), and
+   the lowest candidates are refined by Nelder-Mead on the profile. The library searches the
+   epipole of image 2 on a spiral, with an algebraic start and one FNS step and then
+   Levenberg-Marquardt in seven parameters: a different parametrisation and minimiser. */
+
+typedef struct ref_pairs {
+    size_t n;
+    double *xi, *T; /* per pair: xi (9) and T (9 x 4, row-major), pixels with f0 */
+} ref_pairs;
+
+static void epipole1_basis(const double e[3], double B[6])
+{
+    double a[3];
+    int i;
+    if (fabs(e[2]) < 0.9) /* a = e x z */
+        a[0] = e[1], a[1] = -e[0], a[2] = 0;
+    else /* a = e x x */
+        a[0] = 0, a[1] = e[2], a[2] = -e[1];
+    for (i = 0; i < 3; i++)
+        B[i] = a[i] / sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    B[3] = e[1] * B[2] - e[2] * B[1];
+    B[4] = e[2] * B[0] - e[0] * B[2];
+    B[5] = e[0] * B[1] - e[1] * B[0];
+}
+
+/* t = vec(C B^T) for c = (C_00, C_01, C_10, C_11, C_20, C_21), and K^T x for a 9-vector x. */
+static void c_theta(const double B[6], const double c[6], double t[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++)
+            t[3 * i + j] = c[2 * i] * B[j] + c[2 * i + 1] * B[3 + j];
+}
+
+static void k_transpose(const double B[6], const double *x, int stride, double y[6])
+{
+    int i, k;
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 2; k++)
+            y[2 * i + k] = B[3 * k] * x[stride * (3 * i)] + B[3 * k + 1] * x[stride * (3 * i + 1)] +
+                           B[3 * k + 2] * x[stride * (3 * i + 2)];
+}
+
+/* The eigenvector of the 6x6 symmetric A for the eigenvalue of least absolute value (smallest
+   value for PSD A), by dsyev. */
+static void nearest_zero6(const double A[36], double c[6])
+{
+    double a[36], w[6];
+    int k, best = 0;
+    memcpy(a, A, sizeof a);
+    LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'U', 6, a, 6, w);
+    for (k = 1; k < 6; k++)
+        if (fabs(w[k]) < fabs(w[best]))
+            best = k;
+    for (k = 0; k < 6; k++)
+        c[k] = a[6 * k + best];
+}
+
+/* J of C (pixels^2) and, when X, the FNS matrix sum a a^T / g - sum (e / g)^2 (K^T T)(K^T T)^T
+   with a = K^T xi, g = |T^T t|^2 = (t, V0 t), e = (xi, t). */
+static double profile1_pass(const ref_pairs *d, const double B[6], const double c[6], double *X)
+{
+    double t[9], J = 0;
+    size_t p;
+    int i, j, k;
+    c_theta(B, c, t);
+    if (X)
+        memset(X, 0, 36 * sizeof *X);
+    for (p = 0; p < d->n; p++) {
+        const double *xi = d->xi + 9 * p, *T = d->T + 36 * p;
+        double a[6], Tk[4][6], g = 0, e = dot9f(xi, t);
+        for (k = 0; k < 4; k++) {
+            double s = 0;
+            for (i = 0; i < 9; i++)
+                s += T[4 * i + k] * t[i];
+            g += s * s;
+        }
+        if (!(g > 0))
+            continue;
+        J += e * e / g;
+        if (!X)
+            continue;
+        k_transpose(B, xi, 1, a);
+        for (k = 0; k < 4; k++)
+            k_transpose(B, T + k, 4, Tk[k]);
+        for (i = 0; i < 6; i++)
+            for (j = 0; j < 6; j++) {
+                double v = a[i] * a[j] / g;
+                for (k = 0; k < 4; k++)
+                    v -= (e / g) * (e / g) * Tk[k][i] * Tk[k][j];
+                X[6 * i + j] += v;
+            }
+    }
+    return J;
+}
+
+/* The profile at the unit normalised e1: FNS from the least-squares C, at most `steps` steps
+   (until J changes by less than 1e-13 relative); the lowest J seen, its unit t. */
+static double profile1(const ref_pairs *d, const double e[3], int steps, double t[9])
+{
+    double B[6], c[6], A[36] = {0}, X[36], a[6], J, best = HUGE_VAL, cb[6];
+    size_t p;
+    int i, j, s;
+    epipole1_basis(e, B);
+    for (p = 0; p < d->n; p++) {
+        k_transpose(B, d->xi + 9 * p, 1, a);
+        for (i = 0; i < 6; i++)
+            for (j = 0; j < 6; j++)
+                A[6 * i + j] += a[i] * a[j];
+    }
+    nearest_zero6(A, c);
+    for (s = 0; s <= steps; s++) {
+        J = profile1_pass(d, B, c, s < steps ? X : NULL);
+        if (J < best) {
+            const int settled = best - J < 1e-13 * J;
+            best = J;
+            memcpy(cb, c, sizeof cb);
+            if (settled)
+                break;
+        }
+        if (s < steps)
+            nearest_zero6(X, c);
+    }
+    c_theta(B, cb, t);
+    unit9(t);
+    return best;
+}
+
+/* e = N(e0 + s0 u + s1 v) on the tangent frame (u, v) of e0. */
+static void tangent_point(const double e0[3], const double u[3], const double v[3],
+                          const double s[2], double e[3])
+{
+    int i;
+    double r = 0;
+    for (i = 0; i < 3; i++) {
+        e[i] = e0[i] + s[0] * u[i] + s[1] * v[i];
+        r += e[i] * e[i];
+    }
+    for (i = 0; i < 3; i++)
+        e[i] /= sqrt(r);
+}
+
+#define NM_EVALS 120
+#define NM_STEPS 12
+
+/* Nelder-Mead on the profile from e0 with the initial step h (radians); t gets the best F. */
+static double nelder_mead1(const ref_pairs *d, const double e0[3], double h, double t[9])
+{
+    double uv[6], *u = uv, *v = uv + 3, S[3][2], f[3], tt[9], e[3], best = HUGE_VAL;
+    int evals = 0, i, k;
+    epipole1_basis(e0, uv);
+    for (k = 0; k < 3; k++) {
+        S[k][0] = k == 1 ? h : 0;
+        S[k][1] = k == 2 ? h : 0;
+        tangent_point(e0, u, v, S[k], e);
+        f[k] = profile1(d, e, NM_STEPS, tt);
+        evals++;
+        if (f[k] < best) {
+            best = f[k];
+            memcpy(t, tt, sizeof tt);
+        }
+    }
+    while (evals < NM_EVALS) {
+        int lo = 0, hi = 0, mid;
+        double cen[2], xr[2], fr;
+        for (k = 1; k < 3; k++) {
+            if (f[k] < f[lo])
+                lo = k;
+            if (f[k] > f[hi])
+                hi = k;
+        }
+        mid = 3 - lo - hi;
+        if (lo == hi || f[hi] - f[lo] <= 1e-12 * f[lo])
+            break;
+        for (i = 0; i < 2; i++) {
+            cen[i] = (S[lo][i] + S[mid][i]) / 2;
+            xr[i] = 2 * cen[i] - S[hi][i];
+        }
+        tangent_point(e0, u, v, xr, e);
+        fr = profile1(d, e, NM_STEPS, tt);
+        evals++;
+        if (fr < best) {
+            best = fr;
+            memcpy(t, tt, sizeof tt);
+        }
+        if (fr < f[lo]) { /* expand */
+            double xe[2], fe;
+            for (i = 0; i < 2; i++)
+                xe[i] = 3 * cen[i] - 2 * S[hi][i];
+            tangent_point(e0, u, v, xe, e);
+            fe = profile1(d, e, NM_STEPS, tt);
+            evals++;
+            if (fe < best) {
+                best = fe;
+                memcpy(t, tt, sizeof tt);
+            }
+            if (fe < fr) {
+                memcpy(S[hi], xe, sizeof xe);
+                f[hi] = fe;
+            } else {
+                memcpy(S[hi], xr, sizeof xr);
+                f[hi] = fr;
+            }
+        } else if (fr < f[mid]) {
+            memcpy(S[hi], xr, sizeof xr);
+            f[hi] = fr;
+        } else { /* contract towards the better of hi and its reflection */
+            double xc[2], fc;
+            const int outside = fr < f[hi];
+            for (i = 0; i < 2; i++)
+                xc[i] = cen[i] + (outside ? 0.5 : -0.5) * (cen[i] - S[hi][i]);
+            tangent_point(e0, u, v, xc, e);
+            fc = profile1(d, e, NM_STEPS, tt);
+            evals++;
+            if (fc < best) {
+                best = fc;
+                memcpy(t, tt, sizeof tt);
+            }
+            if (fc < fmin(fr, f[hi])) {
+                memcpy(S[hi], xc, sizeof xc);
+                f[hi] = fc;
+            } else { /* shrink towards lo */
+                for (k = 0; k < 3; k++) {
+                    if (k == lo)
+                        continue;
+                    for (i = 0; i < 2; i++)
+                        S[k][i] = (S[k][i] + S[lo][i]) / 2;
+                    tangent_point(e0, u, v, S[k], e);
+                    f[k] = profile1(d, e, NM_STEPS, tt);
+                    evals++;
+                    if (f[k] < best) {
+                        best = f[k];
+                        memcpy(t, tt, sizeof tt);
+                    }
+                }
+            }
+        }
+    }
+    return best;
+}
+
+#define GRID_X 32
+#define GRID_Y 24
+#define RINGS 7
+#define RING_ANGLES 16
+#define SCAN_STEPS 3
+#define GRID_MINIMA 4
+#define RING_MINIMA 2
+#define DIP_MINIMA 4
+
+/* The indices of the lowest `count` values of f[0..m) with keep[k] set (all for keep NULL),
+   ascending, in best; returns how many. */
+static int lowest_of(const double *f, const int *keep, int m, int count, int *best)
+{
+    int k, r, got = 0;
+    for (k = 0; k < m; k++) {
+        if ((keep && !keep[k]) || (got == count && f[k] >= f[best[count - 1]]))
+            continue;
+        r = got < count ? got++ : count - 1;
+        for (; r > 0 && f[best[r - 1]] > f[k]; r--)
+            best[r] = best[r - 1];
+        best[r] = k;
+    }
+    return got;
+}
+
+double reff_ml_global(const double *p1, const double *p2, size_t n, double f0, double t[9])
+{
+    const int ng = GRID_X * GRID_Y, nr = RINGS * RING_ANGLES + RING_ANGLES;
+    const int m = ng + nr + (int)n;
+    ref_pairs d;
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL}, tt[9];
+    double *E = malloc(3 * (size_t)m * sizeof *E), *f = malloc((size_t)m * sizeof *f), Jbest;
+    int *keep = calloc((size_t)ng, sizeof *keep), cand[GRID_MINIMA + RING_MINIMA + DIP_MINIMA];
+    int k, i, j, nc = 0, got;
+    size_t p;
+    d.n = n;
+    d.xi = malloc(9 * n * sizeof *d.xi);
+    d.T = malloc(36 * n * sizeof *d.T);
+    for (p = 0; p < n; p++) {
+        const double *a = p1 + 2 * p, *b = p2 + 2 * p;
+        const double Tc[4][9] = {{b[0], 0, 0, b[1], 0, 0, f0, 0, 0},
+                                 {0, b[0], 0, 0, b[1], 0, 0, f0, 0},
+                                 {a[0], a[1], f0, 0, 0, 0, 0, 0, 0},
+                                 {0, 0, 0, a[0], a[1], f0, 0, 0, 0}};
+        reff_xi(a, b, f0, d.xi + 9 * p);
+        for (i = 0; i < 9; i++)
+            for (k = 0; k < 4; k++)
+                d.T[36 * p + 4 * i + k] = Tc[k][i]; /* the columns of T of SPEC section 8 */
+        for (i = 0; i < 2; i++) {
+            lo[i] = fmin(lo[i], a[i]);
+            hi[i] = fmax(hi[i], a[i]);
+        }
+    }
+    for (j = 0; j < GRID_Y; j++) /* the box of image 1's points, half its size added each side */
+        for (i = 0; i < GRID_X; i++) {
+            double *e = E + 3 * (GRID_X * j + i);
+            e[0] = (lo[0] + (hi[0] - lo[0]) * (-0.5 + 2.0 * i / (GRID_X - 1))) / f0;
+            e[1] = (lo[1] + (hi[1] - lo[1]) * (-0.5 + 2.0 * j / (GRID_Y - 1))) / f0;
+            e[2] = 1;
+        }
+    for (j = 0; j <= RINGS; j++) /* rings at 2, 4, 8, ... box sizes, the last at infinity */
+        for (i = 0; i < RING_ANGLES; i++) {
+            const double a = 6.283185307179586 * i / RING_ANGLES,
+                         r = (hi[0] - lo[0]) * pow(2, j + 1);
+            double *e = E + 3 * (ng + RING_ANGLES * j + i);
+            e[0] = j < RINGS ? ((lo[0] + hi[0]) / 2 + r * cos(a)) / f0 : cos(a);
+            e[1] = j < RINGS ? ((lo[1] + hi[1]) / 2 + r * sin(a)) / f0 : sin(a);
+            e[2] = j < RINGS ? 1 : 0;
+        }
+    for (p = 0; p < n; p++) { /* the dips */
+        double *e = E + 3 * (ng + nr + (int)p);
+        e[0] = p1[2 * p] / f0, e[1] = p1[2 * p + 1] / f0, e[2] = 1;
+    }
+    for (k = 0; k < m; k++) {
+        const double r = sqrt(E[3 * k] * E[3 * k] + E[3 * k + 1] * E[3 * k + 1] +
+                              E[3 * k + 2] * E[3 * k + 2]);
+        for (i = 0; i < 3; i++)
+            E[3 * k + i] /= r;
+        f[k] = profile1(&d, E + 3 * k, SCAN_STEPS, tt);
+    }
+    for (j = 0; j < GRID_Y; j++) /* the grid's local minima (8 neighbours) */
+        for (i = 0; i < GRID_X; i++) {
+            int di, dj, lowest = 1;
+            for (dj = -1; dj <= 1; dj++)
+                for (di = -1; di <= 1; di++)
+                    if ((di || dj) && i + di >= 0 && i + di < GRID_X && j + dj >= 0 &&
+                        j + dj < GRID_Y && f[GRID_X * (j + dj) + i + di] < f[GRID_X * j + i])
+                        lowest = 0;
+            keep[GRID_X * j + i] = lowest;
+        }
+    got = lowest_of(f, keep, ng, GRID_MINIMA, cand);
+    nc += got;
+    got = lowest_of(f + ng, NULL, nr, RING_MINIMA, cand + nc);
+    for (k = 0; k < got; k++)
+        cand[nc + k] += ng;
+    nc += got;
+    got = lowest_of(f + ng + nr, NULL, (int)n, DIP_MINIMA, cand + nc);
+    for (k = 0; k < got; k++)
+        cand[nc + k] += ng + nr;
+    nc += got;
+    Jbest = HUGE_VAL;
+    for (k = 0; k < nc; k++) {
+        const int c = cand[k];
+        const double h = c < ng        ? 2.0 * (hi[0] - lo[0]) / (GRID_X - 1) / f0
+                         : c < ng + nr ? 0.2
+                                       : 0.01;
+        const double J = nelder_mead1(&d, E + 3 * c, h, tt);
+        if (J < Jbest) {
+            Jbest = J;
+            memcpy(t, tt, sizeof tt);
+        }
+    }
+    free(E);
+    free(f);
+    free(keep);
+    free(d.xi);
+    free(d.T);
+    return reff_j(p1, p2, n, f0, t);
+}

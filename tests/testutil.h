@@ -65,6 +65,10 @@ void reff_8point(const double *p1, const double *p2, size_t n, double F[9]);
    rank-2 unit start; t gets the minimum, and its J (pixels^2) is returned. */
 double reff_ml(const double *p1, const double *p2, size_t n, double f0, const double start[9],
                double t[9]);
+/* The lowest minimum of J found by a search of the profile of J over the epipole of image 1
+   (F = C B^T for each e1, FNS on the literal xi and T; a pixel grid, far rings and every x1, then
+   Nelder-Mead on the profile from the lowest candidates); t gets it, its J (pixels^2) is returned. */
+double reff_ml_global(const double *p1, const double *p2, size_t n, double f0, double t[9]);
 
 double max_abs_diff(const double *a, const double *b, size_t n);
 double max_abs(const double *a, size_t n);
