@@ -47,44 +47,56 @@ void tvg__epipole_basis(const double e[3], double b[6])
     tvg__unit_norm(b + 3, 3);
 }
 
-/* x = A^-1 y for the 6x6 A by Gaussian elimination with partial pivoting; a zero pivot is
-   replaced by a tiny one (inverse iteration wants the nearly singular direction). */
-static void solve6(const double A[36], const double y[6], double x[6])
+/* The LU factors of the 6x6 A with partial pivoting (row exchanges in piv), in place; a zero
+   pivot is replaced by a tiny one (inverse iteration wants the nearly singular direction). */
+static void lu6(double a[36], int piv[6])
 {
-    double a[36], r[6], big = 0;
+    double big = 0;
     int i, j, k;
-    memcpy(a, A, sizeof a);
-    memcpy(r, y, sizeof r);
     for (i = 0; i < 36; i++)
         big = fmax(big, fabs(a[i]));
     for (k = 0; k < 6; k++) {
+        const double tiny = 1e-300 + 1e-18 * big;
         int p = k;
         for (i = k + 1; i < 6; i++)
             if (fabs(a[6 * i + k]) > fabs(a[6 * p + k]))
                 p = i;
-        if (p != k) {
-            for (j = k; j < 6; j++) {
-                const double s = a[6 * k + j];
+        piv[k] = p;
+        if (p != k)
+            for (j = 0; j < 6; j++) {
+                const double t = a[6 * k + j];
                 a[6 * k + j] = a[6 * p + j];
-                a[6 * p + j] = s;
+                a[6 * p + j] = t;
             }
-            {
-                const double s = r[k];
-                r[k] = r[p];
-                r[p] = s;
-            }
-        }
-        if (fabs(a[7 * k]) < 1e-300 + 1e-18 * big)
-            a[7 * k] = a[7 * k] < 0 ? -(1e-300 + 1e-18 * big) : 1e-300 + 1e-18 * big;
+        if (fabs(a[7 * k]) < tiny)
+            a[7 * k] = a[7 * k] < 0 ? -tiny : tiny;
         for (i = k + 1; i < 6; i++) {
-            const double f = a[6 * i + k] / a[7 * k];
+            const double f = a[6 * i + k] /= a[7 * k];
             for (j = k + 1; j < 6; j++)
                 a[6 * i + j] -= f * a[6 * k + j];
-            r[i] -= f * r[k];
         }
     }
+}
+
+/* x = A^-1 y from lu6's factors. */
+static void lu6_solve(const double a[36], const int piv[6], const double y[6], double x[6])
+{
+    int i, j;
+    memcpy(x, y, 6 * sizeof *x);
+    for (i = 0; i < 6; i++) {
+        double s;
+        if (piv[i] != i) {
+            s = x[i];
+            x[i] = x[piv[i]];
+            x[piv[i]] = s;
+        }
+        s = x[i];
+        for (j = 0; j < i; j++)
+            s -= a[6 * i + j] * x[j];
+        x[i] = s;
+    }
     for (i = 5; i >= 0; i--) {
-        double s = r[i];
+        double s = x[i];
         for (j = i + 1; j < 6; j++)
             s -= a[6 * i + j] * x[j];
         x[i] = s / a[7 * i];
@@ -95,10 +107,12 @@ static void solve6(const double A[36], const double y[6], double x[6])
    nearest 0, signed along the start. */
 static void inverse_iterate(const double A[36], int steps, double c[6])
 {
-    double x[6], d;
-    int s, k;
+    double a[36], x[6], d;
+    int s, k, piv[6];
+    memcpy(a, A, sizeof a);
+    lu6(a, piv);
     for (s = 0; s < steps; s++) {
-        solve6(A, c, x);
+        lu6_solve(a, piv, c, x);
         if (tvg__unit_norm(x, 6) == 0)
             return;
         d = 0;
@@ -323,9 +337,8 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     }
     for (s = 0; s < count; s++) { /* the grid's valleys apart, then the lowest dips */
         const view *w;
-        k = s < count - TVG__EPIPOLE_DIPS
-                ? lowest_apart(J, E, 0, G, chosen, s, cos(EPIPOLE_APART))
-                : lowest_apart(J, E, G, total, chosen, s, 2.0);
+        k = s < count - TVG__EPIPOLE_DIPS ? lowest_apart(J, E, 0, G, chosen, s, cos(EPIPOLE_APART))
+                                          : lowest_apart(J, E, G, total, chosen, s, 2.0);
         chosen[s] = k < 0 ? s : k;
         k = chosen[s];
         w = v + (k >= G + np);
