@@ -437,7 +437,9 @@ enum tvg_fundamental_method {
                                     correction: no iterations */
     TVG_FUNDAMENTAL_ML = 4       /* maximum likelihood: the minimum of the Sampson cost J over all
                                     rank-2 F (Newton / Levenberg-Marquardt on the orthonormal
-                                    representation; several starts for near-planar pairs) */
+                                    representation; for near-planar pairs, where J has many
+                                    minima, from the valleys of a global search over the
+                                    epipole: see tvg_fundamental_estimate) */
 };
 
 /** Options of tvg_fundamental_estimate. Fill with tvg_fundamental_options_init(). */
@@ -494,11 +496,25 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       J = sum (xi, theta)^2 / (theta, V0[xi] theta) over F = U diag(cos phi, sin phi, 0) V^T
  *       (Bartoli and Sturm, "Nonlinear estimation of the fundamental matrix with minimal
  *       parameters", PAMI 2004) with the exact Hessian, from HyperLS + the correction. J has
- *       several minima when the pairs are nearly explained by one homography (the third
- *       smallest eigenvalue of the 8-point matrix below 25x the smallest): then it also starts
- *       from HyperLS + SVD truncation, the 8-point estimate and the two best F of a grid of
- *       epipoles, and returns the lowest minimum found. That search is not exhaustive: in a
- *       nearly planar scene at sigma >= 1 px a lower minimum of J can exist. Thread-safe.
+ *       many minima when the pairs are nearly explained by one homography (the third
+ *       smallest eigenvalue of the 8-point matrix below 25x the smallest): then ML searches
+ *       the epipole globally and returns the lowest minimum found. For each epipole e of image
+ *       2 the F with F^T e = 0 are a linear six-parameter family; the minimum of J over it,
+ *       J*(e) (least-algebraic-error F, then one FNS step), is evaluated on a 256-point spiral of
+ *       the half sphere around the points' centroid and at every pair's point in either image
+ *       (of the 128 pairs farthest from the HyperLS F when n > 128; J* dips there by that
+ *       pair's share of J: its epipolar line passes through the epipole,
+ *       and the lowest minimum of J had its epipoles within 25 px of one pair's points in 12 of
+ *       14 cases examined, where random points are 35 px from the nearest).
+ *       Levenberg-Marquardt runs from the 6 lowest grid valleys (0.05 rad apart), the 6 lowest
+ *       dips, HyperLS + SVD truncation and the 8-point estimate as well. Measured in the
+ *       shallow scene of SPEC section 8 (n = 100): at sigma 1 and 2 px ML was at the lowest
+ *       minimum of an independent global search (the tests: image 1's epipole, Nelder-Mead) in
+ *       80 of 80 fixed seeds, and at that of a dense search in 240 of 240 others (the former
+ *       algebraic grid of epipoles: above it in 37 of 240, by up to 16 %). It costs about 3x
+ *       the former starts there (n = 100: 2.7 ms instead of 0.8; n = 1000: 12 instead of 3.8)
+ *       and in a forward scene at sigma >= 2 px, which the near-planarity test also flags
+ *       (1.9 ms instead of 0.45); pairs not near-planar take no time for it. Thread-safe.
  *       Since 0.2.
  */
 TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,

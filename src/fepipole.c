@@ -1,17 +1,19 @@
 /* SPDX-License-Identifier: MIT */
-/* The global search of ML over the epipole. Every rank-2 F has a left null vector e (the epipole of
-   image 2), and for fixed e the F with F^T e = 0 are F = [b1 b2] C (b1, b2 a basis of e's
-   orthogonal complement, C 2x3): a linear six-parameter family, on which the Sampson cost J is
-   a well-behaved single-constraint problem. Its minimum J*(e) is the profile of J over the
+/* The global search of ML over the epipole. Every rank-2 F has a left null vector e (the epipole
+   of image 2), and for fixed e the F with F^T e = 0 are F = [b1 b2] C (b1, b2 a basis of e's
+   orthogonal complement, C 2x3): a linear six-parameter family, on which the Sampson cost J is a
+   well-behaved single-constraint problem. Its minimum J*(e) is the profile of J over the
    epipole; the global minimum of J is the lowest valley of J*. In near-planar scenes J* is
-   rugged: a pair whose second point lies near e has its epipolar line through e, so J* dips by
-   that pair's share of J within a few pixels of every x2 (measured: the lowest minimum had its
-   epipoles within 1-20 px of one pair's points in 8 of 8 cases where the starts of the algebraic
-   estimates missed it). The profile is evaluated on a grid of the half sphere concentrated around
-   the points' centroid, at each e by the least-algebraic-error C and one FNS step (Chojnacki,
-   Brooks, van den Hengel and Gawley, "On the fitting of surfaces to data with covariances", PAMI
-   2000) in the six dimensions; the lowest valleys, apart, start Levenberg-Marquardt in all seven
-   (src/fml.c), which descends into the minimum of J nearby. */
+   rugged: a pair whose second point lies at e has its epipolar line through e, so J* dips by
+   that pair's share of J at every x2, and by the same argument on F^T the profile over the
+   epipole of image 1 at every x1 (measured, shallow scene of SPEC section 8: the lowest minimum
+   had its epipoles within 25 px of one pair's points in 12 of 14 cases where the algebraic
+   starts missed it; random points are 35 px from the nearest). The profile is evaluated on a
+   spiral of the half sphere concentrated around the points' centroid and at every pair's point
+   in either image, at each e by the least-algebraic-error C and one FNS step (Chojnacki, Brooks,
+   van den Hengel and Gawley, "On the fitting of surfaces to data with covariances", PAMI 2000)
+   in the six dimensions; the lowest grid valleys, apart, and the lowest dips start
+   Levenberg-Marquardt in all seven (src/fml.c), which descends into the minimum of J nearby. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,8 +28,11 @@
    near 0 and the next of order 1, so that each step gains orders of magnitude). */
 #define ALGEBRAIC_STEPS 4
 #define FNS_STEPS 2
-/* The profile uses at most this many pairs (evenly spaced in the input order), LM all of them. */
-#define PROFILE_PAIRS 256
+/* The profile uses at most this many pairs (evenly spaced in the input order), LM all of them;
+   dips are looked for at the DIP_PAIRS pairs of largest Sampson distance from t0 (a dip is as
+   deep as its pair's share of J). */
+#define PROFILE_PAIRS 1024
+#define DIP_PAIRS 128
 #define GOLDEN_ANGLE 2.399963229728653
 
 static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* u1's monomial of u1_j u1_m */
@@ -299,23 +304,58 @@ static void make_views(const double *p1, const double *p2, size_t n, double f0, 
     transpose3(t0, v[1].t0);
 }
 
+/* (b^T T a)^2 / (|P T a|^2 + |P T^T b|^2) for the 3x3 T of t and a pair (x1, y1, x2, y2). */
+static double sampson2(const double t[9], const double *u)
+{
+    const double a0 = t[0] * u[0] + t[1] * u[1] + t[2], a1 = t[3] * u[0] + t[4] * u[1] + t[5];
+    const double a2 = t[6] * u[0] + t[7] * u[1] + t[8];
+    const double b0 = t[0] * u[2] + t[3] * u[3] + t[6], b1 = t[1] * u[2] + t[4] * u[3] + t[7];
+    const double e = u[2] * a0 + u[3] * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    return g > 0 ? e * e / g : 0;
+}
+
+/* The np pairs of largest Sampson distance from t0 in pick (all n when n <= np), by insertion
+   into a list ordered by decreasing distance (r: np doubles of scratch). */
+static void dip_pairs(const double *q, size_t n, const double t0[9], int np, int *pick, double *r)
+{
+    size_t a;
+    int got = 0, k;
+    for (a = 0; a < n; a++) {
+        const double d = (size_t)np >= n ? 0 : sampson2(t0, q + 4 * a);
+        if (got == np && d <= r[np - 1])
+            continue;
+        k = got < np ? got++ : np - 1;
+        for (; k > 0 && r[k - 1] < d; k--) {
+            r[k] = r[k - 1];
+            pick[k] = pick[k - 1];
+        }
+        r[k] = d;
+        pick[k] = (int)a;
+    }
+}
+
 int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
                         const double t0[9], int count, double *starts)
 {
     enum { G = TVG__EPIPOLE_GRID };
     const size_t stride = n > PROFILE_PAIRS ? (n + PROFILE_PAIRS - 1) / PROFILE_PAIRS : 1;
-    const int np = (int)((n + stride - 1) / stride), total = G + 2 * np;
+    const int np = n > DIP_PAIRS ? DIP_PAIRS : (int)n, total = G + 2 * np;
     double ax[9], *J, *E, mx = 0, my = 0, b[6], c[6], t[9];
     view v[2];
-    int k, s, chosen[TVG__EPIPOLE_STARTS];
+    int k, s, chosen[TVG__EPIPOLE_STARTS], *pick;
     size_t a;
     J = malloc((8 * n + 4 * (size_t)total) * sizeof *J);
-    if (!J)
+    pick = malloc((size_t)np * sizeof *pick);
+    if (!J || !pick) {
+        free(J);
+        free(pick);
         return TVG_ENOMEM;
+    }
     v[0].q = J + total;
     v[1].q = v[0].q + 4 * n;
     E = v[1].q + 4 * n;
     make_views(p1, p2, n, f0, M, t0, v);
+    dip_pairs(v[0].q, n, t0, np, pick, E); /* E as scratch until the grid is made */
     for (a = 0; a < n; a++) {
         mx += v[0].q[4 * a + 2];
         my += v[0].q[4 * a + 3];
@@ -326,7 +366,7 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     for (k = 0; k < G; k++)
         grid_point(ax, k, G, E + 3 * k);
     for (k = 0; k < 2 * np; k++) { /* the dips: e at a pair's point in image 2, then image 1 */
-        const double *u = (k < np ? v[0].q : v[1].q) + 4 * stride * (size_t)(k % np) + 2;
+        const double *u = (k < np ? v[0].q : v[1].q) + 4 * (size_t)pick[k % np] + 2;
         double *e = E + 3 * (G + k);
         e[0] = u[0], e[1] = u[1], e[2] = 1;
         tvg__unit_norm(e, 3);
@@ -350,5 +390,6 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
             transpose3(t, starts + 9 * s);
     }
     free(J);
+    free(pick);
     return TVG_OK;
 }
