@@ -511,11 +511,12 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       shallow scene of SPEC section 8 (n = 100): at sigma 1 and 2 px ML was at the lowest
  *       minimum of an independent global search (the tests: image 1's epipole, Nelder-Mead) in
  *       80 of 80 fixed seeds, and at that of a dense search in 240 of 240 others (the former
- *       algebraic grid of epipoles: above it in 37 of 240, by up to 16 %). It costs about 3x
- *       the former starts there (n = 100: 2.7 ms instead of 0.8; n = 1000: 12 instead of 3.8)
- *       and in a forward scene at sigma >= 2 px, which the near-planarity test also flags
- *       (1.9 ms instead of 0.45); pairs not near-planar take no time for it. Thread-safe.
- *       Since 0.2.
+ *       algebraic grid of epipoles: above it in 37 of 240, by up to 16 %); at n = 300 and
+ *       1000 (sigma 2 px) in 54 of 54 (the former starts: 12 above, up to 4.5 %). It costs
+ *       about 3-4x the former starts there (n = 100: 2.5 ms instead of 0.8-0.9; n = 1000: 19
+ *       instead of 4.5) and in a forward scene at sigma >= 2 px, which the near-planarity test
+ *       also flags (2.0 ms instead of 0.5); pairs not near-planar take no time for it.
+ *       Thread-safe. Since 0.2.
  */
 TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
                                      const tvg_fundamental_options *opt, double *TVG_RESTRICT F,

@@ -31,7 +31,9 @@
 /* The profile uses at most this many pairs (evenly spaced in the input order), LM all of them;
    dips are looked for at the DIP_PAIRS pairs of largest Sampson distance from t0 (a dip is as
    deep as its pair's share of J). */
-#define PROFILE_PAIRS 1024
+#ifndef PROFILE_PAIRS
+#  define PROFILE_PAIRS 1024
+#endif
 #define DIP_PAIRS 128
 #define GOLDEN_ANGLE 2.399963229728653
 
