@@ -708,8 +708,8 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
 #define ML_STARTS (3 + TVG__EPIPOLE_STARTS)
 
 /* The epipole search's starts, after the three algebraic ones (t0: the first of them). */
-static int parallax_starts(const double *p1, const double *p2, size_t n, double f0,
-                           const double t0[9], double out[9 * TVG__EPIPOLE_STARTS])
+static int epipole_search_starts(const double *p1, const double *p2, size_t n, double f0,
+                                 const double t0[9], double out[9 * TVG__EPIPOLE_STARTS])
 {
     double M[81], S1[9], S2[9];
     first_moments(p1, p2, n, f0, M, S1, S2);
@@ -756,7 +756,7 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     if (!tvg__f_to_normalised(F8, f0, starts + 18))
         return TVG_EDEGENERATE;
     *count = ML_STARTS;
-    return parallax_starts(p1, p2, n, f0, starts, starts + 27);
+    return epipole_search_starts(p1, p2, n, f0, starts, starts + 27);
 }
 
 /* The sum of squared Sampson distances of the pixel F, pixels^2. */
