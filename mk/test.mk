@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: ceres-check fundamental-check python-test dask-check install-check sanitize asan ubsan tsan valgrind backends-check
+.PHONY: simd-check ceres-check fundamental-check python-test dask-check install-check sanitize asan ubsan tsan valgrind backends-check
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/ref_fundamental.c \
@@ -167,3 +167,40 @@ backends-check: $(TEST_BIN) $(THREADS_BIN) ## the Check suite and the concurrenc
 	  case "$$out" in *"lapack $${dirs%%:*}/liblapack.so.3,"*) ;; \
 	    *) echo "backends-check: $$be's liblapack.so.3 is not the one that was loaded"; exit 1;; esac; \
 	done
+
+# ---- the same results with and without AVX2 -----------------------------------------------------
+# The library a second time, compiled with -DTVG_NO_AVX2 (SSE2 only) into build/noavx2/, and
+# tests/simd_check.c linked statically with each of the two; both run on this machine, and their
+# outputs (the bits of every SIMD-using public function's results, hashed) must be identical.
+# The first line of each says whether the library's AVX2 code runs: yes for build/, no for the
+# second build; on a processor without AVX2 the two run the same code and the check is skipped.
+NOAVX2_B := $(B)/noavx2
+NOAVX2_OBJ := $(patsubst src/%.c,$(NOAVX2_B)/obj/%.o,$(SRC))
+NOAVX2_LIB_CFLAGS = $(LIB_CFLAGS) -DTVG_NO_AVX2
+$(eval $(call objects,$(NOAVX2_B)/obj,src,CC,NOAVX2_LIB_CFLAGS))
+SIMD_OBJ := $(B)/tests/obj/simd_check.o
+ALL_OBJ += $(NOAVX2_OBJ) $(SIMD_OBJ)
+
+$(NOAVX2_B)/libtvg.a: $(NOAVX2_OBJ)
+	rm -f $@
+	$(AR) rcs $@ $(NOAVX2_OBJ)
+
+$(B)/tests/simd_check: $(SIMD_OBJ) $(STATIC)
+	$(CC) $(CFLAGS) $(SIMD_OBJ) -o $@ $(STATIC) $(LAPACK_LIBS) $(LDFLAGS)
+
+$(NOAVX2_B)/simd_check: $(SIMD_OBJ) $(NOAVX2_B)/libtvg.a
+	$(CC) $(CFLAGS) $(SIMD_OBJ) -o $@ $(NOAVX2_B)/libtvg.a $(LAPACK_LIBS) $(LDFLAGS)
+
+simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2: the library built again with -DTVG_NO_AVX2, one program's outputs compared
+	@$(RUN) $(B)/tests/simd_check > $(B)/simd_check.out
+	@$(RUN) $(NOAVX2_B)/simd_check > $(NOAVX2_B)/simd_check.out
+	@head -1 $(NOAVX2_B)/simd_check.out | grep -qx 'AVX2 code runs: no' \
+	  || { echo "simd-check: the -DTVG_NO_AVX2 build runs AVX2 code"; exit 1; }
+	@if ! head -1 $(B)/simd_check.out | grep -qx 'AVX2 code runs: yes'; then \
+	  echo "simd-check: skipped (this processor or compiler has no AVX2: one code path)"; \
+	elif cmp -s <(tail -n +2 $(B)/simd_check.out) <(tail -n +2 $(NOAVX2_B)/simd_check.out); then \
+	  echo "simd-check: $$(($$(wc -l < $(B)/simd_check.out) - 1)) calls, results bit-identical with and without AVX2"; \
+	else \
+	  diff <(tail -n +2 $(B)/simd_check.out) <(tail -n +2 $(NOAVX2_B)/simd_check.out) | grep '^[<>]' | head -40; \
+	  echo "simd-check: results differ between the AVX2 (<) and the SSE2 (>) code"; exit 1; \
+	fi
