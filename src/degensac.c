@@ -72,15 +72,30 @@ static void mat_vec(const double M[9], const double *x, double y[3])
     y[2] = M[6] * x[0] + M[7] * x[1] + M[8];
 }
 
-double tvg__sampson_f(const double F[9], const double *x1, const double *x2)
+/* The epipolar residual e = x2^T F x1 and den, the squared norm of its gradient in the points. */
+static double sampson_terms(const double F[9], const double *x1, const double *x2, double *den)
 {
-    double a[3], b0, b1, e, den;
+    double a[3], b0, b1;
     mat_vec(F, x1, a);
     b0 = F[0] * x2[0] + F[3] * x2[1] + F[6];
     b1 = F[1] * x2[0] + F[4] * x2[1] + F[7];
-    e = x2[0] * a[0] + x2[1] * a[1] + a[2];
-    den = a[0] * a[0] + a[1] * a[1] + b0 * b0 + b1 * b1;
+    *den = a[0] * a[0] + a[1] * a[1] + b0 * b0 + b1 * b1;
+    return x2[0] * a[0] + x2[1] * a[1] + a[2];
+}
+
+double tvg__sampson_f(const double F[9], const double *x1, const double *x2)
+{
+    double den;
+    const double e = sampson_terms(F, x1, x2, &den);
     return den > 0 ? e * e / den : HUGE_VAL;
+}
+
+/* The test of tvg__sampson_f2_below for one pair: e^2 < t2 den. */
+static int sampson_below(const double F[9], const double *x1, const double *x2, double t2)
+{
+    double den;
+    const double e = sampson_terms(F, x1, x2, &den);
+    return e * e < t2 * den;
 }
 
 /* Two points at a time (src/sampson_f.h): the same values as tvg__sampson_f. */
@@ -583,9 +598,9 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
     return c1 < c2 ? c1 : c2;
 }
 
-/* Flags the off-plane matches k0 <= k < m within t of F (in[k]); returns how many. Two at a time
-   (src/sampson_f.h, the values of tvg__sampson_f) from the soa rows: with the trials of
-   search_epipole this was most of the analysis's time. */
+/* Flags the off-plane matches k0 <= k < m within t of F (in[k]), by e^2 < t^2 den without the
+   division of the Sampson distance; returns how many. Two at a time (src/sampson_f.h) from the
+   soa rows: with the trials of search_epipole this was most of the analysis's time. */
 static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, const double F[9],
                                double t2, unsigned char *in)
 {
@@ -593,22 +608,24 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
     size_t k = k0, count = 0;
 #if TVG__LANES == 2
     for (; k + 2 <= m; k += 2) {
-        const tvg__vec s = tvg__sampson_f2(F, tvg__vset(x[k], x[k + 1]), tvg__vset(y[k], y[k + 1]),
-                                           tvg__vset(u[k], u[k + 1]), tvg__vset(v[k], v[k + 1]));
-        in[k] = TVG__LANE(s, 0) < t2;
-        in[k + 1] = TVG__LANE(s, 1) < t2;
+        const tvg__mask s = tvg__sampson_f2_below(F, tvg__vset(x[k], x[k + 1]),
+                                                  tvg__vset(y[k], y[k + 1]),
+                                                  tvg__vset(u[k], u[k + 1]),
+                                                  tvg__vset(v[k], v[k + 1]), t2);
+        in[k] = TVG__LANE(s, 0) != 0;
+        in[k + 1] = TVG__LANE(s, 1) != 0;
         count += (size_t)in[k] + in[k + 1];
     }
 #endif
     for (; k < m; k++) {
         const double p[2] = {x[k], y[k]}, q[2] = {u[k], v[k]};
-        in[k] = tvg__sampson_f(F, p, q) < t2;
+        in[k] = (unsigned char)sampson_below(F, p, q, t2);
         count += in[k];
     }
     return count;
 }
 
-/* Four at a time with AVX2 where the processor has it: the same values again. */
+/* Four at a time with AVX2 where the processor has it: the same test. */
 #if TVG__AVX2_BUILD
 /* The flag bytes of four lanes from the bits of a comparison (little-endian x86). */
 static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,

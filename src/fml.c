@@ -20,10 +20,6 @@
 #include "tvg.h"
 #include "validate.h"
 
-#if TVG__AVX2_BUILD
-#  include <immintrin.h>
-#endif
-
 #define NP 7
 #define LAMBDA_START 1e-3
 #define LAMBDA_MIN 1e-15
@@ -230,103 +226,71 @@ TVG__INLINE void lane_pair(tvg__vec x, tvg__vec w, tvg__vec kv, tvg__vec k2v, tv
 }
 #endif
 
-#if TVG__AVX2_BUILD
-/* The sums of cost's pass with H for the first n - n % 4 pairs of q, four pairs at a time in the
-   lanes (AVX2; the same terms, each lane summing every fourth pair, the lanes added at the end):
-   J, the upper triangle of sum z y^T into H, g9, the upper triangles of D1 (with D1[8]) and D2.
-   Pairs at both epipoles contribute nothing. Returns the pairs summed. */
-#  define ACC_J 0
-#  define ACC_G 1
-#  define ACC_D1 10 /* entries 0, 1, 2, 4, 5, 8 */
-#  define ACC_D2 16 /* entries 0, 1, 2, 4, 5 */
-#  define ACC_H 21  /* the upper triangle, row by row */
-#  define ACC_N 66
-__attribute__((target("avx2"))) static size_t cost_avx2(const double *q, size_t n,
-                                                        const double t[9], double *J, double *H,
-                                                        double g9[9], double D1[9], double D2[9])
+/* The sums of cost's pass with H over the first n - n % 4 pairs of q, in the lanes of
+   src/fml_kernel.h (each lane summing every fourth pair, the four lanes added in order at the
+   end: the same sums with AVX2 and without): J, the upper triangle of sum z y^T into H, g9, the
+   upper triangles of D1 (with D1[8]) and D2. Pairs at both epipoles contribute nothing. */
+#define FML_ACC_J 0
+#define FML_ACC_G 1
+#define FML_ACC_D1 10 /* entries 0, 1, 2, 4, 5, 8 */
+#define FML_ACC_D2 16 /* entries 0, 1, 2, 4, 5 */
+#define FML_ACC_H 21  /* the upper triangle, row by row */
+#define FML_ACC_N 66
+#define FML_GROUP 4 /* pairs a step of the pass */
+#define KFN(name) name##_base
+#include "fml_kernel.h"
+#undef KFN
+
+/* The accumulators' sums into J, H, g9, D1, D2. */
+static void scatter_sums(const double s[FML_ACC_N], double *J, double *H, double g9[9],
+                         double D1[9], double D2[9])
 {
     static const int d_entry[6] = {0, 1, 2, 4, 5, 8};
-    __m256d acc[ACC_N], tv[9];
-    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
-    double lanes[4];
-    size_t a;
     int i, j, h;
-    for (i = 0; i < ACC_N; i++)
-        acc[i] = zero;
+    *J = s[FML_ACC_J];
     for (i = 0; i < 9; i++)
-        tv[i] = _mm256_set1_pd(t[i]);
-    for (a = 0; a + 4 <= n; a += 4) {
-        const __m256d r0 = _mm256_loadu_pd(q + 4 * a), r1 = _mm256_loadu_pd(q + 4 * a + 4);
-        const __m256d r2 = _mm256_loadu_pd(q + 4 * a + 8), r3 = _mm256_loadu_pd(q + 4 * a + 12);
-        const __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);
-        const __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);
-        const __m256d x1 = _mm256_permute2f128_pd(u0, u2, 0x20);
-        const __m256d y1 = _mm256_permute2f128_pd(u1, u3, 0x20);
-        const __m256d x2 = _mm256_permute2f128_pd(u0, u2, 0x31);
-        const __m256d y2 = _mm256_permute2f128_pd(u1, u3, 0x31);
-        const __m256d a0 = tv[0] * x1 + tv[1] * y1 + tv[2], a1 = tv[3] * x1 + tv[4] * y1 + tv[5];
-        const __m256d a2 = tv[6] * x1 + tv[7] * y1 + tv[8];
-        const __m256d b0 = tv[0] * x2 + tv[3] * y2 + tv[6], b1 = tv[1] * x2 + tv[4] * y2 + tv[7];
-        const __m256d e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-        const __m256d valid = _mm256_cmp_pd(g, zero, _CMP_GT_OQ);
-        const __m256d ig = _mm256_and_pd(valid, one / g), k = _mm256_and_pd(valid, e * ig);
-        const __m256d k2 = k * k, kk = k + k;
-        const __m256d xi[8] = {x2 * x1, x2 * y1, x2, y2 * x1, y2 * y1, y2, x1, y1};
-        const __m256d w[8] = {x2 * b0 + a0 * x1,
-                              x2 * b1 + a0 * y1,
-                              a0,
-                              y2 * b0 + a1 * x1,
-                              y2 * b1 + a1 * y1,
-                              a1,
-                              b0,
-                              b1};
-        __m256d y[9], z[9];
-        acc[ACC_J] += e * k;
-        for (i = 0; i < 8; i++) {
-            acc[ACC_G + i] += k * (xi[i] - k * w[i]);
-            y[i] = xi[i] - kk * w[i];
-            z[i] = y[i] * ig;
+        g9[i] = s[FML_ACC_G + i];
+    for (i = 0; i < 6; i++)
+        D1[d_entry[i]] = s[FML_ACC_D1 + i];
+    for (i = 0; i < 5; i++)
+        D2[d_entry[i]] = s[FML_ACC_D2 + i];
+    for (i = 0, h = FML_ACC_H; i < 9; i++)
+        for (j = i; j < 9; j++)
+            H[9 * i + j] = s[h++];
+}
+
+/* The pass over the first n - n % 4 pairs of q in the baseline's lanes (FML_GROUP / TVG__LANES
+   sets of accumulators, set s holding the pairs a % 4 = s TVG__LANES + lane); sums gets each
+   accumulator's four lanes added in order. Returns the pairs summed. */
+static size_t cost_lanes_base(const double *q, size_t n, const double t[9], double sums[FML_ACC_N])
+{
+    tvg__vec acc[FML_GROUP / TVG__LANES][FML_ACC_N];
+    size_t a;
+    int i, s, l;
+    for (s = 0; s < FML_GROUP / TVG__LANES; s++)
+        for (i = 0; i < FML_ACC_N; i++)
+            acc[s][i] = TVG__VDUP(0.0);
+    for (a = 0; a + FML_GROUP <= n; a += FML_GROUP)
+        for (s = 0; s < FML_GROUP / TVG__LANES; s++) {
+            const double *p = q + 4 * (a + (size_t)(s * TVG__LANES));
+#if TVG__LANES == 2
+            cost_step_base(tvg__vset(p[0], p[4]), tvg__vset(p[1], p[5]), tvg__vset(p[2], p[6]),
+                           tvg__vset(p[3], p[7]), t, acc[s]);
+#else
+            cost_step_base(p[0], p[1], p[2], p[3], t, acc[s]);
+#endif
         }
-        acc[ACC_G + 8] += k;
-        y[8] = one;
-        z[8] = ig;
-        acc[ACC_D1] += k2 * x1 * x1, acc[ACC_D1 + 1] += k2 * x1 * y1;
-        acc[ACC_D1 + 2] += k2 * x1, acc[ACC_D1 + 3] += k2 * y1 * y1;
-        acc[ACC_D1 + 4] += k2 * y1, acc[ACC_D1 + 5] += k2;
-        acc[ACC_D2] += k2 * x2 * x2, acc[ACC_D2 + 1] += k2 * x2 * y2;
-        acc[ACC_D2 + 2] += k2 * x2, acc[ACC_D2 + 3] += k2 * y2 * y2;
-        acc[ACC_D2 + 4] += k2 * y2;
-        h = ACC_H;
-        /* unrolled: the loops' index arithmetic cost as much as the products */
-#  if defined(__GNUC__) && !defined(__clang__)
-#    pragma GCC unroll 9
-#  endif
-        for (i = 0; i < 9; i++)
-#  if defined(__GNUC__) && !defined(__clang__)
-#    pragma GCC unroll 9
-#  endif
-            for (j = i; j < 9; j++)
-                acc[h++] += z[i] * y[j];
+    for (i = 0; i < FML_ACC_N; i++) {
+        double v = TVG__LANE(acc[0][i], 0);
+        for (l = 1; l < FML_GROUP; l++)
+            v += TVG__LANE(acc[l / TVG__LANES][i], l % TVG__LANES);
+        sums[i] = v;
     }
-    for (i = 0; i < ACC_N; i++) {
-        _mm256_storeu_pd(lanes, acc[i]);
-        lanes[0] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
-        if (i == ACC_J)
-            *J = lanes[0];
-        else if (i < ACC_D1)
-            g9[i - ACC_G] = lanes[0];
-        else if (i < ACC_D2)
-            D1[d_entry[i - ACC_D1]] = lanes[0];
-        else if (i < ACC_H)
-            D2[d_entry[i - ACC_D2]] = lanes[0];
-    }
-    for (i = 0, h = ACC_H; i < 9; i++)
-        for (j = i; j < 9; j++) {
-            _mm256_storeu_pd(lanes, acc[h++]);
-            H[9 * i + j] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
-        }
     return a;
 }
+
+#if TVG__AVX2_BUILD
+static size_t cost_lanes_avx2(const double *q, size_t n, const double t[9], double sums[FML_ACC_N]);
 #endif
 
 /* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
@@ -353,16 +317,20 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         memset(H, 0, 81 * sizeof *H);
         memset(g9, 0, 9 * sizeof *g9);
     }
+    if (H && q) {
+        double sums[FML_ACC_N];
 #if TVG__AVX2_BUILD
-    if (H && q && tvg__avx2_runs()) {
-        a = cost_avx2(q, n, t, &J, H, g9, D1, D2);
-#  if TVG__LANES == 2
+        a = tvg__avx2_runs() ? cost_lanes_avx2(q, n, t, sums) : cost_lanes_base(q, n, t, sums);
+#else
+        a = cost_lanes_base(q, n, t, sums);
+#endif
+        scatter_sums(sums, &J, H, g9, D1, D2);
+#if TVG__LANES == 2
         g01 = tvg__vset(g9[0], g9[1]), g23 = tvg__vset(g9[2], g9[3]);
         g45 = tvg__vset(g9[4], g9[5]), g67 = tvg__vset(g9[6], g9[7]);
         g8 = g9[8];
-#  endif
-    }
 #endif
+    }
     for (; a < n; a++) {
         const double x1 = q ? q[4 * a] : p1[2 * a] / f0, y1 = q ? q[4 * a + 1] : p1[2 * a + 1] / f0;
         const double x2 = q ? q[4 * a + 2] : p2[2 * a] / f0;
@@ -741,3 +709,37 @@ int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, doubl
     *iterations = it;
     return st;
 }
+
+#if TVG__AVX2_BUILD
+/* ---- four lanes with AVX2 (after everything else: the region renames tvg__vec) ------------- */
+#  include "avx2_begin.h"
+#  define KFN(name) name##_avx2
+#  include "fml_kernel.h"
+#  undef KFN
+
+/* cost_lanes_base's pass with one set of four lanes: the same sums. */
+static size_t cost_lanes_avx2(const double *q, size_t n, const double t[9], double sums[FML_ACC_N])
+{
+    tvg__vec acc[FML_ACC_N];
+    double lanes[4];
+    size_t a;
+    int i;
+    for (i = 0; i < FML_ACC_N; i++)
+        acc[i] = TVG__VDUP(0.0);
+    for (a = 0; a + FML_GROUP <= n; a += FML_GROUP) { /* four pairs (x1, y1, x2, y2) transposed */
+        const __m256d r0 = _mm256_loadu_pd(q + 4 * a), r1 = _mm256_loadu_pd(q + 4 * a + 4);
+        const __m256d r2 = _mm256_loadu_pd(q + 4 * a + 8), r3 = _mm256_loadu_pd(q + 4 * a + 12);
+        const __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);
+        const __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);
+        cost_step_avx2(_mm256_permute2f128_pd(u0, u2, 0x20), _mm256_permute2f128_pd(u1, u3, 0x20),
+                       _mm256_permute2f128_pd(u0, u2, 0x31), _mm256_permute2f128_pd(u1, u3, 0x31),
+                       t, acc);
+    }
+    for (i = 0; i < FML_ACC_N; i++) {
+        _mm256_storeu_pd(lanes, acc[i]);
+        sums[i] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
+    }
+    return a;
+}
+#  include "avx2_end.h"
+#endif

@@ -12,6 +12,7 @@
 #include "fmatrix.h"
 #include "fquick.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 #include "tvg.h"
 #include "validate.h"
@@ -117,76 +118,36 @@ static int normalisation(const double *x1, const double *x2, const size_t *pick,
     return isfinite(q->s1) && isfinite(q->s2) && d1 > 0 && d2 > 0;
 }
 
+/* The moments of the first m - m % 4 points in lanes, each lane summing every fourth point
+   (src/fquick_kernel.h: the same sums with AVX2 and without; the products of a point written as
+   scalars and read back as vectors by tvg__add_products9 stalled on store forwarding). */
+#define FQ_GROUP 4
+#define KFN(name) name##_base
+#include "fquick_kernel.h"
+#undef KFN
 #if TVG__AVX2_BUILD
-/* The upper triangle of A = sum r r^T over the first m - m % 4 points of pick, four points at a
-   time in the lanes (AVX2; each lane sums every fourth point, the lanes added at the end: the
-   products of a point written as scalars and read back as vectors by tvg__add_products9 stalled
-   on store forwarding). Returns the points summed. */
-__attribute__((target("avx2"))) static size_t moments_avx2(const normaliser *q, const double *x1,
-                                                           const double *x2, const size_t *pick,
-                                                           size_t m, double A[81])
-{
-    const __m256d c1x = _mm256_set1_pd(q->c1[0]), c1y = _mm256_set1_pd(q->c1[1]);
-    const __m256d c2x = _mm256_set1_pd(q->c2[0]), c2y = _mm256_set1_pd(q->c2[1]);
-    const __m256d s1 = _mm256_set1_pd(q->s1), s2 = _mm256_set1_pd(q->s2);
-    __m256d acc[45];
-    double lanes[4];
-    size_t k;
-    int i, j, h;
-    for (i = 0; i < 45; i++)
-        acc[i] = _mm256_setzero_pd();
-    for (k = 0; k + 4 <= m; k += 4) {
-        const size_t *p = pick + k;
-        const __m256d a = (_mm256_set_pd(x1[2 * p[3]], x1[2 * p[2]], x1[2 * p[1]], x1[2 * p[0]]) -
-                           c1x) *
-                          s1;
-        const __m256d b = (_mm256_set_pd(x1[2 * p[3] + 1], x1[2 * p[2] + 1], x1[2 * p[1] + 1],
-                                         x1[2 * p[0] + 1]) -
-                           c1y) *
-                          s1;
-        const __m256d c = (_mm256_set_pd(x2[2 * p[3]], x2[2 * p[2]], x2[2 * p[1]], x2[2 * p[0]]) -
-                           c2x) *
-                          s2;
-        const __m256d d = (_mm256_set_pd(x2[2 * p[3] + 1], x2[2 * p[2] + 1], x2[2 * p[1] + 1],
-                                         x2[2 * p[0] + 1]) -
-                           c2y) *
-                          s2;
-        const __m256d v[8] = {c * a, c * b, c, d * a, d * b, d, a, b};
-        h = 0;
-#  if defined(__GNUC__) && !defined(__clang__)
-#    pragma GCC unroll 8
-#  endif
-        for (i = 0; i < 8; i++) {
-#  if defined(__GNUC__) && !defined(__clang__)
-#    pragma GCC unroll 8
-#  endif
-            for (j = i; j < 8; j++)
-                acc[h++] += v[i] * v[j];
-            acc[h++] += v[i]; /* v[8] = 1 */
-        }
-    }
-    for (i = 0, h = 0; i < 9; i++)
-        for (j = i; j < 9; j++, h++) {
-            _mm256_storeu_pd(lanes, acc[h]);
-            A[9 * i + j] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
-        }
-    A[80] = (double)(k); /* sum of v[8] v[8] = 1 */
-    return k;
-}
+static size_t moments_lanes_avx2(const normaliser *q, const double *x1, const double *x2,
+                                 const size_t *pick, size_t m, double sums[44]);
 #endif
 
 /* A (full 9x9) of the m points pick. */
 static void moments(const normaliser *q, const double *x1, const double *x2, const size_t *pick,
                     size_t m, double A[81])
 {
-    double r[TVG__BLOCK * 9];
-    size_t k = 0;
-    int nb = 0, j, l;
+    double r[TVG__BLOCK * 9], sums[44];
+    size_t k;
+    int nb = 0, j, l, h;
     memset(A, 0, 81 * sizeof *A);
 #if TVG__AVX2_BUILD
-    if (tvg__avx2_runs())
-        k = moments_avx2(q, x1, x2, pick, m, A);
+    k = tvg__avx2_runs() ? moments_lanes_avx2(q, x1, x2, pick, m, sums)
+                         : moments_lanes_base(q, x1, x2, pick, m, sums);
+#else
+    k = moments_lanes_base(q, x1, x2, pick, m, sums);
 #endif
+    for (j = 0, h = 0; j < 8; j++)
+        for (l = j; l < 9; l++)
+            A[9 * j + l] = sums[h++];
+    A[80] = (double)k; /* sum of v[8] v[8] = 1 */
     for (; k < m; k++) {
         const size_t i = pick[k];
         double *v = r + 9 * nb;
@@ -292,3 +253,12 @@ int tvg__fquick_fit(const double *x1, const double *x2, size_t n, const unsigned
     from_hartley(q, z, F);
     return tvg__unit_norm(F, 9) > 0 && tvg__all_finite(F, 9) ? TVG_OK : TVG_EDEGENERATE;
 }
+
+#if TVG__AVX2_BUILD
+/* ---- four lanes with AVX2 (after everything else: the region renames tvg__vec) ------------- */
+#  include "avx2_begin.h"
+#  define KFN(name) name##_avx2
+#  include "fquick_kernel.h"
+#  undef KFN
+#  include "avx2_end.h"
+#endif

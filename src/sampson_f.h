@@ -24,6 +24,20 @@ TVG__INLINE tvg__vec tvg__sampson_f2(const double F[9], tvg__vec x, tvg__vec y, 
     return TVG__SELECT(TVG__NOT(bad), e * e / den) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
 }
 
+/* The lanes where the squared Sampson distance is below t2, without its division: e^2 < t2 den,
+   tvg__sampson_f2's value compared with t2 but for a quotient within rounding of t2 (a zero
+   gradient: never below). The same test as tvg__sampson_f4_below, lane by lane. */
+TVG__INLINE tvg__mask tvg__sampson_f2_below(const double F[9], tvg__vec x, tvg__vec y, tvg__vec u,
+                                            tvg__vec v, double t2)
+{
+    const tvg__vec a0 = F[0] * x + F[1] * y + F[2], a1 = F[3] * x + F[4] * y + F[5];
+    const tvg__vec a2 = F[6] * x + F[7] * y + F[8];
+    const tvg__vec b0 = F[0] * u + F[3] * v + F[6], b1 = F[1] * u + F[4] * v + F[7];
+    const tvg__vec e = u * a0 + v * a1 + a2;
+    const tvg__vec den = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
+    return TVG__LT(e * e, t2 * den);
+}
+
 /* Four lanes with AVX2 where the compiler can target it (GCC, Clang on x86): for functions
    compiled for AVX2 and called only where the processor has it (tvg__avx2_runs, src/avx2.h). The
    same operations again, never FMA, so the same values. */
