@@ -499,8 +499,9 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       smallest eigenvalue of the 8-point matrix below 25x the smallest): then it also starts
  *       from HyperLS + SVD truncation, the 8-point estimate and the two best F of a grid of
  *       epipoles, and returns the lowest minimum found. That search is not exhaustive: in a
- *       nearly planar scene at sigma >= 1 px a lower minimum of J can exist. Thread-safe.
- *       Since 0.2.
+ *       nearly planar scene at sigma >= 1 px a lower minimum of J can exist. The results are
+ *       bit-identical whether the SSE2 or the AVX2 code runs (chosen at run time on x86; no
+ *       FMA). Thread-safe. Since 0.2.
  */
 TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
                                      const tvg_fundamental_options *opt, double *TVG_RESTRICT F,
@@ -601,7 +602,8 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, bad options); TVG_ESIZE;
  *         TVG_EDEGENERATE when no model is supported by at least 14 correspondences, or by the
  *         dominant-plane rule above; TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK.
- *         Deterministic for a given seed; no global state. Thread-safe. Since 0.2.
+ *         Deterministic for a given seed, and bit-identical whether the SSE2 or the AVX2 code
+ *         runs (chosen at run time on x86; no FMA); no global state. Thread-safe. Since 0.2.
  */
 TVG_API int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
                                    const tvg_robust_options *opt,

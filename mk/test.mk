@@ -191,7 +191,7 @@ $(B)/tests/simd_check: $(SIMD_OBJ) $(STATIC)
 $(NOAVX2_B)/simd_check: $(SIMD_OBJ) $(NOAVX2_B)/libtvg.a
 	$(CC) $(CFLAGS) $(SIMD_OBJ) -o $@ $(NOAVX2_B)/libtvg.a $(LAPACK_LIBS) $(LDFLAGS)
 
-simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2: the library built again with -DTVG_NO_AVX2, one program's outputs compared
+simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2 (the library again with -DTVG_NO_AVX2, one program run on both)
 	@$(RUN) $(B)/tests/simd_check > $(B)/simd_check.out
 	@$(RUN) $(NOAVX2_B)/simd_check > $(NOAVX2_B)/simd_check.out
 	@head -1 $(NOAVX2_B)/simd_check.out | grep -qx 'AVX2 code runs: no' \
