@@ -516,8 +516,9 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       1000 (sigma 2 px) in 54 of 54 (the former starts: 12 above, up to 4.5 %). It costs
  *       about 3-4x the former starts there (n = 100: 2.5 ms instead of 0.8-0.9; n = 1000: 19
  *       instead of 4.5) and in a forward scene at sigma >= 2 px, which the near-planarity test
- *       also flags (2.0 ms instead of 0.5); pairs not near-planar take no time for it.
- *       Thread-safe. Since 0.2.
+ *       also flags (2.0 ms instead of 0.5); pairs not near-planar take no time for it. The
+ *       results are bit-identical whether the SSE2 or the AVX2 code runs (chosen at run time on
+ *       x86; no FMA). Thread-safe. Since 0.2.
  */
 TVG_API int tvg_fundamental_estimate(const double *p1, const double *p2, size_t n, int method,
                                      const tvg_fundamental_options *opt, double *TVG_RESTRICT F,
@@ -618,7 +619,8 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * @return TVG_OK; TVG_EINVAL (NULL p1/p2/F, n < 8, NaN/Inf, bad options); TVG_ESIZE;
  *         TVG_EDEGENERATE when no model is supported by at least 14 correspondences, or by the
  *         dominant-plane rule above; TVG_ELAPACK; TVG_ENOMEM. Nothing is written unless TVG_OK.
- *         Deterministic for a given seed; no global state. Thread-safe. Since 0.2.
+ *         Deterministic for a given seed, and bit-identical whether the SSE2 or the AVX2 code
+ *         runs (chosen at run time on x86; no FMA); no global state. Thread-safe. Since 0.2.
  */
 TVG_API int tvg_fundamental_robust(const double *p1, const double *p2, size_t n,
                                    const tvg_robust_options *opt,
