@@ -414,18 +414,18 @@ static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, s
    within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
    the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
    sprt, once the sequential probability ratio test says the model is bad. */
-static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
-                score *sc)
+static int msac_first(tvg__consensus *c, size_t n, const double *m, double bail, int sprt,
+                      unsigned char *mask, score *sc)
 {
     double cost = 0, log_lambda = 0, chunk_cost[CHUNK];
     size_t i, cnt = 0, chunk_count[CHUNK], b = 0, nb = 0;
-    for (i = 0; i < c->n; i += BLOCK) {
-        const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
+    for (i = 0; i < n; i += BLOCK) {
+        const size_t len = n - i < BLOCK ? n - i : BLOCK;
         double block_cost;
         size_t in_block;
         if (c->model->score_block) { /* the model's fused scoring, the same to the last bit */
             if (b == nb) {
-                const size_t span = c->n - i < CHUNK * BLOCK ? c->n - i : CHUNK * BLOCK;
+                const size_t span = n - i < CHUNK * BLOCK ? n - i : CHUNK * BLOCK;
                 c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, span, BLOCK, c->ts2, c->t2,
                                       mask ? mask + i : NULL, chunk_cost, chunk_count);
                 nb = (span + BLOCK - 1) / BLOCK;
@@ -448,6 +448,13 @@ static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsig
     sc->cost = cost;
     sc->count = cnt;
     return 1;
+}
+
+/* msac_first on all points. */
+static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
+                score *sc)
+{
+    return msac_first(c, c->n, m, bail, sprt, mask, sc);
 }
 
 /* mask = the points within the scoring threshold of m. */
@@ -525,11 +532,15 @@ static double prosac_bound(tvg__consensus *c)
    entry c->mask holds the flags of m (msac). */
 static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
+    const size_t span = c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span
+                                                                           : c->n;
     double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
     score sc = *raw;
-    int round;
+    int round, refined = 0;
     memcpy(hc, m, sizeof hc);
+    if (span < c->n) /* the rounds compare costs on the first span points */
+        msac_first(c, span, m, HUGE_VAL, 0, NULL, &sc);
     for (round = 0; round < LO_ROUNDS && sc.count >= (size_t)c->model->min_support; round++) {
         double hl[TVG__MODEL_MAX];
         score sl;
@@ -538,7 +549,8 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         memcpy(hl, hc, sizeof hl);
         if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        if (!msac(c, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
+        memset(next + span, 0, c->n - span); /* the fit sees no flags past span */
+        if (!msac_first(c, span, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
             break;
         small = sl.cost > (1 - LO_TOL) * sc.cost;
         sc = sl;
@@ -546,8 +558,18 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         t = cur;
         cur = next;
         next = t;
+        refined = 1;
         if (small)
             break;
+    }
+    if (span < c->n) { /* the result on all points: it wins only if better than the best */
+        if (!refined) {
+            sc = *raw;
+            cur = c->mask;
+        } else if (msac(c, hc, c->best_cost, 0, next, &sc))
+            cur = next;
+        else
+            return;
     }
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;

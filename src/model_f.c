@@ -48,6 +48,9 @@
    quarter to a third less time on the small pairs, about 5 % on aloe. */
 #define TRIALS_FACTOR 2.0
 #define SAME_BASIN_F 2.0
+#ifndef LO_SPAN_F
+#define LO_SPAN_F 2048
+#endif
 
 static int coincide(const double *s, double scale2)
 {
@@ -383,4 +386,5 @@ const tvg__model tvg__model_fundamental = {.sample_size = 7,
                                            .refit = refit,
                                            .trials_factor = TRIALS_FACTOR,
                                            .same_basin = SAME_BASIN_F,
+                                           .lo_span = LO_SPAN_F,
                                            .score_block = SCORE_BLOCK};
