@@ -528,12 +528,14 @@ static double prosac_bound(tvg__consensus *c)
 /* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
    accurate one) while the scoring cost decreases; the result replaces the best model if it is
    better. Fitting the points within half the threshold instead (a truncated sample of the noise,
-   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. On
-   entry c->mask holds the flags of m (msac). */
+   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. With
+   the model's lo_span below n the rounds compare their costs on the first lo_span points (a
+   random subset: the engine's order), and the last refit alone is scored on all, given up once
+   it costs more than the best model. On entry c->mask holds the flags of m (msac). */
 static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
     const size_t span = c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span
-                                                                           : c->n;
+                                                                          : c->n;
     double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
     score sc = *raw;
