@@ -37,6 +37,14 @@ static const unsigned char BITS4[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3
 #define PARALLAX_EVAL 512
 #define EPIPOLE_REFITS 3 /* reweighted least-squares refits of a sampled epipole */
 #define LO_ROUNDS 4      /* 8-point refits of the full F in the local optimisation */
+/* The local optimisation's 8-point refits fit the matches within t among the first this many
+   (a random subset: the engine's order), their support counted on all off-plane matches: on aloe
+   (8801 matches, 7000 within t) the refits on all of them were a fifth of the time. Aloe, seeds
+   0-59: errors 1.20-3.99 px (mean 2.54 px against 2.29 px with every match, the same inliers
+   within 2), 0.82x the instructions with both LO spans (callgrind, seeds 0-4: 441 M against 498
+   M with this one at every match); the demo's 840 runs the same letters. Below this many matches
+   nothing changes. */
+#define LO_SPAN 2048
 
 /* ---- a small generator: splitmix64 is enough for drawing indices, and keeps no global state */
 static uint64_t next_random(uint64_t *x)
@@ -749,15 +757,16 @@ typedef struct {
 static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_t m,
                      const unsigned char *against, double t2, candidate *c)
 {
+    const size_t span = d->n < LO_SPAN ? d->n : LO_SPAN;
     int round;
     for (round = 0; round < LO_ROUNDS; round++) {
         double F[9];
         size_t i, count, own;
-        tvg__sampson_f_all(c->F, x1, x2, d->n, d->d2);
-        for (i = 0; i < d->n; i++)
+        tvg__sampson_f_all(c->F, x1, x2, span, d->d2);
+        for (i = 0; i < span; i++)
             d->in[i] = d->d2[i] < t2;
         memcpy(F, c->F, sizeof F);
-        if (tvg__fquick_fit(x1, x2, d->n, d->in, d->n, d->off + d->n, F) != TVG_OK)
+        if (tvg__fquick_fit(x1, x2, span, d->in, span, d->off + d->n, F) != TVG_OK)
             return;
         count = support_of(d, m, F, against, t2, 0, d->trial, &own);
         if (count <= c->count || !admissible(count, own, against))
