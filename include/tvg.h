@@ -565,8 +565,8 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * scored by MSAC on the Sampson distance with twice the trial count the confidence needs,
  * every near-best model locally refined by the 8-point algorithm on its inliers (also those whose
  * inliers are mostly the best model's: at a high inlier ratio a slightly tilted basin shares most
- * inliers with the right one; each fit on at most 512 of them and, above 1024 matches, each
- * refinement's rounds compared on 1024 of the matches, only its last fit scored on all); then
+ * inliers with the right one; each fit on at most 512 of them and, above 1024 matches, samples
+ * and refinement rounds scored on 1024 of the matches, only a refinement's last fit on all); then
  * the inliers are refitted
  * by maximum likelihood (the cost of TVG_FUNDAMENTAL_ML, minimised from the consensus's model and
  * then from each previous fit, not from that method's own starts) and re-evaluated until the

@@ -525,6 +525,12 @@ static double prosac_bound(tvg__consensus *c)
     return c->prosac_need;
 }
 
+/* The points local optimisation's rounds score: the first lo_span, or all. */
+static size_t lo_span(const tvg__consensus *c)
+{
+    return c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span : c->n;
+}
+
 /* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
    accurate one) while the scoring cost decreases; the result replaces the best model if it is
    better. Fitting the points within half the threshold instead (a truncated sample of the noise,
@@ -534,15 +540,12 @@ static double prosac_bound(tvg__consensus *c)
    it costs more than the best model. On entry c->mask holds the flags of m (msac). */
 static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
-    const size_t span = c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span
-                                                                          : c->n;
+    const size_t span = lo_span(c);
     double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
     score sc = *raw;
-    int round, refined = 0;
+    int round;
     memcpy(hc, m, sizeof hc);
-    if (span < c->n) /* the rounds compare costs on the first span points */
-        msac_first(c, span, m, HUGE_VAL, 0, NULL, &sc);
     for (round = 0; round < LO_ROUNDS && sc.count >= (size_t)c->model->min_support; round++) {
         double hl[TVG__MODEL_MAX];
         score sl;
@@ -560,15 +563,11 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         t = cur;
         cur = next;
         next = t;
-        refined = 1;
         if (small)
             break;
     }
     if (span < c->n) { /* the result on all points: it wins only if better than the best */
-        if (!refined) {
-            sc = *raw;
-            cur = c->mask;
-        } else if (msac(c, hc, c->best_cost, 0, next, &sc))
+        if (msac(c, hc, c->best_cost, 0, next, &sc))
             cur = next;
         else
             return;
@@ -583,13 +582,13 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 
 /* 1 when the raw sample's inliers (c->mask) are mostly inliers of the best model: its
    refinement would end in the best model's basin again. */
-static int in_best_basin(const tvg__consensus *c, const score *sc)
+static int in_best_basin(const tvg__consensus *c, size_t span, const score *sc)
 {
     const double same = c->model->same_basin > 0 ? c->model->same_basin : SAME_BASIN;
     size_t i, shared = 0;
     if (c->best_cost == HUGE_VAL || same > 1) /* above 1: no sample is skipped, skip the count */
         return 0;
-    for (i = 0; i < c->n; i++)
+    for (i = 0; i < span; i++)
         shared += c->mask[i] & c->best_mask[i] & 1;
     return (double)shared >= same * (double)sc->count;
 }
@@ -598,23 +597,27 @@ static int in_best_basin(const tvg__consensus *c, const score *sc)
    calling every point an outlier) is at least LO_GAIN of the best gain of a sample so far,
    refines it. Every near-best sample is refined, not only those that beat the refined models: a
    raw sample rarely beats a refined model, and the basin of the true plane would never be
-   explored once another basin was refined. */
+   explored once another basin was refined. With the model's lo_span below n the sample and the
+   gains are scored on the first lo_span points (a random subset: the engine's order); the
+   refinement's last fit alone is scored on all. */
 static void consider(tvg__consensus *c, const double *m)
 {
-    const double all_out = (double)c->n * c->ts2;
+    const size_t span = lo_span(c);
+    const double all_out = (double)span * c->ts2;
     const double bail = all_out - LO_GAIN * c->best_gain;
     score sc;
-    if (!msac(c, m, bail, 1, c->mask, &sc))
+    if (!msac_first(c, span, m, bail, 1, c->mask, &sc))
         return;
-    sprt_update_delta(c, (double)sc.count / (double)c->n);
+    sprt_update_delta(c, (double)sc.count / (double)span);
     if (!(all_out - sc.cost > 0))
         return;
     if (all_out - sc.cost > c->best_gain) {
         c->best_gain = all_out - sc.cost;
-        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)c->n;
+        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)span;
         sprt_design(c);
-    } else if (in_best_basin(c, &sc))
+    } else if (in_best_basin(c, span, &sc))
         return;
+    memset(c->mask + span, 0, c->n - span); /* the first fit sees no flags past span */
     local_optimise(c, m, &sc);
     /* the inlier ratio at the scoring threshold: the share of points whose samples lead to the
        basin; the ratio at the inlier threshold stopped the search before the true plane of

@@ -226,19 +226,20 @@ static void score_block(const double *F, const double *x1, const double *x2, siz
    282 / 5 / 273 and on seeds 0-9 the runs of every inlier, 256 points 285 / 5 / 270 but 66 / 0 /
    74 on seeds 0-9 (stereo 01 and 06, whose 442 and 478 matches it subsamples). On aloe (6950
    inliers) 1000 points take 38 % fewer instructions than all (callgrind, five seeds), 256 points
-   44 %. 512 points, with the rounds scored on LO_SPAN_F points: the demo's 840 runs (seeds 0-59
-   of the 14 pairs with a true F) give the letters of 1000 points run for run (595 / 0 / 245; no
-   pair but aloe has 512 inliers, so only aloe's runs can change), aloe's error over seeds 0-59
-   1.20-3.99 px, mean 2.29 px (1000 points, every point scored: 1.20-3.99 px, mean 2.57 px). */
+   44 %. 512 points, with the scoring on LO_SPAN_F points: the demo's 840 runs (seeds 0-59 of
+   the 14 pairs with a true F) give the letters of 1000 points run for run (595 / 0 / 245; no
+   pair but aloe has 512 inliers, so only aloe's runs can change). */
 #define LO_POINTS 512
-/* Local optimisation's rounds compare their refits on the first this many points (a random
-   subset, as for LO_POINTS: twice LO_POINTS, so that the next fit still finds its LO_POINTS
-   inliers there at an inlier ratio of a half), and only each run's last refit is scored on all
-   points (given up once it costs more than the best model): the full passes of every round were
-   a third of the time on aloe (8801 matches). With LO_POINTS 512: 0.89x the time of 1000 points
-   and full passes on aloe (seeds 0-19, six interleaved rounds: the ratio of the minima and the
-   median ratio), the letters and errors noted at LO_POINTS. Below this many matches nothing
-   changes. */
+/* Samples are scored, and local optimisation's rounds compare their refits, on the first this
+   many points (a random subset, as for LO_POINTS: twice LO_POINTS, so that a fit still finds its
+   LO_POINTS inliers there at an inlier ratio of a half); only each refinement's last fit is
+   scored on all points, given up once it costs more than the best model: the full passes of
+   every sample that passed the SPRT and of every round were most of the scoring's time on aloe
+   (8801 matches). Aloe, seeds 0-59: errors 1.20-3.99 px, mean 2.41 px (main before: 2.57 px),
+   inliers 6951-6957; callgrind over seeds 0-4 with LO_SPAN of src/degensac.c: 389 M instructions
+   against 441 M with the rounds alone on the span, 498 M with neither, 539 M with neither and
+   1000 LO_POINTS; the demo's 840 runs the same letters run for run. Below this many matches
+   nothing changes. */
 #define LO_SPAN_F (2 * LO_POINTS)
 
 /* Local optimisation's quick 8-point fit (src/fquick.c) on the normalised points in place, from
