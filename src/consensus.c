@@ -414,18 +414,18 @@ static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, s
    within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
    the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
    sprt, once the sequential probability ratio test says the model is bad. */
-static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
-                score *sc)
+static int msac_first(tvg__consensus *c, size_t n, const double *m, double bail, int sprt,
+                      unsigned char *mask, score *sc)
 {
     double cost = 0, log_lambda = 0, chunk_cost[CHUNK];
     size_t i, cnt = 0, chunk_count[CHUNK], b = 0, nb = 0;
-    for (i = 0; i < c->n; i += BLOCK) {
-        const size_t len = c->n - i < BLOCK ? c->n - i : BLOCK;
+    for (i = 0; i < n; i += BLOCK) {
+        const size_t len = n - i < BLOCK ? n - i : BLOCK;
         double block_cost;
         size_t in_block;
         if (c->model->score_block) { /* the model's fused scoring, the same to the last bit */
             if (b == nb) {
-                const size_t span = c->n - i < CHUNK * BLOCK ? c->n - i : CHUNK * BLOCK;
+                const size_t span = n - i < CHUNK * BLOCK ? n - i : CHUNK * BLOCK;
                 c->model->score_block(m, c->x1 + 2 * i, c->x2 + 2 * i, span, BLOCK, c->ts2, c->t2,
                                       mask ? mask + i : NULL, chunk_cost, chunk_count);
                 nb = (span + BLOCK - 1) / BLOCK;
@@ -448,6 +448,13 @@ static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsig
     sc->cost = cost;
     sc->count = cnt;
     return 1;
+}
+
+/* msac_first on all points. */
+static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
+                score *sc)
+{
+    return msac_first(c, c->n, m, bail, sprt, mask, sc);
 }
 
 /* mask = the points within the scoring threshold of m. */
@@ -518,13 +525,22 @@ static double prosac_bound(tvg__consensus *c)
     return c->prosac_need;
 }
 
+/* The points local optimisation's rounds score: the first lo_span, or all. */
+static size_t lo_span(const tvg__consensus *c)
+{
+    return c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span : c->n;
+}
+
 /* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
    accurate one) while the scoring cost decreases; the result replaces the best model if it is
    better. Fitting the points within half the threshold instead (a truncated sample of the noise,
-   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. On
-   entry c->mask holds the flags of m (msac). */
+   biased towards the model it came from) took 4 rounds for most samples and 20 % more time. With
+   the model's lo_span below n the rounds compare their costs on the first lo_span points (a
+   random subset: the engine's order), and the last refit alone is scored on all, given up once
+   it costs more than the best model. On entry c->mask holds the flags of m (msac). */
 static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 {
+    const size_t span = lo_span(c);
     double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
     score sc = *raw;
@@ -538,7 +554,8 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         memcpy(hl, hc, sizeof hl);
         if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        if (!msac(c, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
+        memset(next + span, 0, c->n - span); /* the fit sees no flags past span */
+        if (!msac_first(c, span, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
             break;
         small = sl.cost > (1 - LO_TOL) * sc.cost;
         sc = sl;
@@ -548,6 +565,12 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         next = t;
         if (small)
             break;
+    }
+    if (span < c->n) { /* the result on all points: it wins only if better than the best */
+        if (msac(c, hc, c->best_cost, 0, next, &sc))
+            cur = next;
+        else
+            return;
     }
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;
@@ -559,13 +582,13 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
 
 /* 1 when the raw sample's inliers (c->mask) are mostly inliers of the best model: its
    refinement would end in the best model's basin again. */
-static int in_best_basin(const tvg__consensus *c, const score *sc)
+static int in_best_basin(const tvg__consensus *c, size_t span, const score *sc)
 {
     const double same = c->model->same_basin > 0 ? c->model->same_basin : SAME_BASIN;
     size_t i, shared = 0;
     if (c->best_cost == HUGE_VAL || same > 1) /* above 1: no sample is skipped, skip the count */
         return 0;
-    for (i = 0; i < c->n; i++)
+    for (i = 0; i < span; i++)
         shared += c->mask[i] & c->best_mask[i] & 1;
     return (double)shared >= same * (double)sc->count;
 }
@@ -574,23 +597,27 @@ static int in_best_basin(const tvg__consensus *c, const score *sc)
    calling every point an outlier) is at least LO_GAIN of the best gain of a sample so far,
    refines it. Every near-best sample is refined, not only those that beat the refined models: a
    raw sample rarely beats a refined model, and the basin of the true plane would never be
-   explored once another basin was refined. */
+   explored once another basin was refined. With the model's lo_span below n the sample and the
+   gains are scored on the first lo_span points (a random subset: the engine's order); the
+   refinement's last fit alone is scored on all. */
 static void consider(tvg__consensus *c, const double *m)
 {
-    const double all_out = (double)c->n * c->ts2;
+    const size_t span = lo_span(c);
+    const double all_out = (double)span * c->ts2;
     const double bail = all_out - LO_GAIN * c->best_gain;
     score sc;
-    if (!msac(c, m, bail, 1, c->mask, &sc))
+    if (!msac_first(c, span, m, bail, 1, c->mask, &sc))
         return;
-    sprt_update_delta(c, (double)sc.count / (double)c->n);
+    sprt_update_delta(c, (double)sc.count / (double)span);
     if (!(all_out - sc.cost > 0))
         return;
     if (all_out - sc.cost > c->best_gain) {
         c->best_gain = all_out - sc.cost;
-        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)c->n;
+        c->sprt_eps = SPRT_EPS_SHARE * (double)sc.count / (double)span;
         sprt_design(c);
-    } else if (in_best_basin(c, &sc))
+    } else if (in_best_basin(c, span, &sc))
         return;
+    memset(c->mask + span, 0, c->n - span); /* the first fit sees no flags past span */
     local_optimise(c, m, &sc);
     /* the inlier ratio at the scoring threshold: the share of points whose samples lead to the
        basin; the ratio at the inlier threshold stopped the search before the true plane of
