@@ -71,8 +71,9 @@ typedef struct tvg__model {
     void (*score_block)(const double *m, const double *x1, const double *x2, size_t len,
                         size_t block, double ts2, double t2, unsigned char *mask, double *cost,
                         size_t *count);
-    /* local optimisation's rounds compare their refits on the first lo_span points only (the
-       engine's random order), and the last refit is scored on all; 0: all points */
+    /* the search scores its samples, and local optimisation's rounds compare their refits, on
+       the first lo_span points only (the engine's random order); a refinement's last refit is
+       scored on all; 0: all points */
     size_t lo_span;
 } tvg__model;
 

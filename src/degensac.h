@@ -4,8 +4,9 @@
    a consensus lies on one plane, any F compatible with that plane's homography H explains most
    of it, and the score cannot tell a wrong epipole from the right one. The epipole is then
    searched in the plane-and-parallax family F = [e2]x H, supported by the matches off the plane
-   only, the promising epipoles refined as full F, and the data are judged ambiguous when nothing off the plane supports an epipole, or when
-   a second epipole, supported by other off-plane matches, has comparable support. All points and
+   only, the promising epipoles refined as full F, and the data are judged ambiguous when nothing
+   off the plane supports an epipole, or when a second epipole, supported by other off-plane
+   matches, has comparable support. All points and
    thresholds are f0-normalised. */
 #ifndef TVG_DEGENSAC_H
 #define TVG_DEGENSAC_H

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "fepipole.h"
+#include "fmatrix.h"
 #include "small.h"
 #include "tvg.h"
 
@@ -39,7 +40,9 @@
 
 static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* u1's monomial of u1_j u1_m */
 
-void tvg__epipole_basis(const double e[3], double b[6])
+/* A basis b1, b2 (b[0..2], b[3..5]) of the orthogonal complement of the unit e: the F with
+   F^T e = 0 are F = [b1 b2] C, C 2x3. */
+static void epipole_basis(const double e[3], double b[6])
 {
     double a[3] = {0, 0, 0};
     a[fabs(e[0]) < fabs(e[1]) ? (fabs(e[0]) < fabs(e[2]) ? 0 : 2)
@@ -212,7 +215,7 @@ static double profile(const double *q, size_t n, size_t stride, const double M[8
 {
     double M6[36], X[36], c1[6], J0, J1;
     int i, j, k;
-    tvg__epipole_basis(e, b);
+    epipole_basis(e, b);
     project_moments(M, b, M6);
     for (k = 0; k < 2; k++)
         for (j = 0; j < 3; j++)
@@ -306,16 +309,6 @@ static void make_views(const double *p1, const double *p2, size_t n, double f0, 
     transpose3(t0, v[1].t0);
 }
 
-/* (b^T T a)^2 / (|P T a|^2 + |P T^T b|^2) for the 3x3 T of t and a pair (x1, y1, x2, y2). */
-static double sampson2(const double t[9], const double *u)
-{
-    const double a0 = t[0] * u[0] + t[1] * u[1] + t[2], a1 = t[3] * u[0] + t[4] * u[1] + t[5];
-    const double a2 = t[6] * u[0] + t[7] * u[1] + t[8];
-    const double b0 = t[0] * u[2] + t[3] * u[3] + t[6], b1 = t[1] * u[2] + t[4] * u[3] + t[7];
-    const double e = u[2] * a0 + u[3] * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-    return g > 0 ? e * e / g : 0;
-}
-
 /* The np pairs of largest Sampson distance from t0 in pick (all n when n <= np), by insertion
    into a list ordered by decreasing distance (r: np doubles of scratch). */
 static void dip_pairs(const double *q, size_t n, const double t0[9], int np, int *pick, double *r)
@@ -323,7 +316,8 @@ static void dip_pairs(const double *q, size_t n, const double t0[9], int np, int
     size_t a;
     int got = 0, k;
     for (a = 0; a < n; a++) {
-        const double d = (size_t)np >= n ? 0 : sampson2(t0, q + 4 * a);
+        const double d = (size_t)np >= n ? 0
+                                         : tvg__fundamental_sampson2(t0, q + 4 * a, q + 4 * a + 2);
         if (got == np && d <= r[np - 1])
             continue;
         k = got < np ? got++ : np - 1;
@@ -342,11 +336,11 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     enum { G = TVG__EPIPOLE_GRID };
     const size_t stride = n > PROFILE_PAIRS ? (n + PROFILE_PAIRS - 1) / PROFILE_PAIRS : 1;
     const int np = n > DIP_PAIRS ? DIP_PAIRS : (int)n, total = G + 2 * np;
-    double ax[9], *J, *E, mx = 0, my = 0, b[6], c[6], t[9];
+    double ax[9], *J, *E, *BC, mx = 0, my = 0, t[9];
     view v[2];
     int k, s, chosen[TVG__EPIPOLE_STARTS], *pick;
     size_t a;
-    J = malloc((8 * n + 4 * (size_t)total) * sizeof *J);
+    J = malloc((8 * n + 16 * (size_t)total) * sizeof *J);
     pick = malloc((size_t)np * sizeof *pick);
     if (!J || !pick) {
         free(J);
@@ -356,6 +350,7 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     v[0].q = J + total;
     v[1].q = v[0].q + 4 * n;
     E = v[1].q + 4 * n;
+    BC = E + 3 * (size_t)total; /* b and c of each profile, 12 doubles */
     make_views(p1, p2, n, f0, M, t0, v);
     dip_pairs(v[0].q, n, t0, np, pick, E); /* E as scratch until the grid is made */
     for (a = 0; a < n; a++) {
@@ -364,7 +359,7 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     }
     ax[6] = mx / (double)n, ax[7] = my / (double)n, ax[8] = 1;
     tvg__unit_norm(ax + 6, 3);
-    tvg__epipole_basis(ax + 6, ax);
+    epipole_basis(ax + 6, ax);
     for (k = 0; k < G; k++)
         grid_point(ax, k, G, E + 3 * k);
     for (k = 0; k < 2 * np; k++) { /* the dips: e at a pair's point in image 2, then image 1 */
@@ -375,7 +370,7 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     }
     for (k = 0; k < total; k++) {
         const view *w = v + (k >= G + np);
-        J[k] = profile(w->q, n, stride, w->M, w->t0, E + 3 * k, b, c);
+        J[k] = profile(w->q, n, stride, w->M, w->t0, E + 3 * k, BC + 12 * k, BC + 12 * k + 6);
     }
     for (s = 0; s < count; s++) { /* the grid's valleys apart, then the lowest dips */
         const view *w;
@@ -384,8 +379,7 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
         chosen[s] = k < 0 ? s : k;
         k = chosen[s];
         w = v + (k >= G + np);
-        profile(w->q, n, stride, w->M, w->t0, E + 3 * k, b, c);
-        theta_of(b, c, t);
+        theta_of(BC + 12 * k, BC + 12 * k + 6, t);
         if (w == v)
             memcpy(starts + 9 * s, t, sizeof t);
         else

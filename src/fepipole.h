@@ -19,10 +19,6 @@
 #  define TVG__EPIPOLE_STARTS (6 + TVG__EPIPOLE_DIPS)
 #endif
 
-/* A basis b1, b2 (b[0..2], b[3..5]) of the orthogonal complement of the unit e: the F with
-   F^T e = 0 are F = [b1 b2] C, C 2x3. */
-void tvg__epipole_basis(const double e[3], double b[6]);
-
 /* The count <= TVG__EPIPOLE_STARTS starts (unit normalised theta, 9 doubles each) in the lowest
    valleys of J*(e) = min J over F^T e = 0, for the pairs p1, p2 (pixels, n of them) with scale
    f0: M is their mean moment matrix (1/n) sum xi xi^T (9x9), t0 any unit theta near the

@@ -151,7 +151,8 @@ static void hartley(const double *p, size_t n, double c[2], double *s)
 static void hartley2(const double *p1, const double *p2, size_t n, double c1[2], double *s1,
                      double c2[2], double *s2)
 {
-    hartley2(p1, p2, n, c1, s1, c2, s2);
+    hartley(p1, n, c1, s1);
+    hartley(p2, n, c2, s2);
 }
 #endif
 
