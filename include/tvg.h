@@ -514,7 +514,7 @@ TVG_API void tvg_fundamental_result_init(tvg_fundamental_result *res);
  *       80 of 80 fixed seeds, and at that of a dense search in 240 of 240 others (the former
  *       algebraic grid of epipoles: above it in 37 of 240, by up to 16 %); at n = 300 and
  *       1000 (sigma 2 px) in 54 of 54 (the former starts: 12 above, up to 4.5 %). It costs
- *       about 3-4x the former starts there (n = 100: 2.5 ms instead of 0.8-0.9; n = 1000: 19
+ *       2.8-4.2x the former starts there (n = 100: 2.5 ms instead of 0.8-0.9; n = 1000: 19
  *       instead of 4.5) and in a forward scene at sigma >= 2 px, which the near-planarity test
  *       also flags (2.0 ms instead of 0.5); pairs not near-planar take no time for it. The
  *       results are bit-identical whether the SSE2 or the AVX2 code runs (chosen at run time on

@@ -181,15 +181,16 @@ $(eval $(call objects,$(NOAVX2_B)/obj,src,CC,NOAVX2_LIB_CFLAGS))
 SIMD_OBJ := $(B)/tests/obj/simd_check.o
 ALL_OBJ += $(NOAVX2_OBJ) $(SIMD_OBJ)
 
-$(NOAVX2_B)/libtvg.a: $(NOAVX2_OBJ)
+# objects.list (the same list as $(STATIC)'s) rebuilds the archive when a source is removed
+$(NOAVX2_B)/libtvg.a: $(NOAVX2_OBJ) $(B)/obj/objects.list
 	rm -f $@
 	$(AR) rcs $@ $(NOAVX2_OBJ)
 
+# the same program linked with each library ($^: the object, then the archive)
 $(B)/tests/simd_check: $(SIMD_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $(SIMD_OBJ) -o $@ $(STATIC) $(LAPACK_LIBS) $(LDFLAGS)
-
 $(NOAVX2_B)/simd_check: $(SIMD_OBJ) $(NOAVX2_B)/libtvg.a
-	$(CC) $(CFLAGS) $(SIMD_OBJ) -o $@ $(NOAVX2_B)/libtvg.a $(LAPACK_LIBS) $(LDFLAGS)
+$(B)/tests/simd_check $(NOAVX2_B)/simd_check:
+	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
 simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2 (the library again with -DTVG_NO_AVX2, one program run on both)
 	@$(RUN) $(B)/tests/simd_check > $(B)/simd_check.out

@@ -6,9 +6,10 @@
 
 #include <stddef.h>
 
-/* The profile is evaluated on a grid of TVG__EPIPOLE_GRID epipoles of the half sphere and at every
-   pair's second point; the TVG__EPIPOLE_STARTS starts are the lowest valleys of the grid, apart,
-   and the TVG__EPIPOLE_DIPS lowest of the points. */
+/* The profile is evaluated on a grid of TVG__EPIPOLE_GRID epipoles of the half sphere and at each
+   pair's point in either image (image 1's by the transposed problem); the TVG__EPIPOLE_STARTS
+   starts are the lowest valleys of the grid, apart, and the TVG__EPIPOLE_DIPS lowest of the
+   points. */
 #ifndef TVG__EPIPOLE_GRID
 #  define TVG__EPIPOLE_GRID 256
 #endif

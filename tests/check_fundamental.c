@@ -241,7 +241,8 @@ END_TEST
 /* The shallow scene at sigma 1 and 2 px, where J has many local minima (a dip at every pair:
    SPEC section 8): ML's J never above the lowest minimum of an independent global search
    (tests/ref_fundamental.c: the profile over the epipole of image 1, scanned and refined by
-   Nelder-Mead; the library searches that of image 2 and refines by Levenberg-Marquardt), 40
+   Nelder-Mead; the library searches that of image 2 on a spiral, with dips at every x1 by the
+   transposed problem, and refines by Levenberg-Marquardt), 40
    fixed seeds each. The first trial of each sigma under make sanitize / make valgrind. */
 START_TEST(test_ml_global_in_shallow_scene)
 {

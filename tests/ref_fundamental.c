@@ -431,7 +431,8 @@ double reff_ml(const double *p1, const double *p2, size_t n, double f0, const do
    minimum over e1, the profile, is scanned on a regular pixel grid around image 1's points, a far
    field of rings and at every x1 (where the profile dips: the pair then satisfies F x1 = 0), and
    the lowest candidates are refined by Nelder-Mead on the profile. The library searches the
-   epipole of image 2 on a spiral, with an algebraic start and one FNS step and then
+   epipole of image 2 on a spiral (and at every x1 by the transposed problem), with an algebraic
+   start and one FNS step and then
    Levenberg-Marquardt in seven parameters: a different parametrisation and minimiser. */
 
 typedef struct ref_pairs {

@@ -7,7 +7,7 @@
    is corrected (checked against OPTIMAL, which finds no roots, at the same minimum); the call
    returns the first point's status and counts the failures in n_failed. */
 #define ITER_PER_ROOT 1
-#include "../src/poly_roots.c"
+#include "poly_roots.c" /* src/, by -Isrc */
 
 #include <math.h>
 #include <stdio.h>
