@@ -538,14 +538,16 @@ static size_t lo_span(const tvg__consensus *c)
    the model's lo_span below n the rounds compare their costs on the first lo_span points (a
    random subset: the engine's order), and the last refit alone is scored on all, given up once
    it costs more than the best model. On entry c->mask holds the flags of m (msac). */
-static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
+static void local_optimise(tvg__consensus *c, size_t span, const double *m, const score *raw)
 {
-    const size_t span = lo_span(c);
     double hc[TVG__MODEL_MAX];
     unsigned char *cur = c->mask, *next = c->mask2;
     score sc = *raw;
     int round;
     memcpy(hc, m, sizeof hc);
+    /* the fits see no flags past span (msac_first writes only the first span) */
+    memset(cur + span, 0, c->n - span);
+    memset(next + span, 0, c->n - span);
     for (round = 0; round < LO_ROUNDS && sc.count >= (size_t)c->model->min_support; round++) {
         double hl[TVG__MODEL_MAX];
         score sl;
@@ -554,7 +556,6 @@ static void local_optimise(tvg__consensus *c, const double *m, const score *raw)
         memcpy(hl, hc, sizeof hl);
         if (c->model->fit(c, cur, hl) != TVG_OK)
             break;
-        memset(next + span, 0, c->n - span); /* the fit sees no flags past span */
         if (!msac_first(c, span, hl, sc.cost, 0, next, &sl) || !(sl.cost < sc.cost))
             break;
         small = sl.cost > (1 - LO_TOL) * sc.cost;
@@ -617,8 +618,7 @@ static void consider(tvg__consensus *c, const double *m)
         sprt_design(c);
     } else if (in_best_basin(c, span, &sc))
         return;
-    memset(c->mask + span, 0, c->n - span); /* the first fit sees no flags past span */
-    local_optimise(c, m, &sc);
+    local_optimise(c, span, m, &sc);
     /* the inlier ratio at the scoring threshold: the share of points whose samples lead to the
        basin; the ratio at the inlier threshold stopped the search before the true plane of
        graf1 -> graf3 was found for 41 of 400 seeds */
@@ -672,14 +672,15 @@ static void settle_basin(tvg__consensus *c, double *m)
            threshold), as mask_below would find them again */
         if (!msac(c, fitted, cost, 0, c->mask2, &sf))
             break;
-        for (i = 0; i < c->n; i++)
-            changed += (c->mask2[i] & 1) != c->mask[i];
+        for (i = 0; i < c->n; i++) {
+            const unsigned char f = c->mask2[i] & 1;
+            changed += f != c->mask[i];
+            c->mask[i] = f;
+        }
         memcpy(m, fitted, sizeof fitted);
         cost = sf.cost;
         if (changed == 0)
             break;
-        for (i = 0; i < c->n; i++)
-            c->mask[i] = c->mask2[i] & 1;
     }
 }
 

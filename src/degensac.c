@@ -725,13 +725,10 @@ static int refit_epipole(const tvg__degensac *d, const double *x1, const double 
     for (k = 0; k < m; k++) {
         const size_t p = d->off[k];
         const double *l = d->lines + 3 * k, *a = x1 + 2 * p, *b = x2 + 2 * p;
-        double fa[3], b0, b1, w;
+        double w;
         if (!flag[k])
             continue;
-        mat_vec(F, a, fa);
-        b0 = F[0] * b[0] + F[3] * b[1] + F[6];
-        b1 = F[1] * b[0] + F[4] * b[1] + F[7];
-        w = fa[0] * fa[0] + fa[1] * fa[1] + b0 * b0 + b1 * b1;
+        (void)sampson_terms(F, a, b, &w);
         if (!(w > 0))
             continue;
         for (i = 0; i < 3; i++)
