@@ -23,4 +23,18 @@ static inline int tvg__avx2_runs(void)
 #endif
 }
 
+#if TVG__AVX2_BUILD
+#  include <stdint.h>
+/* The flag bytes (0 or 1) of four lanes from the 4 bits of a comparison's movemask, as one
+   little-endian word (x86): lane k's flag in byte k. */
+static inline uint32_t tvg__spread4(int bits)
+{
+    static const uint32_t spread[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
+                                        0x00010000, 0x00010001, 0x00010100, 0x00010101,
+                                        0x01000000, 0x01000001, 0x01000100, 0x01000101,
+                                        0x01010000, 0x01010001, 0x01010100, 0x01010101};
+    return spread[bits];
+}
+#endif
+
 #endif /* TVG_AVX2_H */

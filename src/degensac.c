@@ -635,12 +635,6 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
 
 /* Four at a time with AVX2 where the processor has it: the same test. */
 #if TVG__AVX2_BUILD
-/* The flag bytes of four lanes from the bits of a comparison (little-endian x86). */
-static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
-                                     0x00010000, 0x00010001, 0x00010100, 0x00010101,
-                                     0x01000000, 0x01000001, 0x01000100, 0x01000101,
-                                     0x01010000, 0x01010001, 0x01010100, 0x01010101};
-
 __attribute__((target("avx2"))) static size_t
 flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2, unsigned char *in)
 {
@@ -654,7 +648,8 @@ flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2,
         memcpy(&u, pu + k, sizeof u);
         memcpy(&v, pv + k, sizeof v);
         bits = _mm256_movemask_pd((__m256d)tvg__sampson_f4_below(F, x, y, u, v, t2));
-        memcpy(in + k, &SPREAD4[bits], 4);
+        const uint32_t bytes = tvg__spread4(bits);
+        memcpy(in + k, &bytes, 4);
         count += BITS4[bits];
     }
     return count + flag_within_sse2(d, k, m, F, t2, in);

@@ -137,12 +137,6 @@ static void score_block_sse2(const double *F, const double *x1, const double *x2
 /* Four points at a time with AVX2: the four lanes' costs are added to the two-lane sums as two
    pairs in order, the same sums. */
 #  if TVG__AVX2_BUILD
-/* The flag bytes of four points from the bits of their two comparisons (little-endian x86). */
-static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
-                                     0x00010000, 0x00010001, 0x00010100, 0x00010101,
-                                     0x01000000, 0x01000001, 0x01000100, 0x01000101,
-                                     0x01010000, 0x01010001, 0x01010100, 0x01010101};
-
 /* Points k to k + 3 of interleaved p as x and y lanes in order. */
 __attribute__((target("avx2"))) static inline void load4(const double *p, tvg__v4d *x, tvg__v4d *y)
 {
@@ -179,7 +173,7 @@ __attribute__((target("avx2"))) static void score_one_avx2(const double *F, cons
         if (mask) {
             const int s = _mm256_movemask_pd(within);
             const int t = _mm256_movemask_pd(_mm256_cmp_pd(d, vt2, _CMP_LT_OQ));
-            const uint32_t bytes = SPREAD4[s] | SPREAD4[t] << 1;
+            const uint32_t bytes = tvg__spread4(s) | tvg__spread4(t) << 1;
             memcpy(mask + k, &bytes, 4);
         }
     }

@@ -441,12 +441,6 @@ TVG__INLINE void load4(const double *p, tvg__vec *x, tvg__vec *y)
     *y = (tvg__vec)_mm256_unpackhi_pd(a, b);
 }
 
-/* The flag bytes of four points from the bits of their two comparisons (little-endian x86). */
-static const uint32_t SPREAD4[16] = {0x00000000, 0x00000001, 0x00000100, 0x00000101,
-                                     0x00010000, 0x00010001, 0x00010100, 0x00010101,
-                                     0x01000000, 0x01000001, 0x01000100, 0x01000101,
-                                     0x01010000, 0x01010001, 0x01010100, 0x01010101};
-
 static void residuals_avx2(const double *h, const double *x1, const double *x2, size_t n,
                            double *d2)
 {
@@ -486,7 +480,7 @@ TVG__INLINE void score_one_avx2(const double *h, const double *x1, const double 
         if (mask) {
             const int s = _mm256_movemask_pd((__m256d)in);
             const int t = _mm256_movemask_pd((__m256d)TVG__LT(d, vt2));
-            const uint32_t bytes = SPREAD4[s] | SPREAD4[t] << 1;
+            const uint32_t bytes = tvg__spread4(s) | tvg__spread4(t) << 1;
             memcpy(mask + k, &bytes, 4);
         }
     }
