@@ -546,9 +546,10 @@ static int moments_by_cholesky(const double M[81], const double start[9], int me
 }
 
 /* Unconstrained unit theta by LS, TAUBIN or HYPERLS; start (unit normalised theta near the LS
-   solution; zero for none) lets it do without an eigen-decomposition of M. */
+   solution; zero for none) lets it do without an eigen-decomposition of M. Mout (or NULL) gets
+   the mean moment matrix M. */
 static int algebraic(const double *p1, const double *p2, size_t n, double f0, int method,
-                     const double *start, double t[9])
+                     const double *start, double t[9], double *Mout)
 {
     double M[81], S1[9], S2[9], N[81], w[9], Z[81], G[81], C[81], L[81], A2[9], A1[9];
     const double *chol = L;
@@ -559,6 +560,8 @@ static int algebraic(const double *p1, const double *p2, size_t n, double f0, in
         tvg__fmoments_first(&mo, M, S1, S2);
     } else
         first_moments(p1, p2, n, f0, M, S1, S2);
+    if (Mout)
+        memcpy(Mout, M, sizeof M);
     if (n > 8 && moments_by_cholesky(M, start, method, L, t, G)) {
         if (method == TVG_FUNDAMENTAL_LS)
             return TVG_OK;
@@ -708,15 +711,6 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
 /* The starts of ML: the algebraic ones and those of the epipole search (src/fepipole.c). */
 #define ML_STARTS (3 + TVG__EPIPOLE_STARTS)
 
-/* The epipole search's starts, after the three algebraic ones (t0: the first of them). */
-static int epipole_search_starts(const double *p1, const double *p2, size_t n, double f0,
-                                 const double t0[9], double out[9 * TVG__EPIPOLE_STARTS])
-{
-    double M[81], S1[9], S2[9];
-    first_moments(p1, p2, n, f0, M, S1, S2);
-    return tvg__epipole_starts(p1, p2, n, f0, M, t0, TVG__EPIPOLE_STARTS, out);
-}
-
 /* The starts of ML (unit normalised rank-2 theta): HyperLS + correction; when the pairs are
    nearly explained by one homography (where J has several minima) also HyperLS + SVD truncation,
    the 8-point estimate and the epipole starts. *count gets their number. Away from that case the
@@ -726,7 +720,7 @@ static int epipole_search_starts(const double *p1, const double *p2, size_t n, d
 static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
                      double starts[9 * ML_STARTS], int *count)
 {
-    double F8[9], w[9], t8[9], A[81], c1[2], c2[2], s1, s2;
+    double F8[9], w[9], t8[9], A[81], M[81], c1[2], c2[2], s1, s2;
     int st = eight_point_matrix(p1, p2, n, c1, &s1, c2, &s2, A), clear;
     if (st != TVG_OK)
         return st;
@@ -739,7 +733,7 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
         if (!tvg__f_to_normalised(F8, f0, t8))
             memset(t8, 0, sizeof t8); /* no start: M's eigen-decomposition then */
         tvg__unit_norm(t8, 9);
-        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, t8, starts);
+        st = algebraic(p1, p2, n, f0, TVG_FUNDAMENTAL_HYPERLS, t8, starts, M);
     }
     if (st != TVG_OK)
         return st;
@@ -757,7 +751,7 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     if (!tvg__f_to_normalised(F8, f0, starts + 18))
         return TVG_EDEGENERATE;
     *count = ML_STARTS;
-    return epipole_search_starts(p1, p2, n, f0, starts, starts + 27);
+    return tvg__epipole_starts(p1, p2, n, f0, M, starts, TVG__EPIPOLE_STARTS, starts + 27);
 }
 
 /* The sum of squared Sampson distances of the pixel F, pixels^2. */
@@ -783,7 +777,7 @@ static int estimate_normalised(const double *p1, const double *p2, size_t n, int
     }
     st = eight_point_start(p1, p2, n, o->f0, starts);
     if (st == TVG_OK)
-        st = algebraic(p1, p2, n, o->f0, method, starts, t);
+        st = algebraic(p1, p2, n, o->f0, method, starts, t, NULL);
     if (st == TVG_OK)
         st = rank2_correct(p1, p2, n, o->f0, t);
     return st;
