@@ -553,6 +553,45 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
     return m;
 }
 
+/* For F = [e]x H every term of the Sampson test of match k is linear in e: the residual
+   x2^T F x1 = e . (y x x2) with y = H x1, (F x1)_12 = rows 1-2 of e x y, and (F^T x2)_12 = rows
+   1-2 of H^T (x2 x e). So e^2 < t2 den is e^T M_k e < 0, M_k = r r^T - t2 (sum of the four
+   gradient rows' c c^T): six numbers per match, written to d->quad (rows of stride n + 4, the
+   off-diagonal ones doubled), and an epipole trial costs six products a match instead of the
+   Sampson distance of [e]x H. */
+static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size_t m, double t2)
+{
+    const size_t s = d->n + 4;
+    const double *H = d->H;
+    size_t k;
+    int i, j;
+    for (k = 0; k < m; k++) {
+        const double *a = x1 + 2 * d->off[k], *b = x2 + 2 * d->off[k];
+        const double q[3] = {b[0], b[1], 1};
+        double y[3], c[5][3], M[3][3];
+        /* the coefficients of the residual and of the four gradient terms in e */
+        const double z[3][3] = {{0, -1, q[1]}, {1, 0, -q[0]}, {-q[1], q[0], 0}};
+        mat_vec(H, a, y);
+        cross(y, q, c[0]);
+        c[1][0] = 0, c[1][1] = y[2], c[1][2] = -y[1];
+        c[2][0] = -y[2], c[2][1] = 0, c[2][2] = y[0];
+        for (j = 0; j < 3; j++) {
+            c[3][j] = H[0] * z[0][j] + H[3] * z[1][j] + H[6] * z[2][j];
+            c[4][j] = H[1] * z[0][j] + H[4] * z[1][j] + H[7] * z[2][j];
+        }
+        for (i = 0; i < 3; i++)
+            for (j = i; j < 3; j++)
+                M[i][j] = c[0][i] * c[0][j] - t2 * (c[1][i] * c[1][j] + c[2][i] * c[2][j] +
+                                                    c[3][i] * c[3][j] + c[4][i] * c[4][j]);
+        d->quad[k] = M[0][0];
+        d->quad[s + k] = M[1][1];
+        d->quad[2 * s + k] = M[2][2];
+        d->quad[3 * s + k] = 2 * M[0][1];
+        d->quad[4 * s + k] = 2 * M[0][2];
+        d->quad[5 * s + k] = 2 * M[1][2];
+    }
+}
+
 /* ---- distinct points ------------------------------------------------------------------------ */
 struct tvg__dg_key {
     double x, y;
@@ -608,9 +647,18 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
 
 /* Flags the off-plane matches k0 <= k < m within t of F (in[k]), by e^2 < t^2 den without the
    division of the Sampson distance; returns how many. Two at a time (src/sampson_f.h) from the
-   soa rows: with the trials of search_epipole this was most of the analysis's time. */
+   soa rows: with the trials of search_epipole this was most of the analysis's time. A count that
+   cannot pass `beat` is not needed (support_of): once the flagged ones and the matches left
+   cannot add up to more than beat, a number <= beat is returned and the rest is not flagged.
+   Checked every BAIL_STRIDE matches, the same in both paths, so that the results are. */
+#define BAIL_STRIDE 64
+static int cannot_pass(size_t count, size_t k, size_t m, size_t beat)
+{
+    return count + (m - k) <= beat;
+}
+
 static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, const double F[9],
-                               double t2, unsigned char *in)
+                               double t2, size_t beat, unsigned char *in)
 {
     const double *x = d->soa, *y = x + d->n + 4, *u = y + d->n + 4, *v = u + d->n + 4;
     size_t k = k0, count = 0;
@@ -620,6 +668,8 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
                                                   tvg__vset(y[k], y[k + 1]),
                                                   tvg__vset(u[k], u[k + 1]),
                                                   tvg__vset(v[k], v[k + 1]), t2);
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
         in[k] = TVG__LANE(s, 0) != 0;
         in[k + 1] = TVG__LANE(s, 1) != 0;
         count += (size_t)in[k] + in[k + 1];
@@ -627,6 +677,8 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
 #endif
     for (; k < m; k++) {
         const double p[2] = {x[k], y[k]}, q[2] = {u[k], v[k]};
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
         in[k] = (unsigned char)sampson_below(F, p, q, t2);
         count += in[k];
     }
@@ -635,14 +687,17 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
 
 /* Four at a time with AVX2 where the processor has it: the same test. */
 #if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static size_t
-flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2, unsigned char *in)
+__attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degensac *d, size_t m,
+                                                               const double F[9], double t2,
+                                                               size_t beat, unsigned char *in)
 {
     const double *px = d->soa, *py = px + d->n + 4, *pu = py + d->n + 4, *pv = pu + d->n + 4;
     size_t k = 0, count = 0;
     for (; k + 4 <= m; k += 4) {
         tvg__v4d x, y, u, v;
         int bits;
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
         memcpy(&x, px + k, sizeof x);
         memcpy(&y, py + k, sizeof y);
         memcpy(&u, pu + k, sizeof u);
@@ -652,31 +707,127 @@ flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2,
         memcpy(in + k, &bytes, 4);
         count += BITS4[bits];
     }
-    return count + flag_within_sse2(d, k, m, F, t2, in);
+    return count + flag_within_sse2(d, k, m, F, t2, beat > count ? beat - count : 0, in);
 }
 #endif
 
 static size_t flag_within(const tvg__degensac *d, size_t m, const double F[9], double t2,
-                          unsigned char *in)
+                          size_t beat, unsigned char *in)
 {
 #if TVG__AVX2_BUILD
     if (tvg__avx2_runs())
-        return flag_within_avx2(d, m, F, t2, in);
+        return flag_within_avx2(d, m, F, t2, beat, in);
 #endif
-    return flag_within_sse2(d, 0, m, F, t2, in);
+    return flag_within_sse2(d, 0, m, F, t2, beat, in);
+}
+
+/* flag_within for F = [e]x H by its quadratic form (quad_fill): w holds e0^2, e1^2, e2^2,
+   e0 e1, e0 e2, e1 e2, and the sums are formed in the same order in every path. */
+static void epipole_weights(const double e[3], double w[6])
+{
+    w[0] = e[0] * e[0], w[1] = e[1] * e[1], w[2] = e[2] * e[2];
+    w[3] = e[0] * e[1], w[4] = e[0] * e[2], w[5] = e[1] * e[2];
+}
+
+static int quad_below(const tvg__degensac *d, const double w[6], size_t k)
+{
+    const size_t s = d->n + 4;
+    const double *q = d->quad + k;
+    return q[0] * w[0] + q[s] * w[1] + q[2 * s] * w[2] + q[3 * s] * w[3] + q[4 * s] * w[4] +
+               q[5 * s] * w[5] <
+           0;
+}
+
+static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, const double w[6],
+                                size_t beat, unsigned char *in)
+{
+    size_t k = k0, count = 0;
+#if TVG__LANES == 2
+    const size_t s = d->n + 4;
+    const double *q0 = d->quad, *q1 = q0 + s, *q2 = q1 + s, *q3 = q2 + s, *q4 = q3 + s,
+                 *q5 = q4 + s;
+    const tvg__vec w0 = TVG__VDUP(w[0]), w1 = TVG__VDUP(w[1]), w2 = TVG__VDUP(w[2]),
+                   w3 = TVG__VDUP(w[3]), w4 = TVG__VDUP(w[4]), w5 = TVG__VDUP(w[5]);
+    const tvg__vec zero = TVG__VDUP(0.0);
+    for (; k + 2 <= m; k += 2) {
+        tvg__mask below;
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
+        below = TVG__LT(tvg__vset(q0[k], q0[k + 1]) * w0 + tvg__vset(q1[k], q1[k + 1]) * w1 +
+                            tvg__vset(q2[k], q2[k + 1]) * w2 + tvg__vset(q3[k], q3[k + 1]) * w3 +
+                            tvg__vset(q4[k], q4[k + 1]) * w4 + tvg__vset(q5[k], q5[k + 1]) * w5,
+                        zero);
+        in[k] = TVG__LANE(below, 0) != 0;
+        in[k + 1] = TVG__LANE(below, 1) != 0;
+        count += (size_t)in[k] + in[k + 1];
+    }
+#endif
+    for (; k < m; k++) {
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
+        in[k] = (unsigned char)quad_below(d, w, k);
+        count += in[k];
+    }
+    return count;
+}
+
+#if TVG__AVX2_BUILD
+__attribute__((target("avx2"))) static tvg__v4d load4(const double *p)
+{
+    tvg__v4d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+__attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degensac *d, size_t m,
+                                                                const double w[6], size_t beat,
+                                                                unsigned char *in)
+{
+    const size_t s = d->n + 4;
+    const double *q0 = d->quad, *q1 = q0 + s, *q2 = q1 + s, *q3 = q2 + s, *q4 = q3 + s,
+                 *q5 = q4 + s;
+    const tvg__v4d w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]},
+                   w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]},
+                   w4 = {w[4], w[4], w[4], w[4]}, w5 = {w[5], w[5], w[5], w[5]};
+    const tvg__v4d zero = {0, 0, 0, 0};
+    size_t k = 0, count = 0;
+    for (; k + 4 <= m; k += 4) {
+        int bits;
+        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+            return count;
+        bits = _mm256_movemask_pd((__m256d)(load4(q0 + k) * w0 + load4(q1 + k) * w1 +
+                                                load4(q2 + k) * w2 + load4(q3 + k) * w3 +
+                                                load4(q4 + k) * w4 + load4(q5 + k) * w5 <
+                                            zero));
+        const uint32_t bytes = tvg__spread4(bits);
+        memcpy(in + k, &bytes, 4);
+        count += BITS4[bits];
+    }
+    return count + flag_epipole_sse2(d, k, m, w, beat > count ? beat - count : 0, in);
+}
+#endif
+
+static size_t flag_epipole(const tvg__degensac *d, size_t m, const double e[3], size_t beat,
+                           unsigned char *in)
+{
+    double w[6];
+    epipole_weights(e, w);
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs())
+        return flag_epipole_avx2(d, m, w, beat, in);
+#endif
+    return flag_epipole_sse2(d, 0, m, w, beat, in);
 }
 
 /* The off-plane matches within t of F: their count, and in *own how many of them are not flagged
    in `against` (NULL: all of them). flag (NULL: scratch) receives the support. When fewer than
    beat + 1 matches are within t, the count (in distinct points, at most the matches) cannot pass
-   beat: then that number of matches is returned as the count and as own (a search trial that
-   cannot beat the best needs neither; with beat 0 both are the exact 0). */
-static size_t support_of(const tvg__degensac *d, size_t m, const double F[9],
-                         const unsigned char *against, double t2, size_t beat, unsigned char *flag,
-                         size_t *own)
+   beat: then a number <= beat (flag_within stops early) is returned as the count and as own (a
+   search trial that cannot beat the best needs neither; with beat 0 both are the exact 0). */
+static size_t support_from(const tvg__degensac *d, size_t m, size_t count, const unsigned char *in,
+                           const unsigned char *against, size_t beat, size_t *own)
 {
-    unsigned char *in = flag ? flag : d->in;
-    size_t k, count = flag_within(d, m, F, t2, in);
+    size_t k;
     if (count <= beat) {
         *own = count;
         return count;
@@ -692,13 +843,23 @@ static size_t support_of(const tvg__degensac *d, size_t m, const double F[9],
     return count;
 }
 
-/* The same for the plane-and-parallax F = [e]x H (written to F). */
+static size_t support_of(const tvg__degensac *d, size_t m, const double F[9],
+                         const unsigned char *against, double t2, size_t beat, unsigned char *flag,
+                         size_t *own)
+{
+    unsigned char *in = flag ? flag : d->in;
+    return support_from(d, m, flag_within(d, m, F, t2, beat, in), in, against, beat, own);
+}
+
+/* The same for the plane-and-parallax F = [e]x H (written to F), by its quadratic form at the
+   analysis's t (quad_fill). */
 static size_t epipole_support(const tvg__degensac *d, size_t m, const double e[3],
-                              const unsigned char *against, double t2, size_t beat, double F[9],
+                              const unsigned char *against, size_t beat, double F[9],
                               unsigned char *flag, size_t *own)
 {
+    unsigned char *in = flag ? flag : d->in;
     skew_times(e, d->H, F);
-    return support_of(d, m, F, against, t2, beat, flag, own);
+    return support_from(d, m, flag_epipole(d, m, e, beat, in), in, against, beat, own);
 }
 
 /* A rival must be supported mostly by matches of its own: at least half of its support is not
@@ -778,7 +939,7 @@ static void parallax_candidate(tvg__degensac *d, const double *x1, const double 
     double er[3], F[9];
     size_t own, count;
     int round;
-    c->count = epipole_support(d, m, e, against, t2, 0, c->F, c->flag, &own);
+    c->count = epipole_support(d, m, e, against, 0, c->F, c->flag, &own);
     if (!admissible(c->count, own, against)) {
         c->count = 0;
         return;
@@ -787,7 +948,7 @@ static void parallax_candidate(tvg__degensac *d, const double *x1, const double 
     for (round = 0; round < EPIPOLE_REFITS; round++) {
         if (!refit_epipole(d, x1, x2, m, c->flag, er))
             break;
-        count = epipole_support(d, m, er, against, t2, 0, F, d->trial, &own);
+        count = epipole_support(d, m, er, against, 0, F, d->trial, &own);
         if (count < c->count || !admissible(count, own, against))
             break;
         c->count = count;
@@ -830,7 +991,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
         cross(d->lines + 3 * a, d->lines + 3 * b, e);
         if (!(tvg__unit_norm(e, 3) > 0))
             continue;
-        count = epipole_support(d, me, e, against, t2, best_sample, Fs, NULL, &own);
+        count = epipole_support(d, me, e, against, best_sample, Fs, NULL, &own);
         if (count <= best_sample || !admissible(count, own, against))
             continue;
         best_sample = count;
@@ -858,7 +1019,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->off = malloc(4 * n * sizeof *d->off);
     d->lines = malloc(4 * n * sizeof *d->lines);
     d->keys = malloc(n * sizeof *d->keys);
-    d->soa = malloc(4 * (n + 4) * sizeof *d->soa);
+    d->soa = malloc(10 * (n + 4) * sizeof *d->soa);
     if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
@@ -873,6 +1034,7 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->group1 = d->off + 2 * n;
     d->group2 = d->off + 3 * n;
     d->d2 = d->lines + 3 * n;
+    d->quad = d->soa + 4 * (n + 4);
     return TVG_OK;
 }
 
@@ -884,7 +1046,7 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->keys);
     free(d->soa);
     d->keys = NULL;
-    d->soa = NULL;
+    d->soa = d->quad = NULL;
     d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
     d->cand = d->trial = NULL;
     d->off = d->group1 = d->group2 = NULL;
@@ -956,6 +1118,7 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     if ((double)d->n_plane < TVG__PLANE_DOMINANT * (double)d->n_consensus)
         return TVG_OK;
     m = d->n_off = off_plane(d, x1, x2, tq * tq);
+    quad_fill(d, x1, x2, m, t * t);
     group_points(d, x1, m, TVG__SAME_POINT * t, d->group1);
     group_points(d, x2, m, TVG__SAME_POINT * t, d->group2);
     d->n_support = search_epipole(d, x1, x2, m, NULL, F, t * t, &rng, d->F, d->support);

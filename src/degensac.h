@@ -69,6 +69,7 @@ typedef struct tvg__degensac {
        rows of stride n + 4 (during the plane search: of the consensus matches it scores), so
        that the kernels load four points at a time instead of gathering them */
     double *soa;
+    double *quad; /* 6 (n + 4): the off-plane matches' quadratic forms in the epipole (quad_fill) */
     size_t *group1, *group2; /* per off-plane match: the first off-plane match at its point */
     unsigned char *seen1, *seen2, *in; /* n flags each: scratch of the distinct counts */
     unsigned char *cand, *trial;       /* n flags each: scratch of the search */
