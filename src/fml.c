@@ -589,9 +589,9 @@ static void linearise(lm_state *s)
 
 /* The decrease of J / 2 a Newton step promises, b^T A^-1 b / 2, when A is positive definite;
    -1 when it is not (no promise). */
-static double newton_decrement(const lm_state *s)
+static double newton_decrement(const lm_state *s, double d[NP])
 {
-    double d[NP], v = 0;
+    double v = 0;
     int i;
     if (!damped_step(s->A, s->b, 0.0, d))
         return -1;
@@ -600,13 +600,33 @@ static double newton_decrement(const lm_state *s)
     return v;
 }
 
+/* J at the step d from s (in trial); 1, and s moved there and linearised, when it is lower. */
+static int take_step(const double *p1, const double *p2, const double *q, size_t n, double f0,
+                     const double d[NP], lm_state *s, lm_state *trial)
+{
+    double tt[9];
+    orth_step(&s->o, d, &trial->o);
+    orth_theta(&trial->o, tt);
+    trial->J = cost(p1, p2, q, n, f0, tt, trial->H, trial->g);
+    if (!(trial->J < s->J))
+        return 0;
+    *s = *trial;
+    linearise(s);
+    return 1;
+}
+
 /* One start: TVG_OK once the Newton step promises a decrease of J below tol J (near a
    nondegenerate minimum Newton's method converges quadratically and the promise is the remaining
    gap), or no step of any damping decreases J; TVG_ENOCONVERGE at max_iter. The damping starts
-   at *damping and is left there as it ends. */
+   at *damping and is left there as it ends. With newton_first (a start in the basin of the
+   minimum sought) the undamped Newton step is tried first wherever A is positive definite, and
+   the damped one only when it does not decrease J: the Hessian of the robust F's refits is
+   ill-conditioned (on aloe's 6950 inliers the damping had to fall from 1e-3 to 1e-11 of the
+   diagonal before the steps stopped crawling: 11-13 passes a refit, 4-6 this way). From the
+   starts of a global search it is not used: there it led to higher minima. */
 static int lm_from(const double *p1, const double *p2, const double *q, size_t n, double f0,
-                   int max_iter, double tol, const double start[9], double *damping, double t[9],
-                   double *J, int *iters)
+                   int max_iter, double tol, const double start[9], int newton_first,
+                   double *damping, double t[9], double *J, int *iters)
 {
     lm_state s, trial;
     double lambda = *damping, d[NP], tt[9];
@@ -618,23 +638,20 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
     linearise(&s);
     st = TVG_ENOCONVERGE;
     for (it = 0; it < max_iter; it++) {
-        const double promise = newton_decrement(&s);
+        const double promise = newton_decrement(&s, d);
         if (promise >= 0 && 2 * promise <= tol * s.J) {
             st = TVG_OK;
             break;
         }
+        if (newton_first && promise >= 0 && take_step(p1, p2, q, n, f0, d, &s, &trial))
+            continue;
         while (!damped_step(s.A, s.b, lambda, d) && lambda <= LAMBDA_MAX)
             lambda *= 10; /* A indefinite: damp until positive definite, at no pass's cost */
         if (lambda > LAMBDA_MAX)
             break;
-        orth_step(&s.o, d, &trial.o);
-        orth_theta(&trial.o, tt);
-        trial.J = cost(p1, p2, q, n, f0, tt, trial.H, trial.g);
-        if (trial.J < s.J) {
-            s = trial;
-            linearise(&s);
+        if (take_step(p1, p2, q, n, f0, d, &s, &trial))
             lambda = fmax(lambda / 10, LAMBDA_MIN);
-        } else if ((lambda *= 10) > LAMBDA_MAX) {
+        else if ((lambda *= 10) > LAMBDA_MAX) {
             st = TVG_OK; /* J is at its minimum to rounding */
             break;
         }
@@ -674,7 +691,7 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
     for (k = 0; k < count; k++) {
         double tk[9], J = HUGE_VAL, lambda = LAMBDA_START; /* a failed start sets no J */
         int it = 0;
-        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, &lambda, tk, &J,
+        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, 0, &lambda, tk, &J,
                                &it);
         total += it;
         if (st == TVG_ELAPACK)
@@ -703,7 +720,7 @@ int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, doubl
     double small[4 * SMALL_PAIRS], J = HUGE_VAL;
     double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
     int it = 0;
-    const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, start, damping, t, &J, &it);
+    const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, start, 1, damping, t, &J, &it);
     if (q != small)
         free(q);
     *iterations = it;

@@ -16,7 +16,8 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
 /* The same from one start whose basin is known (the robust F's refits, each from the previous
    one's minimum), with Levenberg-Marquardt's damping starting at *damping and left where it
    ended: a refit on a slightly changed set started near its minimum, where the damping of a
-   cold start (tvg__fundamental_ml_damping()) cost the tail of the iterations. */
+   cold start (tvg__fundamental_ml_damping()) cost the tail of the iterations. The undamped
+   Newton step is tried first wherever the Hessian is positive definite (lm_from in fml.c). */
 double tvg__fundamental_ml_damping(void);
 int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter,
                              double tol, const double start[9], double *damping, double t[9],
