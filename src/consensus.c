@@ -414,12 +414,28 @@ static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, s
    within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
    the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
    sprt, once the sequential probability ratio test says the model is bad. */
+static int msac_range(tvg__consensus *c, size_t i0, size_t n, const double *m, double bail,
+                      int sprt, unsigned char *mask, score *sc);
+
 static int msac_first(tvg__consensus *c, size_t n, const double *m, double bail, int sprt,
                       unsigned char *mask, score *sc)
 {
-    double cost = 0, log_lambda = 0, chunk_cost[CHUNK];
-    size_t i, cnt = 0, chunk_count[CHUNK], b = 0, nb = 0;
-    for (i = 0; i < n; i += BLOCK) {
+    sc->cost = 0;
+    sc->count = 0;
+    return msac_range(c, 0, n, m, bail, sprt, mask, sc);
+}
+
+/* msac_first on the points i0 <= i < n (i0 a multiple of CHUNK * BLOCK, without sprt), added to
+   the score of the points before (*sc): the same blocks, sums and bail tests as one pass from 0
+   whose first i0 points scored *sc, as the cost only grows. */
+static int msac_range(tvg__consensus *c, size_t i0, size_t n, const double *m, double bail,
+                      int sprt, unsigned char *mask, score *sc)
+{
+    double cost = sc->cost, log_lambda = 0, chunk_cost[CHUNK];
+    size_t i, cnt = sc->count, chunk_count[CHUNK], b = 0, nb = 0;
+    if (cost > bail)
+        return 0;
+    for (i = i0; i < n; i += BLOCK) {
         const size_t len = n - i < BLOCK ? n - i : BLOCK;
         double block_cost;
         size_t in_block;
@@ -567,12 +583,10 @@ static void local_optimise(tvg__consensus *c, size_t span, const double *m, cons
         if (small)
             break;
     }
-    if (span < c->n) { /* the result on all points: it wins only if better than the best */
-        if (msac(c, hc, c->best_cost, 0, next, &sc))
-            cur = next;
-        else
-            return;
-    }
+    /* the result on all points: it wins only if better than the best; the first span points
+       are scored already (sc, and their flags in cur) */
+    if (span < c->n && !msac_range(c, span, c->n, hc, c->best_cost, 0, cur, &sc))
+        return;
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;
         c->best_count = sc.count;

@@ -594,54 +594,127 @@ static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size
 
 /* ---- distinct points ------------------------------------------------------------------------ */
 struct tvg__dg_key {
-    double x, y;
+    uint64_t key; /* the order of x as an unsigned integer (order_key) */
     size_t k;
 };
 
-static int by_x(const void *a, const void *b)
+/* An unsigned integer in the order of the double v (not NaN; -0 as +0). */
+static uint64_t order_key(double v)
 {
-    const struct tvg__dg_key *p = a, *q = b;
-    return p->x < q->x ? -1 : p->x > q->x ? 1 : (p->k > q->k) - (p->k < q->k);
+    uint64_t u;
+    v += 0.0;
+    memcpy(&u, &v, sizeof u);
+    return u >> 63 ? ~u : u | (1ULL << 63);
+}
+
+/* keys[0..m) sorted by (key, k), stably by bytes from the lowest (the input is in the order of k,
+   so ties stay in it): the order of a comparison sort by x and then k, which glibc's qsort took a
+   twentieth of aloe's analysis to find. tmp: m more entries. */
+static void sort_keys(struct tvg__dg_key *keys, struct tvg__dg_key *tmp, size_t m)
+{
+    struct tvg__dg_key *src = keys, *dst = tmp, *t;
+    int shift;
+    for (shift = 0; shift < 64; shift += 8) {
+        size_t count[256] = {0}, i, sum = 0;
+        int b;
+        for (i = 0; i < m; i++)
+            count[(src[i].key >> shift) & 255]++;
+        if (m > 0 && count[(src[0].key >> shift) & 255] == m)
+            continue; /* one byte value: the pass would keep the order */
+        for (b = 0; b < 256; b++) {
+            const size_t c = count[b];
+            count[b] = sum;
+            sum += c;
+        }
+        for (i = 0; i < m; i++)
+            dst[count[(src[i].key >> shift) & 255]++] = src[i];
+        t = src, src = dst, dst = t;
+    }
+    if (src != keys)
+        memcpy(keys, src, m * sizeof *keys);
 }
 
 /* group[k]: the lowest off-plane index whose point (of x, image 1 or 2) is within `tol` of
-   match k's in both coordinates, found over a sort by x (chains of near points join). */
-static void group_points(tvg__degensac *d, const double *x, size_t m, double tol, size_t *group)
+   match k's in both coordinates, found over a sort by x (chains of near points join). Then p's
+   single[k] says whether match k's group has no other member, for distinct; its seen flags are
+   left clear. */
+static void group_points(tvg__degensac *d, const double *x, size_t m, double tol, tvg__dg_points *p)
 {
-    size_t a, b;
+    size_t a, b, *group = p->group;
     for (a = 0; a < m; a++) {
-        d->keys[a].x = x[2 * d->off[a]];
-        d->keys[a].y = x[2 * d->off[a] + 1];
+        d->keys[a].key = order_key(x[2 * d->off[a]]);
         d->keys[a].k = a;
         group[a] = a;
     }
-    qsort(d->keys, m, sizeof *d->keys, by_x);
-    for (a = 0; a < m; a++)
-        for (b = a + 1; b < m && d->keys[b].x - d->keys[a].x <= tol; b++)
-            if (fabs(d->keys[b].y - d->keys[a].y) <= tol) {
+    sort_keys(d->keys, d->keys + d->n, m);
+    for (a = 0; a < m; a++) {
+        const double *pa = x + 2 * d->off[d->keys[a].k];
+        for (b = a + 1; b < m; b++) {
+            const double *pb = x + 2 * d->off[d->keys[b].k];
+            if (!(pb[0] - pa[0] <= tol))
+                break;
+            if (fabs(pb[1] - pa[1]) <= tol) {
                 size_t *ga = &group[d->keys[a].k], *gb = &group[d->keys[b].k];
                 const size_t g = *ga < *gb ? *ga : *gb;
                 *ga = *gb = g;
             }
+        }
+    }
     /* a chain's members point at members: follow to the root (groups only decrease) */
     for (a = 0; a < m; a++)
         while (group[group[a]] != group[a])
             group[a] = group[group[a]];
+    memset(p->seen, 0, m);
+    for (a = 0; a < m; a++) /* members per group, counted to 2 */
+        p->seen[group[a]] = (unsigned char)(p->seen[group[a]] + (p->seen[group[a]] < 2));
+    for (a = 0; a < m; a++)
+        p->single[a] = p->seen[group[a]] == 1;
+    memset(p->seen, 0, m);
+}
+
+/* The distinct points among the flagged (0 or 1) matches k < m in one image: every flagged match
+   whose group has no other member is one (summed eight flags a word), the rare others are
+   counted by group. p->multi is the scratch of the groups seen, cleared after. */
+static size_t distinct_in(const tvg__dg_points *p, const unsigned char *flag, size_t m)
+{
+    const uint64_t ones = 0x0101010101010101ULL;
+    size_t k = 0, c = 0, touched = 0, j;
+    while (k + 8 <= m) {
+        uint64_t sum = 0; /* byte lanes: at most 31 words, so each byte stays below 256 / 8 */
+        int w;
+        for (w = 0; w < 31 && k + 8 <= m; w++, k += 8) {
+            uint64_t f, single;
+            memcpy(&f, flag + k, 8);
+            memcpy(&single, p->single + k, 8);
+            sum += f & single;
+            if (f & ~single) {
+                size_t i;
+                for (i = k; i < k + 8; i++)
+                    if (flag[i] && !p->single[i] && !p->seen[p->group[i]]) {
+                        p->seen[p->group[i]] = 1;
+                        p->multi[touched++] = p->group[i];
+                    }
+            }
+        }
+        c += (size_t)((sum * ones) >> 56);
+    }
+    for (; k < m; k++) {
+        c += flag[k] & p->single[k];
+        if (flag[k] && !p->single[k] && !p->seen[p->group[k]]) {
+            p->seen[p->group[k]] = 1;
+            p->multi[touched++] = p->group[k];
+        }
+    }
+    for (j = 0; j < touched; j++)
+        p->seen[p->multi[j]] = 0;
+    return c + touched;
 }
 
 /* The distinct points among the flagged off-plane matches: the fewer of those in image 1 and in
    image 2. */
 static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t m)
 {
-    size_t k, c1 = 0, c2 = 0;
-    memset(d->seen1, 0, m);
-    memset(d->seen2, 0, m);
-    for (k = 0; k < m; k++)
-        if (flag[k]) {
-            c1 += !d->seen1[d->group1[k]];
-            c2 += !d->seen2[d->group2[k]];
-            d->seen1[d->group1[k]] = d->seen2[d->group2[k]] = 1;
-        }
+    const size_t c1 = distinct_in(&d->points1, flag, m), c2 = distinct_in(&d->points2, flag, m);
     return c1 < c2 ? c1 : c2;
 }
 
@@ -1015,10 +1088,10 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     memset(d, 0, sizeof *d);
     d->n = n;
     d->verdict = TVG__DG_PENDING;
-    d->plane = malloc(8 * n);
-    d->off = malloc(4 * n * sizeof *d->off);
+    d->plane = malloc(12 * n);
+    d->off = malloc(6 * n * sizeof *d->off);
     d->lines = malloc(4 * n * sizeof *d->lines);
-    d->keys = malloc(n * sizeof *d->keys);
+    d->keys = malloc(2 * n * sizeof *d->keys);
     d->soa = malloc(10 * (n + 4) * sizeof *d->soa);
     if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
         tvg__degensac_free(d);
@@ -1026,13 +1099,17 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     }
     d->support = d->plane + n;
     d->rival = d->plane + 2 * n;
-    d->seen1 = d->plane + 3 * n;
-    d->seen2 = d->plane + 4 * n;
+    d->points1.seen = d->plane + 3 * n;
+    d->points2.seen = d->plane + 4 * n;
     d->in = d->plane + 5 * n;
     d->cand = d->plane + 6 * n;
     d->trial = d->plane + 7 * n;
-    d->group1 = d->off + 2 * n;
-    d->group2 = d->off + 3 * n;
+    d->points1.single = d->plane + 8 * n;
+    d->points2.single = d->plane + 9 * n;
+    d->points1.group = d->off + 2 * n;
+    d->points2.group = d->off + 3 * n;
+    d->points1.multi = d->off + 4 * n;
+    d->points2.multi = d->off + 5 * n;
     d->d2 = d->lines + 3 * n;
     d->quad = d->soa + 4 * (n + 4);
     return TVG_OK;
@@ -1047,10 +1124,11 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->soa);
     d->keys = NULL;
     d->soa = d->quad = NULL;
-    d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
-    d->cand = d->trial = NULL;
-    d->off = d->group1 = d->group2 = NULL;
+    d->plane = d->support = d->rival = d->in = d->cand = d->trial = NULL;
+    d->off = NULL;
     d->lines = d->d2 = NULL;
+    memset(&d->points1, 0, sizeof d->points1);
+    memset(&d->points2, 0, sizeof d->points2);
 }
 
 static size_t count_flags(const unsigned char *f, size_t n)
@@ -1119,8 +1197,8 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
         return TVG_OK;
     m = d->n_off = off_plane(d, x1, x2, tq * tq);
     quad_fill(d, x1, x2, m, t * t);
-    group_points(d, x1, m, TVG__SAME_POINT * t, d->group1);
-    group_points(d, x2, m, TVG__SAME_POINT * t, d->group2);
+    group_points(d, x1, m, TVG__SAME_POINT * t, &d->points1);
+    group_points(d, x2, m, TVG__SAME_POINT * t, &d->points2);
     d->n_support = search_epipole(d, x1, x2, m, NULL, F, t * t, &rng, d->F, d->support);
     if (d->n_support < TVG__OFF_MIN || !left_epipole(d->F, d->e2)) {
         d->verdict = TVG__DG_NO_PARALLAX;

@@ -58,6 +58,15 @@ enum tvg__degensac_verdict {
     TVG__DG_AMBIGUOUS = 4    /* plane-dominated, and a rival epipole has comparable support */
 };
 
+/* Which off-plane matches share a point in one image (within TVG__SAME_POINT t), for counting
+   support in distinct points. */
+typedef struct tvg__dg_points {
+    size_t *group;         /* per off-plane match: the first off-plane match at its point */
+    unsigned char *single; /* per off-plane match: 1 when no other shares its point */
+    size_t *multi;         /* scratch of the counts: the groups seen */
+    unsigned char *seen;   /* per group: scratch of the counts, left clear */
+} tvg__dg_points;
+
 /* Scratch and findings of one analysis; tvg__degensac_init allocates the scratch for n points. */
 typedef struct tvg__degensac {
     size_t n;
@@ -70,11 +79,11 @@ typedef struct tvg__degensac {
        that the kernels load four points at a time instead of gathering them */
     double *soa;
     double *quad; /* 6 (n + 4): the off-plane matches' quadratic forms in the epipole (quad_fill) */
-    size_t *group1, *group2; /* per off-plane match: the first off-plane match at its point */
-    unsigned char *seen1, *seen2, *in; /* n flags each: scratch of the distinct counts */
-    unsigned char *cand, *trial;       /* n flags each: scratch of the search */
-    struct tvg__dg_key *keys;          /* n: scratch of the grouping */
-    int verdict;                       /* a tvg__degensac_verdict */
+    tvg__dg_points points1, points2; /* the off-plane matches' points in images 1 and 2 */
+    unsigned char *in;               /* n flags: scratch of the counts */
+    unsigned char *cand, *trial;     /* n flags each: scratch of the search */
+    struct tvg__dg_key *keys;        /* 2 n: scratch of the grouping */
+    int verdict;                     /* a tvg__degensac_verdict */
     size_t n_consensus, n_plane, n_off, n_support, n_rival;
     size_t n_cons_support; /* the consensus's F's off-plane support, counted as the others */
     double H[9];           /* the plane, normalised */
