@@ -559,6 +559,25 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
    gradient rows' c c^T): six numbers per match, written to d->quad (rows of stride n + 4, the
    off-diagonal ones doubled), and an epipole trial costs six products a match instead of the
    Sampson distance of [e]x H. */
+/* The single-precision copy of match k's form and the bound on the error of its value in single
+   precision (flag_epipole_avx2): for a unit e the six weights are at most 1, so the value v =
+   sum q_j w_j rounded through single precision (the q_j, the w_j, six products, five sums: 8
+   roundings of 2^-24 each at most) differs from the double value (6 roundings of 2^-53) by less
+   than 16 2^-24 sum |q_j|, plus a term for underflow; where |v| in single precision is not
+   above the bound its sign is taken from the double value, so the flags are the double path's.
+   Forms too large for single precision get an infinite bound (always the double value). */
+static void quadf_fill(tvg__degensac *d, size_t k)
+{
+    const size_t s = d->n + 4, sf = d->n + 8;
+    double sum = 0;
+    int j;
+    for (j = 0; j < 6; j++) {
+        sum += fabs(d->quad[(size_t)j * s + k]);
+        d->quadf[(size_t)j * sf + k] = (float)d->quad[(size_t)j * s + k];
+    }
+    d->quadf[6 * sf + k] = sum < 1e36 ? (float)(16 * 0x1p-24 * sum + 1e-44) : HUGE_VALF;
+}
+
 static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size_t m, double t2)
 {
     const size_t s = d->n + 4;
@@ -589,6 +608,7 @@ static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size
         d->quad[3 * s + k] = 2 * M[0][1];
         d->quad[4 * s + k] = 2 * M[0][2];
         d->quad[5 * s + k] = 2 * M[1][2];
+        quadf_fill(d, k);
     }
 }
 
@@ -845,36 +865,63 @@ static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, con
 }
 
 #if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static tvg__v4d load4(const double *p)
+/* Eight matches at a time in single precision (quadf_fill), the lanes within the bound of zero
+   decided by the double value (quad_below): the flags and counts of flag_epipole_sse2. */
+__attribute__((target("avx2"))) static __m256 load8(const float *p)
 {
-    tvg__v4d v;
-    memcpy(&v, p, sizeof v);
-    return v;
+    return _mm256_loadu_ps(p);
+}
+
+/* quad_below compiled for AVX2 (no FMA: the same value): called between AVX instructions, the
+   SSE2 copy paid the transition between the two encodings (the flag pass took 20 % longer). */
+__attribute__((target("avx2"))) static int quad_below_avx2(const tvg__degensac *d,
+                                                           const double w[6], size_t k)
+{
+    const size_t s = d->n + 4;
+    const double *q = d->quad + k;
+    return q[0] * w[0] + q[s] * w[1] + q[2 * s] * w[2] + q[3 * s] * w[3] + q[4 * s] * w[4] +
+               q[5 * s] * w[5] <
+           0;
 }
 
 __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degensac *d, size_t m,
                                                                 const double w[6], size_t beat,
                                                                 unsigned char *in)
 {
-    const size_t s = d->n + 4;
-    const double *q0 = d->quad, *q1 = q0 + s, *q2 = q1 + s, *q3 = q2 + s, *q4 = q3 + s,
-                 *q5 = q4 + s;
-    const tvg__v4d w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]},
-                   w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]},
-                   w4 = {w[4], w[4], w[4], w[4]}, w5 = {w[5], w[5], w[5], w[5]};
-    const tvg__v4d zero = {0, 0, 0, 0};
+    const size_t sf = d->n + 8;
+    const float *q0 = d->quadf, *q1 = q0 + sf, *q2 = q1 + sf, *q3 = q2 + sf, *q4 = q3 + sf,
+                *q5 = q4 + sf, *bound = q5 + sf;
+    const __m256 w0 = _mm256_set1_ps((float)w[0]), w1 = _mm256_set1_ps((float)w[1]),
+                 w2 = _mm256_set1_ps((float)w[2]), w3 = _mm256_set1_ps((float)w[3]),
+                 w4 = _mm256_set1_ps((float)w[4]), w5 = _mm256_set1_ps((float)w[5]);
+    const __m256 zero = _mm256_setzero_ps(), sign = _mm256_set1_ps(-0.0f);
     size_t k = 0, count = 0;
-    for (; k + 4 <= m; k += 4) {
-        int bits;
+    for (; k + 8 <= m; k += 8) {
+        __m256 v;
+        int bits, near;
+        uint32_t lo, hi;
         if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
             return count;
-        bits = _mm256_movemask_pd((__m256d)(load4(q0 + k) * w0 + load4(q1 + k) * w1 +
-                                                load4(q2 + k) * w2 + load4(q3 + k) * w3 +
-                                                load4(q4 + k) * w4 + load4(q5 + k) * w5 <
-                                            zero));
-        const uint32_t bytes = tvg__spread4(bits);
-        memcpy(in + k, &bytes, 4);
-        count += BITS4[bits];
+        v = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(load8(q0 + k), w0),
+                                                      _mm256_mul_ps(load8(q1 + k), w1)),
+                                        _mm256_add_ps(_mm256_mul_ps(load8(q2 + k), w2),
+                                                      _mm256_mul_ps(load8(q3 + k), w3))),
+                          _mm256_add_ps(_mm256_mul_ps(load8(q4 + k), w4),
+                                        _mm256_mul_ps(load8(q5 + k), w5)));
+        bits = _mm256_movemask_ps(_mm256_cmp_ps(v, zero, _CMP_LT_OQ));
+        near = _mm256_movemask_ps(
+            _mm256_cmp_ps(_mm256_andnot_ps(sign, v), load8(bound + k), _CMP_NGT_UQ));
+        if (near) {
+            int j;
+            for (j = 0; j < 8; j++)
+                if (near >> j & 1)
+                    bits = (bits & ~(1 << j)) | quad_below_avx2(d, w, k + (size_t)j) << j;
+        }
+        lo = tvg__spread4(bits & 15);
+        hi = tvg__spread4(bits >> 4);
+        memcpy(in + k, &lo, 4);
+        memcpy(in + k + 4, &hi, 4);
+        count += (size_t)BITS4[bits & 15] + BITS4[bits >> 4];
     }
     return count + flag_epipole_sse2(d, k, m, w, beat > count ? beat - count : 0, in);
 }
@@ -1093,7 +1140,8 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     d->lines = malloc(4 * n * sizeof *d->lines);
     d->keys = malloc(2 * n * sizeof *d->keys);
     d->soa = malloc(10 * (n + 4) * sizeof *d->soa);
-    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
+    d->quadf = malloc(7 * (n + 8) * sizeof *d->quadf);
+    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa || !d->quadf) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
     }
@@ -1122,6 +1170,8 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->lines);
     free(d->keys);
     free(d->soa);
+    free(d->quadf);
+    d->quadf = NULL;
     d->keys = NULL;
     d->soa = d->quad = NULL;
     d->plane = d->support = d->rival = d->in = d->cand = d->trial = NULL;

@@ -79,6 +79,7 @@ typedef struct tvg__degensac {
        that the kernels load four points at a time instead of gathering them */
     double *soa;
     double *quad; /* 6 (n + 4): the off-plane matches' quadratic forms in the epipole (quad_fill) */
+    float *quadf; /* 7 (n + 8): the same in single precision, and their error bounds */
     tvg__dg_points points1, points2; /* the off-plane matches' points in images 1 and 2 */
     unsigned char *in;               /* n flags: scratch of the counts */
     unsigned char *cand, *trial;     /* n flags each: scratch of the search */
