@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "consensus.h"
+#include "keysort.h"
 #include "simd.h"
 #include "tvg.h"
 
@@ -152,58 +153,27 @@ static void sprt_update_delta(tvg__consensus *c, double ratio)
    ones, increasing caller index, so that the ranks do not depend on the seed. A stable LSD radix
    sort, byte by byte, of keys whose unsigned order is the decreasing order of the qualities,
    starting from the caller's order (glibc's qsort of the same took a third of a call's time at
-   1000 matches). */
-typedef struct ranked {
-    uint64_t key;
-    size_t point;
-} ranked;
-
-/* The unsigned order of the result is the decreasing order of q (-0 and +0 alike). */
+   1000 matches). The unsigned order of descending_key is the decreasing order of q. */
 static uint64_t descending_key(double q)
 {
-    uint64_t u;
-    q += 0.0;
-    memcpy(&u, &q, sizeof u);
-    u = (u >> 63) ? ~u : u | 0x8000000000000000ULL;
-    return ~u;
-}
-
-static void radix_sort(ranked *a, ranked *tmp, size_t n)
-{
-    int shift;
-    for (shift = 0; shift < 64; shift += 8) {
-        size_t count[256] = {0}, i, sum = 0;
-        int b;
-        for (i = 0; i < n; i++)
-            count[(a[i].key >> shift) & 255]++;
-        if (count[(a[0].key >> shift) & 255] == n)
-            continue; /* every key has this byte: the pass would not move anything */
-        for (b = 0; b < 256; b++) {
-            const size_t c = count[b];
-            count[b] = sum;
-            sum += c;
-        }
-        for (i = 0; i < n; i++)
-            tmp[count[(a[i].key >> shift) & 255]++] = a[i];
-        memcpy(a, tmp, n * sizeof *a);
-    }
+    return ~tvg__ascending_key(q);
 }
 
 static int prosac_init(tvg__consensus *c, const double *quality)
 {
     const int m = c->model->sample_size;
-    ranked *r = malloc(2 * c->n * sizeof *r);
+    tvg__keyed *r = malloc(2 * c->n * sizeof *r);
     size_t i;
     int k;
     if (!r)
         return TVG_ENOMEM;
     for (i = 0; i < c->n; i++) {
         r[c->order[i]].key = descending_key(quality[c->order[i]]);
-        r[c->order[i]].point = i;
+        r[c->order[i]].index = i;
     }
-    radix_sort(r, r + c->n, c->n);
+    tvg__radix_sort(r, r + c->n, c->n);
     for (i = 0; i < c->n; i++)
-        c->rank[i] = r[i].point;
+        c->rank[i] = r[i].index;
     free(r);
     c->prosac_n = (size_t)m < c->n ? (size_t)m : c->n;
     c->prosac_tn = (double)c->max_trials;
@@ -278,11 +248,12 @@ static size_t random_support(size_t n, int m, double beta)
 }
 
 /* ---- state ---------------------------------------------------------------------------------- */
-/* The points in a random order (Fisher-Yates, from the seed) into q1, q2, which become c->p1 and
-   c->p2: the SPRT assumes that whether a point fits a model is independent of its place, and
-   matches come ordered (by position, scale or strength), so that a model good in one region
-   would otherwise meet its outliers in a run. c->order[k] is the caller's index of point k. */
-static void permute(tvg__consensus *c, const double *p1, const double *p2, double *q1, double *q2)
+/* The points' random order (Fisher-Yates, from the seed): the SPRT assumes that whether a point
+   fits a model is independent of its place, and matches come ordered (by position, scale or
+   strength), so that a model good in one region would otherwise meet its outliers in a run.
+   c->order[k] is the caller's index of point k; the pixels are read through it (a permuted copy
+   of them was a sixth of the memory a call touches, each page a fault on aloe's 8801 matches). */
+static void permute(tvg__consensus *c)
 {
     size_t i;
     for (i = 0; i < c->n; i++)
@@ -292,12 +263,6 @@ static void permute(tvg__consensus *c, const double *p1, const double *p2, doubl
         c->order[i] = c->order[j];
         c->order[j] = t;
     }
-    for (i = 0; i < c->n; i++) {
-        memcpy(q1 + 2 * i, p1 + 2 * c->order[i], 2 * sizeof *q1);
-        memcpy(q2 + 2 * i, p2 + 2 * c->order[i], 2 * sizeof *q2);
-    }
-    c->p1 = q1;
-    c->p2 = q2;
 }
 
 static int state_init(tvg__consensus *c, const tvg__model *model, const void *model_ctx,
@@ -308,7 +273,7 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     uint64_t seed = o->seed;
     size_t i;
     memset(c, 0, sizeof *c);
-    c->x1 = malloc(12 * n * sizeof *c->x1 + n * sizeof *c->d2);
+    c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
     c->mask = malloc(3 * n);
     c->order = malloc(n * sizeof *c->order);
     c->rank = o->quality ? malloc(n * sizeof *c->rank) : NULL;
@@ -326,10 +291,13 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     c->f0 = f0;
     for (i = 0; i < 4; i++)
         c->rng[i] = splitmix(&seed);
-    permute(c, p1, p2, c->x1 + 9 * n, c->x1 + 11 * n);
-    for (i = 0; i < 2 * n; i++) {
-        c->x1[i] = c->p1[i] * s;
-        c->x2[i] = c->p2[i] * s;
+    permute(c);
+    c->p1 = p1;
+    c->p2 = p2;
+    for (i = 0; i < n; i++) {
+        const size_t j = c->order[i];
+        c->x1[2 * i] = p1[2 * j] * s, c->x1[2 * i + 1] = p1[2 * j + 1] * s;
+        c->x2[2 * i] = p2[2 * j] * s, c->x2[2 * i + 1] = p2[2 * j + 1] * s;
     }
     for (i = 0; i < n; i++) {
         mx += c->x1[2 * i];
@@ -368,8 +336,8 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
     size_t i, k = 0;
     for (i = 0; i < c->n; i++)
         if (mask[i]) {
-            memcpy(c->g1 + 2 * k, c->p1 + 2 * i, 2 * sizeof *c->g1);
-            memcpy(c->g2 + 2 * k, c->p2 + 2 * i, 2 * sizeof *c->g2);
+            memcpy(c->g1 + 2 * k, c->p1 + 2 * c->order[i], 2 * sizeof *c->g1);
+            memcpy(c->g2 + 2 * k, c->p2 + 2 * c->order[i], 2 * sizeof *c->g2);
             k++;
         }
     return k;

@@ -6,8 +6,9 @@
 
    What the engine expects of a model, and what changed in 0.2 (a model written against 0.1
    keeps working; its results change as the engine's do):
-   - The engine keeps the points in a random order of its own (from the seed): c->p1, c->p2,
-     c->x1, c->x2 and every mask are in that order, the caller's mask is put back at the end.
+   - The engine keeps the points in a random order of its own (from the seed): c->x1, c->x2
+     and every mask are in that order (c->order[k] is the caller's index of point k; c->p1,
+     c->p2 are the caller's arrays), the caller's mask is put back at the end.
      A model must not assume the caller's order (tvg__consensus_gather is the way to the pixels).
    - fit (local optimisation) gets, in mask, the points within the INLIER threshold of the model
      it starts from (0.1: within the scoring threshold), and in m that model (0.1: garbage). The
@@ -81,7 +82,7 @@ typedef struct tvg__model {
 struct tvg__consensus {
     const tvg__model *model;
     const void *model_ctx; /* the model's own parameters (refit options) */
-    const double *p1, *p2; /* the caller's points, pixels, in the engine's random order */
+    const double *p1, *p2; /* the caller's points, pixels, in the caller's order (order[]) */
     size_t *order;         /* order[k]: the caller's index of point k */
     size_t n;
     double f0;                /* x = p / f0 */

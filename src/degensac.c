@@ -12,6 +12,7 @@
 
 #include "degensac.h"
 #include "fquick.h"
+#include "keysort.h"
 #include "linalg.h"
 #include "sampson_f.h"
 #include "seven_point.h"
@@ -613,47 +614,6 @@ static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size
 }
 
 /* ---- distinct points ------------------------------------------------------------------------ */
-struct tvg__dg_key {
-    uint64_t key; /* the order of x as an unsigned integer (order_key) */
-    size_t k;
-};
-
-/* An unsigned integer in the order of the double v (not NaN; -0 as +0). */
-static uint64_t order_key(double v)
-{
-    uint64_t u;
-    v += 0.0;
-    memcpy(&u, &v, sizeof u);
-    return u >> 63 ? ~u : u | (1ULL << 63);
-}
-
-/* keys[0..m) sorted by (key, k), stably by bytes from the lowest (the input is in the order of k,
-   so ties stay in it): the order of a comparison sort by x and then k, which glibc's qsort took a
-   twentieth of aloe's analysis to find. tmp: m more entries. */
-static void sort_keys(struct tvg__dg_key *keys, struct tvg__dg_key *tmp, size_t m)
-{
-    struct tvg__dg_key *src = keys, *dst = tmp, *t;
-    int shift;
-    for (shift = 0; shift < 64; shift += 8) {
-        size_t count[256] = {0}, i, sum = 0;
-        int b;
-        for (i = 0; i < m; i++)
-            count[(src[i].key >> shift) & 255]++;
-        if (m > 0 && count[(src[0].key >> shift) & 255] == m)
-            continue; /* one byte value: the pass would keep the order */
-        for (b = 0; b < 256; b++) {
-            const size_t c = count[b];
-            count[b] = sum;
-            sum += c;
-        }
-        for (i = 0; i < m; i++)
-            dst[count[(src[i].key >> shift) & 255]++] = src[i];
-        t = src, src = dst, dst = t;
-    }
-    if (src != keys)
-        memcpy(keys, src, m * sizeof *keys);
-}
-
 /* group[k]: the lowest off-plane index whose point (of x, image 1 or 2) is within `tol` of
    match k's in both coordinates, found over a sort by x (chains of near points join). Then p's
    single[k] says whether match k's group has no other member, for distinct; its seen flags are
@@ -662,19 +622,19 @@ static void group_points(tvg__degensac *d, const double *x, size_t m, double tol
 {
     size_t a, b, *group = p->group;
     for (a = 0; a < m; a++) {
-        d->keys[a].key = order_key(x[2 * d->off[a]]);
-        d->keys[a].k = a;
+        d->keys[a].key = tvg__ascending_key(x[2 * d->off[a]]);
+        d->keys[a].index = a;
         group[a] = a;
     }
-    sort_keys(d->keys, d->keys + d->n, m);
+    tvg__radix_sort(d->keys, d->keys + d->n, m); /* by x, ties in index order */
     for (a = 0; a < m; a++) {
-        const double *pa = x + 2 * d->off[d->keys[a].k];
+        const double *pa = x + 2 * d->off[d->keys[a].index];
         for (b = a + 1; b < m; b++) {
-            const double *pb = x + 2 * d->off[d->keys[b].k];
+            const double *pb = x + 2 * d->off[d->keys[b].index];
             if (!(pb[0] - pa[0] <= tol))
                 break;
             if (fabs(pb[1] - pa[1]) <= tol) {
-                size_t *ga = &group[d->keys[a].k], *gb = &group[d->keys[b].k];
+                size_t *ga = &group[d->keys[a].index], *gb = &group[d->keys[b].index];
                 const size_t g = *ga < *gb ? *ga : *gb;
                 *ga = *gb = g;
             }

@@ -83,7 +83,7 @@ typedef struct tvg__degensac {
     tvg__dg_points points1, points2; /* the off-plane matches' points in images 1 and 2 */
     unsigned char *in;               /* n flags: scratch of the counts */
     unsigned char *cand, *trial;     /* n flags each: scratch of the search */
-    struct tvg__dg_key *keys;        /* 2 n: scratch of the grouping */
+    struct tvg__keyed *keys;         /* 2 n: scratch of the grouping */
     int verdict;                     /* a tvg__degensac_verdict */
     size_t n_consensus, n_plane, n_off, n_support, n_rival;
     size_t n_cons_support; /* the consensus's F's off-plane support, counted as the others */
