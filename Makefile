@@ -158,11 +158,12 @@ deps: ## install the Debian packages the project needs that are missing (apt-get
 include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
 
 # ---- aggregates ---------------------------------------------------------------------------------
-check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) ## quick loop: the Check suites, the LAPACK-failure, root-finder-limit and export checks (installs nothing)
+check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) ## quick loop: the Check suites, the LAPACK-failure, root-finder-limit, export and AVX-transition checks (installs nothing)
 	$(RUN) $(TEST_BIN)
 	$(RUN) $(LAPACK_FAIL_BIN)
 	$(RUN) $(ROOTS_FAIL_BIN)
 	bash tests/check_exports.sh $(SHARED)
+	bash tests/check_avx_transitions.sh $(OBJ)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
 test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, simd-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)

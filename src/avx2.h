@@ -3,7 +3,13 @@
    -DTVG_NO_AVX2) and whether this processor runs them. The one test for every file that has such
    a variant; each variant is compiled between #include "avx2_begin.h" and #include "avx2_end.h"
    (a target pragma) or carries __attribute__((target("avx2"))), and is called only where
-   tvg__avx2_runs(). */
+   tvg__avx2_runs().
+
+   AVX2 code that calls or jumps to code compiled without AVX (an SSE2 tail, a plain helper)
+   clears the upper halves of the vector registers first (_mm256_zeroupper; TVG__LEAVE_AVX in
+   the kernel headers): GCC 12 inserts no vzeroupper before calls within a file, and the SSE
+   instructions that follow 256-bit ones with dirty upper halves are slow (on aloe's robust F
+   three such tails cost 5 % of the run). tests/check_avx_transitions.sh finds any that remain. */
 #ifndef TVG_AVX2_H
 #define TVG_AVX2_H
 

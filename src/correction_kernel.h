@@ -287,6 +287,7 @@ static void KFN(write_group)(const tvg__correction *c, const KFN(group) * g, dou
         for (l = 0; l < g->count; l++) {
             lane_out out;
             KFN(lane_result)(c, g, l, &out);
+            TVG__LEAVE_AVX(); /* write_point is compiled without AVX */
             write_point(c, g->first + (size_t)l, &out, q1, q2, sq_err, point_status, stats);
         }
         return;

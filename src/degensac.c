@@ -138,6 +138,7 @@ __attribute__((target("avx2"))) static void sampson_all_avx2(const double *F, co
         const tvg__v4d d = tvg__sampson_f4(F, x, y, u, v);
         memcpy(d2 + i, &d, sizeof d);
     }
+    _mm256_zeroupper();
     sampson_all_sse2(F, x1 + 2 * i, x2 + 2 * i, n - i, d2 + i);
 }
 #endif
@@ -343,6 +344,7 @@ plane_count_avx2(const tvg__degensac *d, const double H[9], double tp2, size_t m
         ok = (tvg__v4m)((y2 > zero) | (y2 < zero)) & (tvg__v4m)(du * du + dv * dv < t);
         count += BITS4[_mm256_movemask_pd((__m256d)ok)];
     }
+    _mm256_zeroupper();
     return plane_count_plain(d, H, tp2, k, m, count, beat);
 }
 #endif
@@ -760,6 +762,7 @@ __attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degens
         memcpy(in + k, &bytes, 4);
         count += BITS4[bits];
     }
+    _mm256_zeroupper();
     return count + flag_within_sse2(d, k, m, F, t2, beat > count ? beat - count : 0, in);
 }
 #endif
@@ -883,6 +886,7 @@ __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degen
         memcpy(in + k + 4, &hi, 4);
         count += (size_t)BITS4[bits & 15] + BITS4[bits >> 4];
     }
+    _mm256_zeroupper();
     return count + flag_epipole_sse2(d, k, m, w, beat > count ? beat - count : 0, in);
 }
 #endif

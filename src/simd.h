@@ -80,4 +80,8 @@ typedef int tvg__mask;
 #  define TVG__BLEND(m, a, b) ((m) ? (a) : (b))
 #endif
 
+/* Where vector code calls a function compiled without AVX: nothing for these lanes (src/simd_avx2.h
+   clears the upper halves of the registers there, see src/avx2.h). */
+#define TVG__LEAVE_AVX() ((void)0)
+
 #endif /* TVG_SIMD_H */

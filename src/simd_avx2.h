@@ -42,3 +42,5 @@ typedef long long tvg__mask4 __attribute__((vector_size(32)));
 #define TVG__GATHER(p, a, k)                                                                       \
   ((tvg__vec4){(p)[2 * (a)[0] + (k)], (p)[2 * (a)[1] + (k)], (p)[2 * (a)[2] + (k)],                \
                (p)[2 * (a)[3] + (k)]})
+#undef TVG__LEAVE_AVX
+#define TVG__LEAVE_AVX() _mm256_zeroupper()
