@@ -20,10 +20,6 @@
 #include "small.h"
 #include "tvg.h"
 
-#if TVG__AVX2_BUILD
-#  include <immintrin.h>
-#endif
-
 /* A model has at least this many inliers: twice a minimal sample, as for the homography. */
 #define MIN_SUPPORT 14
 /* Two points of a sample closer than this (squared, relative to the points' mean squared spread)
@@ -78,135 +74,21 @@ static void residuals(const double *F, const double *x1, const double *x2, size_
 
 /* ---- fused scoring (tvg__model.score_block): the Sampson distance and msac's sums together ---- */
 #if TVG__LANES == 2
-/* One pair of points into the block's sums as msac forms them from residuals (src/consensus.c):
-   the points alternately in lanes 0 and 1, a point within ts2 at its distance, else at ts2. */
-TVG__INLINE void add_pair(tvg__vec d, double ts2, tvg__vec *cost, tvg__vec *in)
-{
-    const tvg__vec vts2 = TVG__VDUP(ts2);
-    const tvg__mask within = TVG__NOT(TVG__NOT_GT(vts2, d));
-    *cost += TVG__SELECT(within, d) + TVG__SELECT(TVG__NOT(within), vts2);
-    *in += TVG__SELECT(within, TVG__VDUP(1.0));
-}
+/* An odd last point's distance is the scalar one, as tvg__sampson_f_all gives it. */
+#  define KDIST(F, x, y, u, v) tvg__sampson_f2(F, x, y, u, v)
+#  define KDIST_LAST(F, a, b) tvg__vset(tvg__sampson_f(F, a, b), HUGE_VAL)
+#  include "score_block_kernel.h"
+#  undef KDIST_LAST
+#  undef KDIST
 
-static unsigned char flags_of(double d, double ts2, double t2)
-{
-    return (unsigned char)((d < ts2) | (d < t2) << 1);
-}
-
-/* Points k0 to len - 1 of a block two at a time; an odd last point's partner is +inf, as msac
-   pads it, and its distance the scalar one, as tvg__sampson_f_all gives it. */
-static void score_pairs(const double *F, const double *x1, const double *x2, size_t k0, size_t len,
-                        double ts2, double t2, unsigned char *mask, tvg__vec *cost, tvg__vec *in)
-{
-    size_t k;
-    for (k = k0; k < len; k += 2) {
-        const double *a = x1 + 2 * k, *b = x2 + 2 * k;
-        const tvg__vec d = k + 1 < len
-                               ? tvg__sampson_f2(F, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]),
-                                                 tvg__vset(b[0], b[2]), tvg__vset(b[1], b[3]))
-                               : tvg__vset(tvg__sampson_f(F, a, b), HUGE_VAL);
-        add_pair(d, ts2, cost, in);
-        if (mask) {
-            mask[k] = flags_of(TVG__LANE(d, 0), ts2, t2);
-            if (k + 1 < len)
-                mask[k + 1] = flags_of(TVG__LANE(d, 1), ts2, t2);
-        }
-    }
-}
-
-static void block_result(tvg__vec cost, tvg__vec in, size_t len, double ts2, double *block_cost,
-                         size_t *count)
-{
-    *count = (size_t)(TVG__LANE(in, 0) + TVG__LANE(in, 1));
-    *block_cost = TVG__LANE(cost, 0) + TVG__LANE(cost, 1) - (double)(len % 2) * ts2;
-}
-
-static void score_block_sse2(const double *F, const double *x1, const double *x2, size_t len,
-                             size_t block, double ts2, double t2, unsigned char *mask, double *cost,
-                             size_t *count)
-{
-    size_t i, b;
-    for (i = 0, b = 0; i < len; i += block, b++) {
-        const size_t m = len - i < block ? len - i : block;
-        tvg__vec c = TVG__VDUP(0.0), in = TVG__VDUP(0.0);
-        score_pairs(F, x1 + 2 * i, x2 + 2 * i, 0, m, ts2, t2, mask ? mask + i : NULL, &c, &in);
-        block_result(c, in, m, ts2, cost + b, count + b);
-    }
-}
-
-/* Four points at a time with AVX2: the four lanes' costs are added to the two-lane sums as two
-   pairs in order, the same sums. */
+/* Four points at a time with AVX2 where the compiler can target it, the same sums. */
 #  if TVG__AVX2_BUILD
-/* Points k to k + 3 of interleaved p as x and y lanes in order. */
-__attribute__((target("avx2"))) static inline void load4(const double *p, tvg__v4d *x, tvg__v4d *y)
-{
-    const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p)),
-                                           _mm_loadu_pd(p + 4), 1);
-    const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2)),
-                                           _mm_loadu_pd(p + 6), 1);
-    *x = (tvg__v4d)_mm256_unpacklo_pd(a, b);
-    *y = (tvg__v4d)_mm256_unpackhi_pd(a, b);
-}
-
-__attribute__((target("avx2"))) static void score_one_avx2(const double *F, const double *x1,
-                                                           const double *x2, size_t len, double ts2,
-                                                           double t2, unsigned char *mask,
-                                                           double *cost, size_t *count)
-{
-    const __m256d vts2 = _mm256_set1_pd(ts2), vt2 = _mm256_set1_pd(t2), one = _mm256_set1_pd(1.0);
-    __m128d sum_cost = _mm_setzero_pd(), sum_in = _mm_setzero_pd();
-    tvg__vec c2, in2;
-    size_t k;
-    for (k = 0; k + 4 <= len; k += 4) {
-        tvg__v4d x, y, u, v;
-        __m256d d, within, c, ones;
-        load4(x1 + 2 * k, &x, &y);
-        load4(x2 + 2 * k, &u, &v);
-        d = (__m256d)tvg__sampson_f4(F, x, y, u, v);
-        within = _mm256_cmp_pd(d, vts2, _CMP_LT_OQ);
-        c = _mm256_blendv_pd(vts2, d, within);
-        ones = _mm256_and_pd(within, one);
-        sum_cost = _mm_add_pd(sum_cost, _mm256_castpd256_pd128(c));
-        sum_cost = _mm_add_pd(sum_cost, _mm256_extractf128_pd(c, 1));
-        sum_in = _mm_add_pd(sum_in, _mm256_castpd256_pd128(ones));
-        sum_in = _mm_add_pd(sum_in, _mm256_extractf128_pd(ones, 1));
-        if (mask) {
-            const int s = _mm256_movemask_pd(within);
-            const int t = _mm256_movemask_pd(_mm256_cmp_pd(d, vt2, _CMP_LT_OQ));
-            const uint32_t bytes = tvg__spread4(s) | tvg__spread4(t) << 1;
-            memcpy(mask + k, &bytes, 4);
-        }
-    }
-    memcpy(&c2, &sum_cost, sizeof c2);
-    memcpy(&in2, &sum_in, sizeof in2);
-    if (k < len)
-        score_pairs(F, x1, x2, k, len, ts2, t2, mask, &c2, &in2);
-    block_result(c2, in2, len, ts2, cost, count);
-}
-
-__attribute__((target("avx2"))) static void
-score_block_avx2(const double *F, const double *x1, const double *x2, size_t len, size_t block,
-                 double ts2, double t2, unsigned char *mask, double *cost, size_t *count)
-{
-    size_t i, b;
-    for (i = 0, b = 0; i < len; i += block, b++)
-        score_one_avx2(F, x1 + 2 * i, x2 + 2 * i, len - i < block ? len - i : block, ts2, t2,
-                       mask ? mask + i : NULL, cost + b, count + b);
-}
+#    include "avx2_begin.h"
+#    define KDIST(F, x, y, u, v) tvg__sampson_f4(F, x, y, u, v)
+#    include "score_block_kernel.h"
+#    undef KDIST
+#    include "avx2_end.h"
 #  endif
-
-static void score_block(const double *F, const double *x1, const double *x2, size_t len,
-                        size_t block, double ts2, double t2, unsigned char *mask, double *cost,
-                        size_t *count)
-{
-#  if TVG__AVX2_BUILD
-    if (tvg__avx2_runs()) {
-        score_block_avx2(F, x1, x2, len, block, ts2, t2, mask, cost, count);
-        return;
-    }
-#  endif
-    score_block_sse2(F, x1, x2, len, block, ts2, t2, mask, cost, count);
-}
 #  define SCORE_BLOCK score_block
 #else
 #  define SCORE_BLOCK NULL /* one lane: msac's residuals path */

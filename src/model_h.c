@@ -359,69 +359,23 @@ static int refit(const tvg__consensus *c, const unsigned char *mask, double *H, 
 /* (two lanes or more: one lane keeps msac's residuals path) */
 #if TVG__LANES == 2
 
-/* The running sums of a block (tvg__model.score_block): the costs and the counts of the points
-   alternately in lanes 0 and 1, as msac forms them from residuals. */
-typedef tvg__vec tvg__vec2; /* the name of two lanes where AVX2 renames tvg__vec */
-typedef struct block_sums {
-    tvg__vec2 cost, in;
-} block_sums;
-
-TVG__INLINE void add_pair(tvg__vec d, double ts2, block_sums *b)
+/* A block's odd last point: its distance in lane 0, as residuals_sse2 gives it, +inf in lane 1. */
+TVG__INLINE tvg__vec sampson_last(const double *h, const double *a, const double *b)
 {
-    const tvg__vec vts2 = TVG__VDUP(ts2);
-    const tvg__mask in = TVG__LT(d, vts2);
-    b->cost += TVG__SELECT(in, d) + TVG__SELECT(TVG__NOT(in), vts2);
-    b->in += TVG__SELECT(in, TVG__VDUP(1.0));
+    tvg__vec d = sampson_sse2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(b[0]),
+                              TVG__VDUP(b[1]));
+    TVG__LANE(d, 1) = HUGE_VAL;
+    return d;
 }
 
-/* Points k0 to len - 1 of the block two at a time into b; an odd last point's partner is +inf,
-   as msac pads it. */
-TVG__INLINE void score_pairs(const double *h, const double *x1, const double *x2, size_t k0,
-                             size_t len, double ts2, double t2, unsigned char *mask, block_sums *b)
-{
-    size_t k;
-    for (k = k0; k < len; k += 2) {
-        const double *a = x1 + 2 * k, *c = x2 + 2 * k;
-        tvg__vec d;
-        if (k + 1 < len)
-            d = sampson_sse2(h, tvg__vset(a[0], a[2]), tvg__vset(a[1], a[3]), tvg__vset(c[0], c[2]),
-                             tvg__vset(c[1], c[3]));
-        else {
-            d = sampson_sse2(h, TVG__VDUP(a[0]), TVG__VDUP(a[1]), TVG__VDUP(c[0]), TVG__VDUP(c[1]));
-            TVG__LANE(d, 1) = HUGE_VAL;
-        }
-        add_pair(d, ts2, b);
-        if (mask) {
-            mask[k] = (unsigned char)((TVG__LANE(d, 0) < ts2) | (TVG__LANE(d, 0) < t2) << 1);
-            if (k + 1 < len)
-                mask[k + 1] = (unsigned char)((TVG__LANE(d, 1) < ts2) | (TVG__LANE(d, 1) < t2)
-                                                                            << 1);
-        }
-    }
-}
+#  define KDIST(h, x, y, u, v) sampson_sse2(h, x, y, u, v)
+#  define KDIST_LAST(h, a, b) sampson_last(h, a, b)
+#  include "score_block_kernel.h"
+#  undef KDIST_LAST
+#  undef KDIST
 
-static void block_result(const block_sums *b, size_t len, double ts2, double *cost, size_t *count)
-{
-    *count = (size_t)(TVG__LANE(b->in, 0) + TVG__LANE(b->in, 1));
-    *cost = TVG__LANE(b->cost, 0) + TVG__LANE(b->cost, 1) - (double)(len % 2) * ts2;
-}
-
-static void score_block_sse2(const double *h, const double *x1, const double *x2, size_t len,
-                             size_t block, double ts2, double t2, unsigned char *mask, double *cost,
-                             size_t *count)
-{
-    size_t i, b;
-    for (i = 0, b = 0; i < len; i += block, b++) {
-        const size_t m = len - i < block ? len - i : block;
-        block_sums s = {TVG__VDUP(0.0), TVG__VDUP(0.0)};
-        score_pairs(h, x1 + 2 * i, x2 + 2 * i, 0, m, ts2, t2, mask ? mask + i : NULL, &s);
-        block_result(&s, m, ts2, cost + b, count + b);
-    }
-}
-
-/* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per block when the processor
-   and the system support it: four points at a time, the same results (the four lanes' costs are
-   added to the two-lane sums in the SSE2 order). */
+/* AVX2 where the compiler can target it (GCC, Clang on x86), chosen per call when the processor
+   and the system support it: four points at a time, the same results. */
 #  if TVG__AVX2_BUILD
 #    include "avx2_begin.h"
 #    define KNOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((a), (b), _CMP_NGT_UQ))
@@ -429,17 +383,9 @@ static void score_block_sse2(const double *h, const double *x1, const double *x2
 #    include "model_h_sampson.h"
 #    undef KFN
 #    undef KNOT_GT
-
-/* Points k to k + 3 of interleaved p as x and y lanes in order. */
-TVG__INLINE void load4(const double *p, tvg__vec *x, tvg__vec *y)
-{
-    const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p)),
-                                           _mm_loadu_pd(p + 4), 1);
-    const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2)),
-                                           _mm_loadu_pd(p + 6), 1);
-    *x = (tvg__vec)_mm256_unpacklo_pd(a, b);
-    *y = (tvg__vec)_mm256_unpackhi_pd(a, b);
-}
+#    define KDIST(h, x, y, u, v) sampson_avx2(h, x, y, u, v)
+#    include "score_block_kernel.h"
+#    undef KDIST
 
 static void residuals_avx2(const double *h, const double *x1, const double *x2, size_t n,
                            double *d2)
@@ -454,52 +400,6 @@ static void residuals_avx2(const double *h, const double *x1, const double *x2, 
     if (k < n)
         residuals_sse2(h, x1 + 2 * k, x2 + 2 * k, n - k, d2 + k);
 }
-
-/* One block of len points. */
-TVG__INLINE void score_one_avx2(const double *h, const double *x1, const double *x2, size_t len,
-                                double ts2, double t2, unsigned char *mask, double *cost,
-                                size_t *count)
-{
-    const tvg__vec vts2 = TVG__VDUP(ts2), vt2 = TVG__VDUP(t2);
-    __m128d sum_cost = _mm_setzero_pd(), sum_in = _mm_setzero_pd();
-    block_sums b;
-    size_t k;
-    for (k = 0; k + 4 <= len; k += 4) {
-        tvg__vec x, y, u, v, d, c, one;
-        tvg__mask in;
-        load4(x1 + 2 * k, &x, &y);
-        load4(x2 + 2 * k, &u, &v);
-        d = sampson_avx2(h, x, y, u, v);
-        in = TVG__LT(d, vts2);
-        c = TVG__BLEND(in, d, vts2);
-        one = TVG__SELECT(in, TVG__VDUP(1.0));
-        sum_cost = _mm_add_pd(sum_cost, _mm256_castpd256_pd128((__m256d)c));
-        sum_cost = _mm_add_pd(sum_cost, _mm256_extractf128_pd((__m256d)c, 1));
-        sum_in = _mm_add_pd(sum_in, _mm256_castpd256_pd128((__m256d)one));
-        sum_in = _mm_add_pd(sum_in, _mm256_extractf128_pd((__m256d)one, 1));
-        if (mask) {
-            const int s = _mm256_movemask_pd((__m256d)in);
-            const int t = _mm256_movemask_pd((__m256d)TVG__LT(d, vt2));
-            const uint32_t bytes = tvg__spread4(s) | tvg__spread4(t) << 1;
-            memcpy(mask + k, &bytes, 4);
-        }
-    }
-    b.cost = (tvg__vec2)sum_cost;
-    b.in = (tvg__vec2)sum_in;
-    if (k < len)
-        score_pairs(h, x1, x2, k, len, ts2, t2, mask, &b);
-    block_result(&b, len, ts2, cost, count);
-}
-
-static void score_block_avx2(const double *h, const double *x1, const double *x2, size_t len,
-                             size_t block, double ts2, double t2, unsigned char *mask, double *cost,
-                             size_t *count)
-{
-    size_t i, b;
-    for (i = 0, b = 0; i < len; i += block, b++)
-        score_one_avx2(h, x1 + 2 * i, x2 + 2 * i, len - i < block ? len - i : block, ts2, t2,
-                       mask ? mask + i : NULL, cost + b, count + b);
-}
 #    include "avx2_end.h"
 #  endif
 
@@ -512,19 +412,6 @@ static void residuals(const double *h, const double *x1, const double *x2, size_
     }
 #  endif
     residuals_sse2(h, x1, x2, n, d2);
-}
-
-static void score_block(const double *h, const double *x1, const double *x2, size_t len,
-                        size_t block, double ts2, double t2, unsigned char *mask, double *cost,
-                        size_t *count)
-{
-#  if TVG__AVX2_BUILD
-    if (tvg__avx2_runs()) {
-        score_block_avx2(h, x1, x2, len, block, ts2, t2, mask, cost, count);
-        return;
-    }
-#  endif
-    score_block_sse2(h, x1, x2, len, block, ts2, t2, mask, cost, count);
 }
 
 #  define SCORE_BLOCK score_block
