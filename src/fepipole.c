@@ -20,6 +20,7 @@
 
 #include "fepipole.h"
 #include "fmatrix.h"
+#include "fmoments.h"
 #include "small.h"
 #include "tvg.h"
 
@@ -37,8 +38,6 @@
 #endif
 #define DIP_PAIRS 128
 #define GOLDEN_ANGLE 2.399963229728653
-
-static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* u1's monomial of u1_j u1_m */
 
 /* A basis b1, b2 (b[0..2], b[3..5]) of the orthogonal complement of the unit e: the F with
    F^T e = 0 are F = [b1 b2] C, C 2x3. */
@@ -200,7 +199,7 @@ static double pass(const double *q, size_t n, size_t stride, const double b[6], 
             const double bpb = b[3 * k] * b[3 * l] + b[3 * k + 1] * b[3 * l + 1];
             for (j = 0; j < 3; j++)
                 for (m = 0; m < 3; m++) {
-                    const int mo = MONO_OF[3 * j + m];
+                    const int mo = tvg__fmono2_of[3 * j + m]; /* u1's monomial of u1_j u1_m */
                     X[6 * (3 * k + j) + 3 * l + m] = S[k + l][mo] - bpb * A1[mo] -
                                                      (j == m && j < 2 ? A2[k + l] : 0.0);
                 }

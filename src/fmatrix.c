@@ -160,14 +160,13 @@ static void hartley2(const double *p1, const double *p2, size_t n, double c1[2],
 
 /* sum w xi xi^T for xi = u2 (x) u1, u = (x, y, 1), has only 36 distinct entries: xi_(ij) xi_(pq)
    = (u2_i u2_p)(u1_j u1_q), a product of one degree-2 monomial (1, x, y, x^2, xy, y^2) of each
-   image. The passes accumulate the 6x6 table of those products, TVG__BLOCK pairs at a time so
+   image. The passes accumulate the 6x6 table of those products, TVG__FBLOCK pairs at a time so
    that each sum is loaded and stored once per block, and expand it once. */
-#define NMONO 6
-static const int MONO_OF[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_i u_p, 3 i + p */
+#define NMONO TVG__FMONO2
 
 typedef struct mono_acc {
     double S[NMONO * NMONO];
-    double m2[TVG__BLOCK * NMONO], m1[TVG__BLOCK * NMONO];
+    double m2[TVG__FBLOCK * NMONO], m1[TVG__FBLOCK * NMONO];
     int nb;
 } mono_acc;
 
@@ -179,32 +178,7 @@ static void mono_init(mono_acc *acc)
 
 static void mono_flush(mono_acc *acc)
 {
-    const double *m2 = acc->m2, *m1 = acc->m1;
-    int i, j, b;
-    if (acc->nb == TVG__BLOCK)
-        for (i = 0; i < NMONO; i++) { /* row i += sum_b m2_b[i] m1_b, TVG__LANES at a time */
-            const tvg__vec c0 = TVG__VDUP(m2[i]), c1 = TVG__VDUP(m2[NMONO + i]);
-            const tvg__vec c2 = TVG__VDUP(m2[2 * NMONO + i]), c3 = TVG__VDUP(m2[3 * NMONO + i]);
-            for (j = 0; j + TVG__LANES <= NMONO; j += TVG__LANES) {
-                tvg__vec h, a0, a1, a2, a3;
-                memcpy(&h, acc->S + NMONO * i + j, sizeof h);
-                memcpy(&a0, m1 + j, sizeof a0);
-                memcpy(&a1, m1 + NMONO + j, sizeof a1);
-                memcpy(&a2, m1 + 2 * NMONO + j, sizeof a2);
-                memcpy(&a3, m1 + 3 * NMONO + j, sizeof a3);
-                h += c0 * a0 + c1 * a1 + c2 * a2 + c3 * a3;
-                memcpy(acc->S + NMONO * i + j, &h, sizeof h);
-            }
-            for (; j < NMONO; j++)
-                acc->S[NMONO * i + j] += m2[i] * m1[j] + m2[NMONO + i] * m1[NMONO + j] +
-                                         m2[2 * NMONO + i] * m1[2 * NMONO + j] +
-                                         m2[3 * NMONO + i] * m1[3 * NMONO + j];
-        }
-    else
-        for (b = 0; b < acc->nb; b++)
-            for (i = 0; i < NMONO; i++)
-                for (j = 0; j < NMONO; j++)
-                    acc->S[NMONO * i + j] += m2[NMONO * b + i] * m1[NMONO * b + j];
+    tvg__fmono_add_block(acc->S, NMONO, NMONO, NMONO, acc->m2, acc->m1, NMONO, acc->nb);
     acc->nb = 0;
 }
 
@@ -215,7 +189,7 @@ static inline void mono_add(mono_acc *acc, double x1, double y1, double x2, doub
     const double wx = w * x2, wy = w * y2;
     m2[0] = w, m2[1] = wx, m2[2] = wy, m2[3] = wx * x2, m2[4] = wx * y2, m2[5] = wy * y2;
     m1[0] = 1, m1[1] = x1, m1[2] = y1, m1[3] = x1 * x1, m1[4] = x1 * y1, m1[5] = y1 * y1;
-    if (++acc->nb == TVG__BLOCK)
+    if (++acc->nb == TVG__FBLOCK)
         mono_flush(acc);
 }
 
@@ -230,7 +204,8 @@ static void mono_expand(mono_acc *acc, double scale, double A[81])
             for (p = 0; p < 3; p++)
                 for (q = 0; q < 3; q++)
                     A[9 * (3 * i + j) + 3 * p + q] =
-                        acc->S[NMONO * MONO_OF[3 * i + p] + MONO_OF[3 * j + q]] * scale;
+                        acc->S[NMONO * tvg__fmono2_of[3 * i + p] + tvg__fmono2_of[3 * j + q]] *
+                        scale;
 }
 
 /* A = sum r r^T (full 9x9), r = u2 (x) u1 of the normalised points. */

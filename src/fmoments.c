@@ -34,68 +34,27 @@ static void monomials(double x, double y, double v[TVG__FMONO4])
     v[10] = xx * xx, v[11] = xx * xy, v[12] = xx * yy, v[13] = xy * yy, v[14] = yy * yy;
 }
 
-#define FBLOCK 4
-
-/* t += the products of the count <= FBLOCK pairs' monomials: t42 and the 54 entries of t24 of
-   degree 3 or 4 in u1 (t42 holds those of degree <= 2 in both), a block of pairs at a time so
-   that each sum is loaded and stored once per block. */
-/* t[j] += sum_b c_b m1_b[j0 + j], j < len, over the FBLOCK pairs b with c_b = m2_b[i] (c points
-   at m2_0[i]; the pairs' monomials are TVG__FMONO4 apart), TVG__LANES entries at a time. */
-static void add_row(double *t, const double *m1, int j0, int len, const double *c)
-{
-    const tvg__vec c0 = TVG__VDUP(c[0]), c1 = TVG__VDUP(c[TVG__FMONO4]);
-    const tvg__vec c2 = TVG__VDUP(c[2 * TVG__FMONO4]), c3 = TVG__VDUP(c[3 * TVG__FMONO4]);
-    const double *a = m1 + j0;
-    int j;
-    for (j = 0; j + TVG__LANES <= len; j += TVG__LANES) {
-        tvg__vec h, a0, a1, a2, a3;
-        memcpy(&h, t + j, sizeof h);
-        memcpy(&a0, a + j, sizeof a0);
-        memcpy(&a1, a + TVG__FMONO4 + j, sizeof a1);
-        memcpy(&a2, a + 2 * TVG__FMONO4 + j, sizeof a2);
-        memcpy(&a3, a + 3 * TVG__FMONO4 + j, sizeof a3);
-        h += c0 * a0 + c1 * a1 + c2 * a2 + c3 * a3;
-        memcpy(t + j, &h, sizeof h);
-    }
-    for (; j < len; j++)
-        t[j] += c[0] * a[j] + c[TVG__FMONO4] * a[TVG__FMONO4 + j] +
-                c[2 * TVG__FMONO4] * a[2 * TVG__FMONO4 + j] +
-                c[3 * TVG__FMONO4] * a[3 * TVG__FMONO4 + j];
-}
-
+/* t += the products of the count <= TVG__FBLOCK pairs' monomials: t42 and the 54 entries of t24
+   of degree 3 or 4 in u1 (t42 holds those of degree <= 2 in both). */
 static void add_block(const double *m2, const double *m1, int count,
                       double t42[TVG__FMONO4 * TVG__FMONO2], double t24[TVG__FMONO2 * 9])
 {
-    int i, j, b;
-    if (count == FBLOCK) {
-        for (i = 0; i < TVG__FMONO4; i++)
-            add_row(t42 + TVG__FMONO2 * i, m1, 0, TVG__FMONO2, m2 + i);
-        for (i = 0; i < TVG__FMONO2; i++)
-            add_row(t24 + 9 * i, m1, TVG__FMONO2, 9, m2 + i);
-        return;
-    }
-    for (b = 0; b < count; b++) {
-        for (i = 0; i < TVG__FMONO4; i++)
-            for (j = 0; j < TVG__FMONO2; j++)
-                t42[TVG__FMONO2 * i + j] += m2[TVG__FMONO4 * b + i] * m1[TVG__FMONO4 * b + j];
-        for (i = 0; i < TVG__FMONO2; i++)
-            for (j = TVG__FMONO2; j < TVG__FMONO4; j++)
-                t24[9 * i + j - TVG__FMONO2] += m2[TVG__FMONO4 * b + i] * m1[TVG__FMONO4 * b + j];
-    }
+    tvg__fmono_add_block(t42, TVG__FMONO2, TVG__FMONO4, TVG__FMONO2, m2, m1, TVG__FMONO4, count);
+    tvg__fmono_add_block(t24, 9, TVG__FMONO2, 9, m2, m1 + TVG__FMONO2, TVG__FMONO4, count);
 }
 
 void tvg__fmoments_accumulate(const double *p1, const double *p2, size_t n, double f0,
                               tvg__fmoments *m)
 {
     double t42[TVG__FMONO4 * TVG__FMONO2] = {0}, t24[TVG__FMONO2 * 9] = {0};
-    double m1[FBLOCK * TVG__FMONO4], m2[FBLOCK * TVG__FMONO4];
+    double m1[TVG__FBLOCK * TVG__FMONO4], m2[TVG__FBLOCK * TVG__FMONO4];
     const double s = 1.0 / f0;
     size_t a;
     int i, j, nb = 0;
     for (a = 0; a < n; a++) {
         monomials(p1[2 * a] * s, p1[2 * a + 1] * s, m1 + TVG__FMONO4 * nb);
         monomials(p2[2 * a] * s, p2[2 * a + 1] * s, m2 + TVG__FMONO4 * nb);
-        if (++nb == FBLOCK) {
+        if (++nb == TVG__FBLOCK) {
             add_block(m2, m1, nb, t42, t24);
             nb = 0;
         }
@@ -137,10 +96,8 @@ void tvg__fmoments_first(const tvg__fmoments *m, double M[81], double S1[9], dou
 
 /* The bracket works in monomial space: every sum it needs is an entry of t42 or t24 whose
    monomials are sums of exponents, so G and A2, A1 are first folded onto the monomials their
-   indices multiply to (the pair (k, l) of u's indices onto the degree-2 monomial u_k u_l), and
-   each sum that is symmetric in a pair of indices is formed once for the pair. */
-static const int M2[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0}; /* the monomial of u_i u_p at 3 i + p */
-
+   indices multiply to (the pair (k, l) of u's indices onto the degree-2 monomial u_k u_l, tvg__fmono2_of),
+   and each sum that is symmetric in a pair of indices is formed once for the pair. */
 /* add[6 mu + nu] = the monomial of degree <= 4 that the product of the degree-2 ones mu, nu is. */
 static void monomial_products(int add[36])
 {
@@ -169,14 +126,14 @@ static void fold(const double G[81], const double A2[9], const double A1[9], dou
                 for (r = 0; r < 3; r++) {
                     const double g = G[9 * (3 * i + k) + 3 * l + r];
                     if (k < 2)
-                        g1[k][M2[3 * i + l]][r] += g;
+                        g1[k][tvg__fmono2_of[3 * i + l]][r] += g;
                     if (i < 2)
-                        g2[i][l][M2[3 * k + r]] += g;
-                    gs[M2[3 * i + l]][M2[3 * k + r]] += g;
+                        g2[i][l][tvg__fmono2_of[3 * k + r]] += g;
+                    gs[tvg__fmono2_of[3 * i + l]][tvg__fmono2_of[3 * k + r]] += g;
                 }
     for (k = 0; k < 9; k++) {
-        a2[M2[k]] += A2[k];
-        a1[M2[k]] += A1[k];
+        a2[tvg__fmono2_of[k]] += A2[k];
+        a1[tvg__fmono2_of[k]] += A1[k];
     }
 }
 
@@ -196,7 +153,8 @@ static void x_terms(const double *t42, const double *t24, const int add[36], dou
         }
     for (nu = 0; nu < 6; nu++)
         for (q = 0; q < 3; q++) {
-            const int c0 = M2[q], c1 = M2[3 + q], c2 = M2[6 + q];
+            const int c0 = tvg__fmono2_of[q], c1 = tvg__fmono2_of[3 + q],
+                      c2 = tvg__fmono2_of[6 + q];
             tvg__vec v1 = TVG__VDUP(0.0), v2 = TVG__VDUP(0.0);
             for (mu = 0; mu < 6; mu++) {
                 const double *e = t42 + TVG__FMONO2 * add[6 * nu + mu];
@@ -205,7 +163,7 @@ static void x_terms(const double *t42, const double *t24, const int add[36], dou
                 v1 += g1v[mu][2] * TVG__VDUP(e[c2]);
             }
             for (r = 0; r < 3; r++) { /* r is l here */
-                const double *e = t24 + TVG__FMONO4 * M2[3 * r + q];
+                const double *e = t24 + TVG__FMONO4 * tvg__fmono2_of[3 * r + q];
                 for (la = 0; la < 6; la++)
                     v2 += g2v[r][la] * TVG__VDUP(e[add[6 * la + nu]]);
             }
@@ -222,10 +180,10 @@ static void x_terms(const double *t42, const double *t24, const int add[36], dou
                 for (mu = 0; mu < 6; mu++) {
                     const double *e = t42 + TVG__FMONO2 * add[6 * nu + mu];
                     for (r = 0; r < 3; r++)
-                        v1 += g1[j][mu][r] * e[M2[3 * r + q]];
+                        v1 += g1[j][mu][r] * e[tvg__fmono2_of[3 * r + q]];
                 }
                 for (r = 0; r < 3; r++) {
-                    const double *e = t24 + TVG__FMONO4 * M2[3 * r + q];
+                    const double *e = t24 + TVG__FMONO4 * tvg__fmono2_of[3 * r + q];
                     for (la = 0; la < 6; la++)
                         v2 += g2[j][r][la] * e[add[6 * la + nu]];
                 }
@@ -277,7 +235,7 @@ void tvg__fmoments_bracket(const tvg__fmoments *m, const double G[81], const dou
             for (p = 0; p < 3; p++)
                 for (q = 0; q < 3; q++) {
                     const int row = 3 * i + j, col = 3 * p + q;
-                    const int ip = M2[3 * i + p], jq = M2[3 * j + q];
+                    const int ip = tvg__fmono2_of[3 * i + p], jq = tvg__fmono2_of[3 * j + q];
                     double v = T[ip][jq];
                     if (col < row)
                         continue;
