@@ -38,15 +38,23 @@ void reff_xi(const double a[2], const double b[2], double f0, double xi[9])
     memcpy(xi, v, sizeof v);
 }
 
-/* V0 = T T^T with the columns of T = d xi / d(x1, y1, x2, y2) as printed in SPEC section 8. */
-void reff_v0(const double a[2], const double b[2], double f0, double V[81])
+/* The columns T[c] of T = d xi / d(x1, y1, x2, y2) as printed in SPEC section 8. */
+static void t_columns(const double a[2], const double b[2], double f0, double T[4][9])
 {
     const double x1 = a[0], y1 = a[1], x2 = b[0], y2 = b[1];
-    const double T[4][9] = {{x2, 0, 0, y2, 0, 0, f0, 0, 0},
-                            {0, x2, 0, 0, y2, 0, 0, f0, 0},
-                            {x1, y1, f0, 0, 0, 0, 0, 0, 0},
-                            {0, 0, 0, x1, y1, f0, 0, 0, 0}};
+    const double Tc[4][9] = {{x2, 0, 0, y2, 0, 0, f0, 0, 0},
+                             {0, x2, 0, 0, y2, 0, 0, f0, 0},
+                             {x1, y1, f0, 0, 0, 0, 0, 0, 0},
+                             {0, 0, 0, x1, y1, f0, 0, 0, 0}};
+    memcpy(T, Tc, sizeof Tc);
+}
+
+/* V0 = T T^T. */
+void reff_v0(const double a[2], const double b[2], double f0, double V[81])
+{
+    double T[4][9];
     int i, j, c;
+    t_columns(a, b, f0, T);
     for (i = 0; i < 9; i++)
         for (j = 0; j < 9; j++) {
             double s = 0;
@@ -575,24 +583,43 @@ static void tangent_point(const double e0[3], const double u[3], const double v[
 #define NM_EVALS 120
 #define NM_STEPS 12
 
+/* A Nelder-Mead search on the profile in the tangent plane (u, v) of e0: its evaluations, the
+   lowest J seen and its F. */
+typedef struct nm_search {
+    const ref_pairs *d;
+    const double *e0, *u, *v;
+    int evals;
+    double best, *t;
+} nm_search;
+
+/* The profile at the tangent point s, counted, the best kept. */
+static double nm_eval(nm_search *ns, const double s[2])
+{
+    double e[3], tt[9], f;
+    tangent_point(ns->e0, ns->u, ns->v, s, e);
+    f = profile1(ns->d, e, NM_STEPS, tt);
+    ns->evals++;
+    if (f < ns->best) {
+        ns->best = f;
+        memcpy(ns->t, tt, sizeof tt);
+    }
+    return f;
+}
+
 /* Nelder-Mead on the profile from e0 with the initial step h (radians); t gets the best F. */
 static double nelder_mead1(const ref_pairs *d, const double e0[3], double h, double t[9])
 {
-    double uv[6], *u = uv, *v = uv + 3, S[3][2], f[3], tt[9], e[3], best = HUGE_VAL;
-    int evals = 0, i, k;
+    double uv[6], S[3][2], f[3];
+    nm_search ns;
+    int i, k;
     epipole1_basis(e0, uv);
+    ns.d = d, ns.e0 = e0, ns.u = uv, ns.v = uv + 3, ns.evals = 0, ns.best = HUGE_VAL, ns.t = t;
     for (k = 0; k < 3; k++) {
         S[k][0] = k == 1 ? h : 0;
         S[k][1] = k == 2 ? h : 0;
-        tangent_point(e0, u, v, S[k], e);
-        f[k] = profile1(d, e, NM_STEPS, tt);
-        evals++;
-        if (f[k] < best) {
-            best = f[k];
-            memcpy(t, tt, sizeof tt);
-        }
+        f[k] = nm_eval(&ns, S[k]);
     }
-    while (evals < NM_EVALS) {
+    while (ns.evals < NM_EVALS) {
         int lo = 0, hi = 0, mid;
         double cen[2], xr[2], fr;
         for (k = 1; k < 3; k++) {
@@ -608,24 +635,12 @@ static double nelder_mead1(const ref_pairs *d, const double e0[3], double h, dou
             cen[i] = (S[lo][i] + S[mid][i]) / 2;
             xr[i] = 2 * cen[i] - S[hi][i];
         }
-        tangent_point(e0, u, v, xr, e);
-        fr = profile1(d, e, NM_STEPS, tt);
-        evals++;
-        if (fr < best) {
-            best = fr;
-            memcpy(t, tt, sizeof tt);
-        }
+        fr = nm_eval(&ns, xr);
         if (fr < f[lo]) { /* expand */
             double xe[2], fe;
             for (i = 0; i < 2; i++)
                 xe[i] = 3 * cen[i] - 2 * S[hi][i];
-            tangent_point(e0, u, v, xe, e);
-            fe = profile1(d, e, NM_STEPS, tt);
-            evals++;
-            if (fe < best) {
-                best = fe;
-                memcpy(t, tt, sizeof tt);
-            }
+            fe = nm_eval(&ns, xe);
             if (fe < fr) {
                 memcpy(S[hi], xe, sizeof xe);
                 f[hi] = fe;
@@ -641,13 +656,7 @@ static double nelder_mead1(const ref_pairs *d, const double e0[3], double h, dou
             const int outside = fr < f[hi];
             for (i = 0; i < 2; i++)
                 xc[i] = cen[i] + (outside ? 0.5 : -0.5) * (cen[i] - S[hi][i]);
-            tangent_point(e0, u, v, xc, e);
-            fc = profile1(d, e, NM_STEPS, tt);
-            evals++;
-            if (fc < best) {
-                best = fc;
-                memcpy(t, tt, sizeof tt);
-            }
+            fc = nm_eval(&ns, xc);
             if (fc < fmin(fr, f[hi])) {
                 memcpy(S[hi], xc, sizeof xc);
                 f[hi] = fc;
@@ -657,18 +666,12 @@ static double nelder_mead1(const ref_pairs *d, const double e0[3], double h, dou
                         continue;
                     for (i = 0; i < 2; i++)
                         S[k][i] = (S[k][i] + S[lo][i]) / 2;
-                    tangent_point(e0, u, v, S[k], e);
-                    f[k] = profile1(d, e, NM_STEPS, tt);
-                    evals++;
-                    if (f[k] < best) {
-                        best = f[k];
-                        memcpy(t, tt, sizeof tt);
-                    }
+                    f[k] = nm_eval(&ns, S[k]);
                 }
             }
         }
     }
-    return best;
+    return ns.best;
 }
 
 #define GRID_X 32
@@ -711,14 +714,12 @@ double reff_ml_global(const double *p1, const double *p2, size_t n, double f0, d
     d.T = malloc(36 * n * sizeof *d.T);
     for (p = 0; p < n; p++) {
         const double *a = p1 + 2 * p, *b = p2 + 2 * p;
-        const double Tc[4][9] = {{b[0], 0, 0, b[1], 0, 0, f0, 0, 0},
-                                 {0, b[0], 0, 0, b[1], 0, 0, f0, 0},
-                                 {a[0], a[1], f0, 0, 0, 0, 0, 0, 0},
-                                 {0, 0, 0, a[0], a[1], f0, 0, 0, 0}};
+        double Tc[4][9];
+        t_columns(a, b, f0, Tc);
         reff_xi(a, b, f0, d.xi + 9 * p);
         for (i = 0; i < 9; i++)
             for (k = 0; k < 4; k++)
-                d.T[36 * p + 4 * i + k] = Tc[k][i]; /* the columns of T of SPEC section 8 */
+                d.T[36 * p + 4 * i + k] = Tc[k][i];
         for (i = 0; i < 2; i++) {
             lo[i] = fmin(lo[i], a[i]);
             hi[i] = fmax(hi[i], a[i]);
