@@ -178,8 +178,7 @@ END_TEST
 static void add_rig_point(scene *s, sim_rng *r, int kind, double patch)
 {
     for (;;) {
-        double X[4], a[2], b[2];
-        const size_t i = s->n;
+        double X[4];
         if (kind == 1) {
             X[0] = patch * (1.6 * sim_uniform(r) - 0.8);
             X[1] = patch * (1.2 * sim_uniform(r) - 0.6);
@@ -190,19 +189,8 @@ static void add_rig_point(scene *s, sim_rng *r, int kind, double patch)
             X[1] = (0.9 * sim_uniform(r) - 0.45) * X[2];
         }
         X[3] = 1;
-        sim_project(s->P1, X, a);
-        sim_project(s->P2, X, b);
-        if (!in_image(a) || !in_image(b))
-            continue;
-        memcpy(s->t1 + 2 * i, a, sizeof a);
-        memcpy(s->t2 + 2 * i, b, sizeof b);
-        s->p1[2 * i] = a[0] + 0.5 * sim_gauss(r);
-        s->p1[2 * i + 1] = a[1] + 0.5 * sim_gauss(r);
-        s->p2[2 * i] = b[0] + 0.5 * sim_gauss(r);
-        s->p2[2 * i + 1] = b[1] + 0.5 * sim_gauss(r);
-        s->kind[i] = (unsigned char)kind;
-        s->n++;
-        return;
+        if (add_seen(s, r, X, kind, 0.5))
+            return;
     }
 }
 

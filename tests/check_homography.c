@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "testutil.h"
-#include "consensus.h"
 #include "fns.h"
 #include "homography_fit.h"
 #include "hyperls.h"

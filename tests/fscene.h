@@ -64,13 +64,33 @@ static inline int in_image(const double x[2])
     return x[0] > 0 && x[0] < 1000 && x[1] > 0 && x[1] < 800;
 }
 
+/* The scene point X (homogeneous) of `kind` as a match, its projections with noise sigma px
+   added: 1, or 0 (nothing drawn or kept) when it is not seen in both images. */
+static inline int add_seen(scene *s, sim_rng *r, const double X[4], int kind, double sigma)
+{
+    double a[2], b[2];
+    const size_t i = s->n;
+    sim_project(s->P1, X, a);
+    sim_project(s->P2, X, b);
+    if (!in_image(a) || !in_image(b))
+        return 0;
+    memcpy(s->t1 + 2 * i, a, sizeof a);
+    memcpy(s->t2 + 2 * i, b, sizeof b);
+    s->p1[2 * i] = a[0] + sigma * sim_gauss(r);
+    s->p1[2 * i + 1] = a[1] + sigma * sim_gauss(r);
+    s->p2[2 * i] = b[0] + sigma * sim_gauss(r);
+    s->p2[2 * i + 1] = b[1] + sigma * sim_gauss(r);
+    s->kind[i] = (unsigned char)kind;
+    s->n++;
+    return 1;
+}
+
 /* A point of the plane Z = 8 + 0.3 X + 0.2 Y (kind 1) or of the volume in front of it (kind 2),
    projected into both images, kept when it is seen in both. */
 static inline void add_point(scene *s, sim_rng *r, int kind, double sigma)
 {
     for (;;) {
-        double X[4], a[2], b[2];
-        const size_t i = s->n;
+        double X[4];
         X[0] = 6 * sim_uniform(r) - 3;
         X[1] = 5 * sim_uniform(r) - 2.5;
         X[2] = kind == 1 ? 8 + 0.3 * X[0] + 0.2 * X[1] : 4 + 6 * sim_uniform(r);
@@ -79,19 +99,8 @@ static inline void add_point(scene *s, sim_rng *r, int kind, double sigma)
             X[1] *= X[2] / 8;
         }
         X[3] = 1;
-        sim_project(s->P1, X, a);
-        sim_project(s->P2, X, b);
-        if (!in_image(a) || !in_image(b))
-            continue;
-        memcpy(s->t1 + 2 * i, a, sizeof a);
-        memcpy(s->t2 + 2 * i, b, sizeof b);
-        s->p1[2 * i] = a[0] + sigma * sim_gauss(r);
-        s->p1[2 * i + 1] = a[1] + sigma * sim_gauss(r);
-        s->p2[2 * i] = b[0] + sigma * sim_gauss(r);
-        s->p2[2 * i + 1] = b[1] + sigma * sim_gauss(r);
-        s->kind[i] = (unsigned char)kind;
-        s->n++;
-        return;
+        if (add_seen(s, r, X, kind, sigma))
+            return;
     }
 }
 
