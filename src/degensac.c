@@ -654,49 +654,67 @@ static void group_points(tvg__degensac *d, const double *x, size_t m, double tol
     memset(p->seen, 0, m);
 }
 
-/* The distinct points among the flagged (0 or 1) matches k < m in one image: every flagged match
-   whose group has no other member is one (summed eight flags a word), the rare others are
-   counted by group. p->multi is the scratch of the groups seen, cleared after. */
-static size_t distinct_in(const tvg__dg_points *p, const unsigned char *flag, size_t m)
+/* Match k, flagged and sharing its point in p's image with others: its group counts once. */
+static void count_group(const tvg__dg_points *p, size_t k, size_t *touched)
 {
-    const uint64_t ones = 0x0101010101010101ULL;
-    size_t k = 0, c = 0, touched = 0, j;
-    while (k + 8 <= m) {
-        uint64_t sum = 0; /* byte lanes: at most 31 words, so each byte stays below 256 / 8 */
-        int w;
-        for (w = 0; w < 31 && k + 8 <= m; w++, k += 8) {
-            uint64_t f, single;
-            memcpy(&f, flag + k, 8);
-            memcpy(&single, p->single + k, 8);
-            sum += f & single;
-            if (f & ~single) {
-                size_t i;
-                for (i = k; i < k + 8; i++)
-                    if (flag[i] && !p->single[i] && !p->seen[p->group[i]]) {
-                        p->seen[p->group[i]] = 1;
-                        p->multi[touched++] = p->group[i];
-                    }
-            }
-        }
-        c += (size_t)((sum * ones) >> 56);
+    const size_t g = p->group[k];
+    if (!p->seen[g]) {
+        p->seen[g] = 1;
+        p->multi[(*touched)++] = g;
     }
-    for (; k < m; k++) {
-        c += flag[k] & p->single[k];
-        if (flag[k] && !p->single[k] && !p->seen[p->group[k]]) {
-            p->seen[p->group[k]] = 1;
-            p->multi[touched++] = p->group[k];
-        }
-    }
-    for (j = 0; j < touched; j++)
-        p->seen[p->multi[j]] = 0;
-    return c + touched;
 }
 
-/* The distinct points among the flagged off-plane matches: the fewer of those in image 1 and in
-   image 2. */
+/* The flagged matches of the 8 at k that share their point in p's image with others. */
+static void count_groups8(const tvg__dg_points *p, const unsigned char *flag, size_t k,
+                          size_t *touched)
+{
+    size_t i;
+    for (i = k; i < k + 8; i++)
+        if (flag[i] && !p->single[i])
+            count_group(p, i, touched);
+}
+
+/* The distinct points among the flagged (0 or 1) off-plane matches k < m: the fewer of those in
+   image 1 and in image 2. In each image, every flagged match whose point no other shares is one
+   (summed eight flags a word), the rare others are counted by group; p->multi is the scratch of
+   the groups seen, their seen flags cleared after. */
 static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t m)
 {
-    const size_t c1 = distinct_in(&d->points1, flag, m), c2 = distinct_in(&d->points2, flag, m);
+    const uint64_t ones = 0x0101010101010101ULL;
+    const tvg__dg_points *p1 = &d->points1, *p2 = &d->points2;
+    size_t k = 0, c1 = 0, c2 = 0, t1 = 0, t2 = 0, j;
+    while (k + 8 <= m) {
+        uint64_t sum1 = 0, sum2 = 0; /* byte lanes: at most 31 words, so each byte stays < 32 */
+        int w;
+        for (w = 0; w < 31 && k + 8 <= m; w++, k += 8) {
+            uint64_t f, s1, s2;
+            memcpy(&f, flag + k, 8);
+            memcpy(&s1, p1->single + k, 8);
+            memcpy(&s2, p2->single + k, 8);
+            sum1 += f & s1;
+            sum2 += f & s2;
+            if (f & ~s1)
+                count_groups8(p1, flag, k, &t1);
+            if (f & ~s2)
+                count_groups8(p2, flag, k, &t2);
+        }
+        c1 += (size_t)((sum1 * ones) >> 56);
+        c2 += (size_t)((sum2 * ones) >> 56);
+    }
+    for (; k < m; k++) {
+        c1 += flag[k] & p1->single[k];
+        c2 += flag[k] & p2->single[k];
+        if (flag[k] && !p1->single[k])
+            count_group(p1, k, &t1);
+        if (flag[k] && !p2->single[k])
+            count_group(p2, k, &t2);
+    }
+    for (j = 0; j < t1; j++)
+        p1->seen[p1->multi[j]] = 0;
+    for (j = 0; j < t2; j++)
+        p2->seen[p2->multi[j]] = 0;
+    c1 += t1;
+    c2 += t2;
     return c1 < c2 ? c1 : c2;
 }
 
