@@ -343,6 +343,18 @@ size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask)
     return k;
 }
 
+size_t tvg__consensus_gather_pairs(const tvg__consensus *c, const unsigned char *mask)
+{
+    size_t i, k = 0;
+    for (i = 0; i < c->n; i++)
+        if (mask[i]) {
+            const double *a = c->p1 + 2 * c->order[i], *b = c->p2 + 2 * c->order[i];
+            double *q = c->g1 + 4 * k++;
+            q[0] = a[0] / c->f0, q[1] = a[1] / c->f0, q[2] = b[0] / c->f0, q[3] = b[1] / c->f0;
+        }
+    return k;
+}
+
 /* ---- scoring -------------------------------------------------------------------------------- */
 /* The score of a model: its MSAC cost at the scoring threshold and the points within it. */
 typedef struct score {

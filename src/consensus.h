@@ -87,7 +87,7 @@ struct tvg__consensus {
     size_t n;
     double f0;                /* x = p / f0 */
     double *x1, *x2;          /* the normalised points */
-    double *g1, *g2;          /* scratch for tvg__consensus_gather */
+    double *g1, *g2;          /* scratch for tvg__consensus_gather (2 n each, g2 = g1 + 2 n) */
     double *d2;               /* scratch: n squared distances */
     unsigned char *mask;      /* scratch: n flags */
     unsigned char *mask2;     /* scratch: n more flags */
@@ -128,6 +128,10 @@ struct tvg__consensus {
 
 /* Copies the pixel points of mask into c->g1, c->g2; returns how many. */
 size_t tvg__consensus_gather(const tvg__consensus *c, const unsigned char *mask);
+
+/* The points of mask as normalised pairs (x1, y1, x2, y2) = (p1, p2) / f0, four doubles a pair,
+   into c->g1 (which has room for 4 n with c->g2); returns how many. */
+size_t tvg__consensus_gather_pairs(const tvg__consensus *c, const unsigned char *mask);
 
 typedef struct tvg__consensus_result {
     int trials;

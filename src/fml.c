@@ -713,16 +713,13 @@ double tvg__fundamental_ml_damping(void)
     return LAMBDA_START;
 }
 
-int tvg__fundamental_ml_warm(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                             double tol, const double start[9], double *damping, double t[9],
-                             int *iterations)
+int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter, double tol,
+                             const double start[9], double *damping, double t[9], int *iterations)
 {
-    double small[4 * SMALL_PAIRS], J = HUGE_VAL;
-    double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
+    double J = HUGE_VAL;
     int it = 0;
-    const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, start, 1, damping, t, &J, &it);
-    if (q != small)
-        free(q);
+    /* the cost reads the pixels only where q is NULL */
+    const int st = lm_from(NULL, NULL, q, n, f0, max_iter, tol, start, 1, damping, t, &J, &it);
     *iterations = it;
     return st;
 }

@@ -175,7 +175,7 @@ static int ml_from(const tvg__consensus *c, const unsigned char *mask, const dou
                    double F[9], double Fn[9])
 {
     const tvg__model_f_ctx *ctx = c->model_ctx;
-    const size_t m = tvg__consensus_gather(c, mask);
+    const size_t m = tvg__consensus_gather_pairs(c, mask);
     double start[9], t[9];
     int st, it = 0;
     if (m < 8)
@@ -185,7 +185,7 @@ static int ml_from(const tvg__consensus *c, const unsigned char *mask, const dou
         return st;
     if (!(tvg__unit_norm(start, 9) > 0))
         return TVG_EDEGENERATE;
-    st = tvg__fundamental_ml_warm(c->g1, c->g2, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start,
+    st = tvg__fundamental_ml_warm(c->g1, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start,
                                   &ctx->state->damping, t, &it);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
