@@ -165,8 +165,8 @@ check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) ## quick loop:
 	bash tests/check_exports.sh $(SHARED)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, simd-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
-	$(MAKE) check regen-check format-check ceres-check fundamental-check simd-check
+test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, simd-check, onelane-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
+	$(MAKE) check regen-check format-check ceres-check fundamental-check simd-check onelane-check
 	$(MAKE) install-check cmake-check python-test dask-check abi-check sanitize tsan valgrind fuzz-replay backends-check
 
 help: ## this list
@@ -175,6 +175,8 @@ help: ## this list
 	@echo "Variables: PREFIX=$(PREFIX) DESTDIR= LIBDIR INCLUDEDIR PKGCONFIGDIR (install);"
 	@echo "  CC CXX CFLAGS CXXFLAGS CPPFLAGS LDFLAGS; FUZZ_CC=$(FUZZ_CC) FUZZ_SECONDS=$(FUZZ_SECONDS) (fuzz);"
 	@echo "  LAPACK_BACKEND=$(or $(LAPACK_BACKEND),) (empty: the system default; or one of $(BACKENDS))"
+	@echo "  CPPFLAGS=-DTVG_NO_AVX2: no AVX2 code (SSE2 only); -DTVG_NO_VECTOR: one lane of plain double,"
+	@echo "  no vector extensions and no AVX2 (src/simd.h; what compilers without GCC's extensions get)"
 
 clean: ## remove build/ (and the Python package's setuptools build directory)
 	rm -rf $(B) bindings/python/build bindings/python/tvg.egg-info

@@ -205,3 +205,52 @@ simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identica
 	  diff <(tail -n +2 $(B)/simd_check.out) <(tail -n +2 $(NOAVX2_B)/simd_check.out) | grep '^[<>]' | head -40; \
 	  echo "simd-check: results differ between the AVX2 (<) and the SSE2 (>) code"; exit 1; \
 	fi
+
+# ---- the one-lane fallback ----------------------------------------------------------------------
+# src/simd.h's plain-double path (compilers without GCC's vector extensions), which no other build
+# compiles: the library again with -DTVG_NO_VECTOR (one lane, no AVX2) into build/onelane/, and the
+# Check suite (compiled again with the flag, into build/onelane/tests/, for the tests of internals
+# that differ by lane count) and tests/simd_check.c linked statically with it. The suite's tests
+# are mathematical (exact recovery, independent references, statistical bounds), so they must all
+# pass with one lane too; the results need not be bit-identical to the vector build's (sums taken
+# in another order), but simd_check's calls must return the same statuses as with the vector
+# build (its output of the vector build goes to build/onelane/ too: simd-check may run alongside).
+ONELANE_B := $(B)/onelane
+ONELANE_OBJ := $(patsubst src/%.c,$(ONELANE_B)/obj/%.o,$(SRC))
+ONELANE_LIB_CFLAGS = $(LIB_CFLAGS) -DTVG_NO_VECTOR
+$(eval $(call objects,$(ONELANE_B)/obj,src,CC,ONELANE_LIB_CFLAGS))
+ONELANE_TEST_OBJ := $(patsubst tests/%.c,$(ONELANE_B)/tests/%.o,$(TEST_SRC))
+ONELANE_TEST_CFLAGS = $(TEST_CFLAGS) -DTVG_NO_VECTOR
+$(eval $(call objects,$(ONELANE_B)/tests,tests,CC,ONELANE_TEST_CFLAGS))
+ALL_OBJ += $(ONELANE_OBJ) $(ONELANE_TEST_OBJ)
+
+$(ONELANE_B)/libtvg.a: $(ONELANE_OBJ) $(B)/obj/objects.list
+	rm -f $@
+	$(AR) rcs $@ $(ONELANE_OBJ)
+
+$(ONELANE_B)/check_tvg: $(ONELANE_TEST_OBJ) $(ONELANE_B)/libtvg.a
+	$(CC) $(CFLAGS) $(ONELANE_TEST_OBJ) -o $@ $(ONELANE_B)/libtvg.a $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
+
+$(ONELANE_B)/simd_check: $(SIMD_OBJ) $(ONELANE_B)/libtvg.a
+	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
+
+.PHONY: onelane-check
+onelane-check: $(ONELANE_B)/check_tvg $(ONELANE_B)/simd_check $(B)/tests/simd_check ## the Check suite and simd_check's calls on the one-lane fallback (the library again with -DTVG_NO_VECTOR)
+	@$(RUN) $(ONELANE_B)/check_tvg > $(ONELANE_B)/check.log 2>&1 \
+	  || { cat $(ONELANE_B)/check.log; echo "onelane-check: the Check suite failed on one lane"; exit 1; }
+	@tail -1 $(ONELANE_B)/check.log
+	@$(RUN) $(B)/tests/simd_check > $(ONELANE_B)/simd_check.vector.out
+	@$(RUN) $(ONELANE_B)/simd_check > $(ONELANE_B)/simd_check.out
+	@head -1 $(ONELANE_B)/simd_check.out | grep -qx 'AVX2 code runs: no' \
+	  || { echo "onelane-check: the -DTVG_NO_VECTOR build runs AVX2 code"; exit 1; }
+	@# the columns up to the status (the hash follows): the same calls, the same statuses
+	@if cmp -s <(tail -n +2 $(ONELANE_B)/simd_check.vector.out | cut -c1-55) \
+	  <(tail -n +2 $(ONELANE_B)/simd_check.out | cut -c1-55); then \
+	  echo "onelane-check: $$(($$(wc -l < $(ONELANE_B)/simd_check.vector.out) - 1)) calls, the statuses of the vector build;" \
+	    "$$(diff <(tail -n +2 $(ONELANE_B)/simd_check.vector.out) <(tail -n +2 $(ONELANE_B)/simd_check.out) | grep -c '^>')" \
+	    "of their results differ in their bits"; \
+	else \
+	  diff <(tail -n +2 $(ONELANE_B)/simd_check.vector.out | cut -c1-55) <(tail -n +2 $(ONELANE_B)/simd_check.out | cut -c1-55) \
+	    | grep '^[<>]' | head -40; \
+	  echo "onelane-check: statuses differ between the vector (<) and the one-lane (>) build"; exit 1; \
+	fi

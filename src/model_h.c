@@ -80,7 +80,7 @@ static int solve(const double *x1, const double *x2, double *h)
 /* The Sampson distance, two points at a time (src/simd.h). GCC's generic vector comparison
    becomes a blend of constants, or without SSE4.1 a loop over the lanes: the compare
    instruction is the mask itself. */
-#if defined(__SSE2__)
+#if defined(__SSE2__) && TVG__LANES == 2
 #  define KNOT_GT(a, b) ((tvg__mask)_mm_cmpngt_pd((a), (b)))
 #else
 #  define KNOT_GT(a, b) TVG__NOT_GT(a, b)

@@ -1,13 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /* Two points at a time for the FNS inner loop and the optimal correction: GCC/Clang vector
    extensions (SSE2 on x86-64, NEON on AArch64, generic code elsewhere), one lane of plain double
-   on other compilers. Arithmetic operators work on both; the macros cover what differs. */
+   on other compilers, or where compiled with -DTVG_NO_VECTOR (which also implies TVG_NO_AVX2, see
+   avx2.h): make onelane-check builds the library so, to test that path under GCC too. Arithmetic
+   operators work on both; the macros cover what differs. */
 #ifndef TVG_SIMD_H
 #define TVG_SIMD_H
 
 #include <math.h>
 
-#if defined(__GNUC__) || defined(__clang__)
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(TVG_NO_VECTOR)
 #  define TVG__INLINE static inline __attribute__((always_inline))
 #  define TVG__LANES 2
 typedef double tvg__vec __attribute__((vector_size(16)));
@@ -61,7 +63,11 @@ static inline tvg__vec tvg__vabs(tvg__vec x)
 #  define TVG__LANES 1
 typedef double tvg__vec;
 typedef int tvg__mask;
-#  define tvg__vset(a, b) (a)
+static inline double tvg__vset(double a, double b)
+{
+    (void)b; /* the second lane's value, which one lane has no room for */
+    return a;
+}
 #  define TVG__VDUP(a) (a)
 #  define TVG__GATHER(p, a, k) ((p)[2 * (a)[0] + (k)])
 #  define TVG__LANE(v, i) (*((void)(i), &(v))) /* an lvalue that uses i */

@@ -11,6 +11,7 @@
 #include "hyperls.h"
 #include "model_h.h"
 #include "linalg.h"
+#include "simd.h"
 #include "small.h"
 
 static const int METHODS[] = {TVG_HOMOGRAPHY_LS,      TVG_HOMOGRAPHY_DLT, TVG_HOMOGRAPHY_TAUBIN,
@@ -938,7 +939,8 @@ END_TEST
 /* The homography model's fused scoring (tvg__model.score_block) is the MSAC of its residuals
    as the engine sums it, to the last bit: per block of 16, min(d2, ts2) summed alternately in two
    lanes, the lanes added, an odd block's missing partner counted at ts2 and taken out again;
-   the count below ts2 and the flags of both thresholds. */
+   the count below ts2 and the flags of both thresholds. With one lane (src/simd.h without vector
+   extensions, or -DTVG_NO_VECTOR) the model has none: the engine scores its residuals itself. */
 START_TEST(test_fused_scoring_is_msac_of_the_residuals)
 {
     enum { N = 203 };
@@ -958,6 +960,10 @@ START_TEST(test_fused_scoring_is_msac_of_the_residuals)
         x2[2 * i] = (h[0] * x1[2 * i] + h[1] * x1[2 * i + 1] + h[2]) / w + 0.01 * sim_gauss(&r);
         x2[2 * i + 1] = (h[3] * x1[2 * i] + h[4] * x1[2 * i + 1] + h[5]) / w + 0.01 * sim_gauss(&r);
     }
+#if TVG__LANES == 1
+    ck_assert(model->score_block == NULL);
+    return;
+#endif
     ck_assert(model->score_block != NULL);
     for (li = 0; li < sizeof lens / sizeof lens[0]; li++)
         for (off = 0; off + lens[li] <= N; off += 37) {
