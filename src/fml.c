@@ -214,18 +214,6 @@ static void orth_basis(const orth *o, double B[NP][9])
     two_outer(o, 0, 0, -d[1], 1, 1, d[0], B[6]);
 }
 
-#if TVG__LANES == 2
-/* Two entries of the gradient's sum g += k (xi - k w) and of y = xi - 2 k w, z = y / g. */
-TVG__INLINE void lane_pair(tvg__vec x, tvg__vec w, tvg__vec kv, tvg__vec k2v, tvg__vec igv,
-                           tvg__vec *g, double *y, double *z)
-{
-    const tvg__vec yv = x - k2v * w, zv = yv * igv;
-    *g += kv * (x - kv * w);
-    memcpy(y, &yv, sizeof yv);
-    memcpy(z, &zv, sizeof zv);
-}
-#endif
-
 /* The sums of cost's pass with H over the first n - n % 4 pairs of q, in the lanes of
    src/fml_kernel.h (each lane summing every fourth pair, the four lanes added in order at the
    end: the same sums with AVX2 and without): J, the upper triangle of sum z y^T into H, g9, the
@@ -306,11 +294,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
                    const double t[9], double *H, double g9[9])
 {
     double J = 0, D1[9] = {0}, D2[9] = {0}, z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
-#if TVG__LANES == 2
-    tvg__vec g01 = TVG__VDUP(0.0), g23 = TVG__VDUP(0.0), g45 = TVG__VDUP(0.0);
-    tvg__vec g67 = TVG__VDUP(0.0);
-    double g8 = 0;
-#endif
     size_t a = 0;
     int i, j, nb = 0;
     if (H) {
@@ -325,13 +308,8 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         a = cost_lanes_base(q, n, t, sums);
 #endif
         scatter_sums(sums, &J, H, g9, D1, D2);
-#if TVG__LANES == 2
-        g01 = tvg__vset(g9[0], g9[1]), g23 = tvg__vset(g9[2], g9[3]);
-        g45 = tvg__vset(g9[4], g9[5]), g67 = tvg__vset(g9[6], g9[7]);
-        g8 = g9[8];
-#endif
     }
-    for (; a < n; a++) {
+    for (; a < n; a++) { /* the last n % 4 pairs (all without q), one by one onto the lanes' sums */
         const double x1 = q ? q[4 * a] : p1[2 * a] / f0, y1 = q ? q[4 * a + 1] : p1[2 * a + 1] / f0;
         const double x2 = q ? q[4 * a + 2] : p2[2 * a] / f0;
         const double y2 = q ? q[4 * a + 3] : p2[2 * a + 1] / f0;
@@ -339,10 +317,7 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         const double a2 = t[6] * x1 + t[7] * y1 + t[8];
         const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
         const double e = x2 * a0 + y2 * a1 + a2, g = a0 * a0 + a1 * a1 + b0 * b0 + b1 * b1;
-#if TVG__LANES != 2
-        double xi[9], w[9];
-#endif
-        double k, ig, k2, *zk, *yk;
+        double xi[9], w[9], k, ig, k2, *zk, *yk;
         if (!(g > 0))
             continue;
         ig = 1.0 / g; /* the one division of a pair */
@@ -352,22 +327,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
             continue;
         zk = z + 9 * nb;
         yk = y + 9 * nb;
-#if TVG__LANES == 2
-        { /* xi and w by lane pairs in registers: scalar stores read back as vectors would stall
-             on store forwarding */
-            const tvg__vec kv = TVG__VDUP(k), k2v = TVG__VDUP(2 * k), igv = TVG__VDUP(ig);
-            lane_pair(tvg__vset(x2 * x1, x2 * y1), tvg__vset(x2 * b0 + a0 * x1, x2 * b1 + a0 * y1),
-                      kv, k2v, igv, &g01, yk, zk);
-            lane_pair(tvg__vset(x2, y2 * x1), tvg__vset(a0, y2 * b0 + a1 * x1), kv, k2v, igv, &g23,
-                      yk + 2, zk + 2);
-            lane_pair(tvg__vset(y2 * y1, y2), tvg__vset(y2 * b1 + a1 * y1, a1), kv, k2v, igv, &g45,
-                      yk + 4, zk + 4);
-            lane_pair(tvg__vset(x1, y1), tvg__vset(b0, b1), kv, k2v, igv, &g67, yk + 6, zk + 6);
-            g8 += k; /* xi_8 = 1, w_8 = 0 */
-            yk[8] = 1;
-            zk[8] = ig;
-        }
-#else
         xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
         xi[3] = y2 * x1, xi[4] = y2 * y1, xi[5] = y2;
         xi[6] = x1, xi[7] = y1, xi[8] = 1;
@@ -379,7 +338,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
             yk[i] = xi[i] - 2 * k * w[i];
             zk[i] = yk[i] * ig;
         }
-#endif
         if (++nb == TVG__BLOCK) {
             tvg__add_products9(H, z, y, nb);
             nb = 0;
@@ -392,13 +350,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
     }
     if (!H)
         return J;
-#if TVG__LANES == 2
-    memcpy(g9, &g01, sizeof g01);
-    memcpy(g9 + 2, &g23, sizeof g23);
-    memcpy(g9 + 4, &g45, sizeof g45);
-    memcpy(g9 + 6, &g67, sizeof g67);
-    g9[8] = g8;
-#endif
     D2[8] = D1[8];
     if (nb > 0)
         tvg__add_products9(H, z, y, nb);
