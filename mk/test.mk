@@ -217,7 +217,8 @@ simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identica
 # build (its output of the vector build goes to build/onelane/ too: simd-check may run alongside).
 ONELANE_B := $(B)/onelane
 ONELANE_OBJ := $(patsubst src/%.c,$(ONELANE_B)/obj/%.o,$(SRC))
-ONELANE_LIB_CFLAGS = $(LIB_CFLAGS) -DTVG_NO_VECTOR
+# (warnings are errors here: no other build compiles this code, so none would be seen)
+ONELANE_LIB_CFLAGS = $(LIB_CFLAGS) -DTVG_NO_VECTOR -Werror
 $(eval $(call objects,$(ONELANE_B)/obj,src,CC,ONELANE_LIB_CFLAGS))
 ONELANE_TEST_OBJ := $(patsubst tests/%.c,$(ONELANE_B)/tests/%.o,$(TEST_SRC))
 ONELANE_TEST_CFLAGS = $(TEST_CFLAGS) -DTVG_NO_VECTOR

@@ -138,6 +138,7 @@ static void dlt_normal(const tvg__consensus *c, const unsigned char *mask, doubl
     int w, j, k, l;
     /* without a branch: the mask's bytes are random, and mispredicted branches took a third of
        the time of fit */
+    pick[0] = 0; /* read below even when no point is chosen */
     for (i = 0; i < c->n && m < LO_POINTS; i++) {
         pick[m] = i;
         m += mask[i] != 0;
