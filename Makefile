@@ -158,7 +158,7 @@ deps: ## install the Debian packages the project needs that are missing (apt-get
 include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
 
 # ---- aggregates ---------------------------------------------------------------------------------
-check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) ## quick loop: the Check suites, the LAPACK-failure, root-finder-limit and export checks (installs nothing)
+check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) onelane-simd ## quick loop: the Check suites, the LAPACK-failure, root-finder-limit and export checks, onelane-simd (installs nothing)
 	$(RUN) $(TEST_BIN)
 	$(RUN) $(LAPACK_FAIL_BIN)
 	$(RUN) $(ROOTS_FAIL_BIN)

@@ -215,6 +215,8 @@ simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identica
 # pass with one lane too; the results need not be bit-identical to the vector build's (sums taken
 # in another order), but simd_check's calls must return the same statuses as with the vector
 # build (its output of the vector build goes to build/onelane/ too: simd-check may run alongside).
+# make check runs that quick part (onelane-simd: the one-lane build, 1.6 s of calls), make test
+# the Check suite too (onelane-check, about 20 s more).
 ONELANE_B := $(B)/onelane
 ONELANE_OBJ := $(patsubst src/%.c,$(ONELANE_B)/obj/%.o,$(SRC))
 # (warnings are errors here: no other build compiles this code, so none would be seen)
@@ -235,23 +237,26 @@ $(ONELANE_B)/check_tvg: $(ONELANE_TEST_OBJ) $(ONELANE_B)/libtvg.a
 $(ONELANE_B)/simd_check: $(SIMD_OBJ) $(ONELANE_B)/libtvg.a
 	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
-.PHONY: onelane-check
-onelane-check: $(ONELANE_B)/check_tvg $(ONELANE_B)/simd_check $(B)/tests/simd_check ## the Check suite and simd_check's calls on the one-lane fallback (the library again with -DTVG_NO_VECTOR)
-	@$(RUN) $(ONELANE_B)/check_tvg > $(ONELANE_B)/check.log 2>&1 \
-	  || { cat $(ONELANE_B)/check.log; echo "onelane-check: the Check suite failed on one lane"; exit 1; }
-	@tail -1 $(ONELANE_B)/check.log
+.PHONY: onelane-simd onelane-check
+# the quick part (make check): the one-lane library compiles, and simd_check's calls on it
+# return the vector build's statuses (the columns up to the status; the hash follows)
+onelane-simd: $(ONELANE_B)/simd_check $(B)/tests/simd_check ## simd_check's calls on the one-lane fallback (-DTVG_NO_VECTOR): the vector build's statuses
 	@$(RUN) $(B)/tests/simd_check > $(ONELANE_B)/simd_check.vector.out
 	@$(RUN) $(ONELANE_B)/simd_check > $(ONELANE_B)/simd_check.out
 	@head -1 $(ONELANE_B)/simd_check.out | grep -qx 'AVX2 code runs: no' \
-	  || { echo "onelane-check: the -DTVG_NO_VECTOR build runs AVX2 code"; exit 1; }
-	@# the columns up to the status (the hash follows): the same calls, the same statuses
+	  || { echo "onelane-simd: the -DTVG_NO_VECTOR build runs AVX2 code"; exit 1; }
 	@if cmp -s <(tail -n +2 $(ONELANE_B)/simd_check.vector.out | cut -c1-55) \
 	  <(tail -n +2 $(ONELANE_B)/simd_check.out | cut -c1-55); then \
-	  echo "onelane-check: $$(($$(wc -l < $(ONELANE_B)/simd_check.vector.out) - 1)) calls, the statuses of the vector build;" \
+	  echo "onelane-simd: $$(($$(wc -l < $(ONELANE_B)/simd_check.out) - 1)) calls, the statuses of the vector build;" \
 	    "$$(diff <(tail -n +2 $(ONELANE_B)/simd_check.vector.out) <(tail -n +2 $(ONELANE_B)/simd_check.out) | grep -c '^>')" \
 	    "of their results differ in their bits"; \
 	else \
-	  diff <(tail -n +2 $(ONELANE_B)/simd_check.vector.out | cut -c1-55) <(tail -n +2 $(ONELANE_B)/simd_check.out | cut -c1-55) \
-	    | grep '^[<>]' | head -40; \
-	  echo "onelane-check: statuses differ between the vector (<) and the one-lane (>) build"; exit 1; \
+	  diff <(tail -n +2 $(ONELANE_B)/simd_check.vector.out | cut -c1-55) \
+	    <(tail -n +2 $(ONELANE_B)/simd_check.out | cut -c1-55) | grep '^[<>]' | head -40; \
+	  echo "onelane-simd: statuses differ between the vector (<) and the one-lane (>) build"; exit 1; \
 	fi
+
+onelane-check: onelane-simd $(ONELANE_B)/check_tvg ## the Check suite on the one-lane fallback (the library again with -DTVG_NO_VECTOR), and onelane-simd
+	@$(RUN) $(ONELANE_B)/check_tvg > $(ONELANE_B)/check.log 2>&1 \
+	  || { cat $(ONELANE_B)/check.log; echo "onelane-check: the Check suite failed on one lane"; exit 1; }
+	@echo "onelane-check: $$(tail -1 $(ONELANE_B)/check.log)"
