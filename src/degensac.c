@@ -559,6 +559,25 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
    gradient rows' c c^T): six numbers per match, written to d->quad (rows of stride n + 4, the
    off-diagonal ones doubled), and an epipole trial costs six products a match instead of the
    Sampson distance of [e]x H. */
+/* The single-precision copy of match k's form and the bound on the error of its value in single
+   precision (flag_epipole_avx2): for a unit e the six weights are at most 1, so the value v =
+   sum q_j w_j rounded through single precision (the q_j, the w_j, six products, five sums: 8
+   roundings of 2^-24 each at most) differs from the double value (6 roundings of 2^-53) by less
+   than 16 2^-24 sum |q_j|, plus a term for underflow; where |v| in single precision is not
+   above the bound its sign is taken from the double value, so the flags are the double path's.
+   Forms too large for single precision get an infinite bound (always the double value). */
+static void quadf_fill(tvg__degensac *d, size_t k)
+{
+    const size_t s = d->n + 4, sf = d->n + 8;
+    double sum = 0;
+    int j;
+    for (j = 0; j < 6; j++) {
+        sum += fabs(d->quad[(size_t)j * s + k]);
+        d->quadf[(size_t)j * sf + k] = (float)d->quad[(size_t)j * s + k];
+    }
+    d->quadf[6 * sf + k] = sum < 1e36 ? (float)(16 * 0x1p-24 * sum + 1e-44) : HUGE_VALF;
+}
+
 static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size_t m, double t2)
 {
     const size_t s = d->n + 4;
@@ -589,59 +608,133 @@ static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size
         d->quad[3 * s + k] = 2 * M[0][1];
         d->quad[4 * s + k] = 2 * M[0][2];
         d->quad[5 * s + k] = 2 * M[1][2];
+        quadf_fill(d, k);
     }
 }
 
 /* ---- distinct points ------------------------------------------------------------------------ */
 struct tvg__dg_key {
-    double x, y;
+    uint64_t key; /* the order of x as an unsigned integer (order_key) */
     size_t k;
 };
 
-static int by_x(const void *a, const void *b)
+/* An unsigned integer in the order of the double v (not NaN; -0 as +0). */
+static uint64_t order_key(double v)
 {
-    const struct tvg__dg_key *p = a, *q = b;
-    return p->x < q->x ? -1 : p->x > q->x ? 1 : (p->k > q->k) - (p->k < q->k);
+    uint64_t u;
+    v += 0.0;
+    memcpy(&u, &v, sizeof u);
+    return u >> 63 ? ~u : u | (1ULL << 63);
+}
+
+/* keys[0..m) sorted by (key, k), stably by bytes from the lowest (the input is in the order of k,
+   so ties stay in it): the order of a comparison sort by x and then k, which glibc's qsort took a
+   twentieth of aloe's analysis to find. tmp: m more entries. */
+static void sort_keys(struct tvg__dg_key *keys, struct tvg__dg_key *tmp, size_t m)
+{
+    struct tvg__dg_key *src = keys, *dst = tmp, *t;
+    int shift;
+    for (shift = 0; shift < 64; shift += 8) {
+        size_t count[256] = {0}, i, sum = 0;
+        int b;
+        for (i = 0; i < m; i++)
+            count[(src[i].key >> shift) & 255]++;
+        if (m > 0 && count[(src[0].key >> shift) & 255] == m)
+            continue; /* one byte value: the pass would keep the order */
+        for (b = 0; b < 256; b++) {
+            const size_t c = count[b];
+            count[b] = sum;
+            sum += c;
+        }
+        for (i = 0; i < m; i++)
+            dst[count[(src[i].key >> shift) & 255]++] = src[i];
+        t = src, src = dst, dst = t;
+    }
+    if (src != keys)
+        memcpy(keys, src, m * sizeof *keys);
 }
 
 /* group[k]: the lowest off-plane index whose point (of x, image 1 or 2) is within `tol` of
-   match k's in both coordinates, found over a sort by x (chains of near points join). */
-static void group_points(tvg__degensac *d, const double *x, size_t m, double tol, size_t *group)
+   match k's in both coordinates, found over a sort by x (chains of near points join). Then p's
+   single[k] says whether match k's group has no other member, for distinct; its seen flags are
+   left clear. */
+static void group_points(tvg__degensac *d, const double *x, size_t m, double tol, tvg__dg_points *p)
 {
-    size_t a, b;
+    size_t a, b, *group = p->group;
     for (a = 0; a < m; a++) {
-        d->keys[a].x = x[2 * d->off[a]];
-        d->keys[a].y = x[2 * d->off[a] + 1];
+        d->keys[a].key = order_key(x[2 * d->off[a]]);
         d->keys[a].k = a;
         group[a] = a;
     }
-    qsort(d->keys, m, sizeof *d->keys, by_x);
-    for (a = 0; a < m; a++)
-        for (b = a + 1; b < m && d->keys[b].x - d->keys[a].x <= tol; b++)
-            if (fabs(d->keys[b].y - d->keys[a].y) <= tol) {
+    sort_keys(d->keys, d->keys + d->n, m);
+    for (a = 0; a < m; a++) {
+        const double *pa = x + 2 * d->off[d->keys[a].k];
+        for (b = a + 1; b < m; b++) {
+            const double *pb = x + 2 * d->off[d->keys[b].k];
+            if (!(pb[0] - pa[0] <= tol))
+                break;
+            if (fabs(pb[1] - pa[1]) <= tol) {
                 size_t *ga = &group[d->keys[a].k], *gb = &group[d->keys[b].k];
                 const size_t g = *ga < *gb ? *ga : *gb;
                 *ga = *gb = g;
             }
+        }
+    }
     /* a chain's members point at members: follow to the root (groups only decrease) */
     for (a = 0; a < m; a++)
         while (group[group[a]] != group[a])
             group[a] = group[group[a]];
+    memset(p->seen, 0, m);
+    for (a = 0; a < m; a++) /* members per group, counted to 2 */
+        p->seen[group[a]] = (unsigned char)(p->seen[group[a]] + (p->seen[group[a]] < 2));
+    for (a = 0; a < m; a++)
+        p->single[a] = p->seen[group[a]] == 1;
+    memset(p->seen, 0, m);
+}
+
+/* The distinct points among the flagged (0 or 1) matches k < m in one image: every flagged match
+   whose group has no other member is one (summed eight flags a word), the rare others are
+   counted by group. p->multi is the scratch of the groups seen, cleared after. */
+static size_t distinct_in(const tvg__dg_points *p, const unsigned char *flag, size_t m)
+{
+    const uint64_t ones = 0x0101010101010101ULL;
+    size_t k = 0, c = 0, touched = 0, j;
+    while (k + 8 <= m) {
+        uint64_t sum = 0; /* byte lanes: at most 31 words, so each byte stays below 256 / 8 */
+        int w;
+        for (w = 0; w < 31 && k + 8 <= m; w++, k += 8) {
+            uint64_t f, single;
+            memcpy(&f, flag + k, 8);
+            memcpy(&single, p->single + k, 8);
+            sum += f & single;
+            if (f & ~single) {
+                size_t i;
+                for (i = k; i < k + 8; i++)
+                    if (flag[i] && !p->single[i] && !p->seen[p->group[i]]) {
+                        p->seen[p->group[i]] = 1;
+                        p->multi[touched++] = p->group[i];
+                    }
+            }
+        }
+        c += (size_t)((sum * ones) >> 56);
+    }
+    for (; k < m; k++) {
+        c += flag[k] & p->single[k];
+        if (flag[k] && !p->single[k] && !p->seen[p->group[k]]) {
+            p->seen[p->group[k]] = 1;
+            p->multi[touched++] = p->group[k];
+        }
+    }
+    for (j = 0; j < touched; j++)
+        p->seen[p->multi[j]] = 0;
+    return c + touched;
 }
 
 /* The distinct points among the flagged off-plane matches: the fewer of those in image 1 and in
    image 2. */
 static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t m)
 {
-    size_t k, c1 = 0, c2 = 0;
-    memset(d->seen1, 0, m);
-    memset(d->seen2, 0, m);
-    for (k = 0; k < m; k++)
-        if (flag[k]) {
-            c1 += !d->seen1[d->group1[k]];
-            c2 += !d->seen2[d->group2[k]];
-            d->seen1[d->group1[k]] = d->seen2[d->group2[k]] = 1;
-        }
+    const size_t c1 = distinct_in(&d->points1, flag, m), c2 = distinct_in(&d->points2, flag, m);
     return c1 < c2 ? c1 : c2;
 }
 
@@ -772,36 +865,63 @@ static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, con
 }
 
 #if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static tvg__v4d load4(const double *p)
+/* Eight matches at a time in single precision (quadf_fill), the lanes within the bound of zero
+   decided by the double value (quad_below): the flags and counts of flag_epipole_sse2. */
+__attribute__((target("avx2"))) static __m256 load8(const float *p)
 {
-    tvg__v4d v;
-    memcpy(&v, p, sizeof v);
-    return v;
+    return _mm256_loadu_ps(p);
+}
+
+/* quad_below compiled for AVX2 (no FMA: the same value): called between AVX instructions, the
+   SSE2 copy paid the transition between the two encodings (the flag pass took 20 % longer). */
+__attribute__((target("avx2"))) static int quad_below_avx2(const tvg__degensac *d,
+                                                           const double w[6], size_t k)
+{
+    const size_t s = d->n + 4;
+    const double *q = d->quad + k;
+    return q[0] * w[0] + q[s] * w[1] + q[2 * s] * w[2] + q[3 * s] * w[3] + q[4 * s] * w[4] +
+               q[5 * s] * w[5] <
+           0;
 }
 
 __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degensac *d, size_t m,
                                                                 const double w[6], size_t beat,
                                                                 unsigned char *in)
 {
-    const size_t s = d->n + 4;
-    const double *q0 = d->quad, *q1 = q0 + s, *q2 = q1 + s, *q3 = q2 + s, *q4 = q3 + s,
-                 *q5 = q4 + s;
-    const tvg__v4d w0 = {w[0], w[0], w[0], w[0]}, w1 = {w[1], w[1], w[1], w[1]},
-                   w2 = {w[2], w[2], w[2], w[2]}, w3 = {w[3], w[3], w[3], w[3]},
-                   w4 = {w[4], w[4], w[4], w[4]}, w5 = {w[5], w[5], w[5], w[5]};
-    const tvg__v4d zero = {0, 0, 0, 0};
+    const size_t sf = d->n + 8;
+    const float *q0 = d->quadf, *q1 = q0 + sf, *q2 = q1 + sf, *q3 = q2 + sf, *q4 = q3 + sf,
+                *q5 = q4 + sf, *bound = q5 + sf;
+    const __m256 w0 = _mm256_set1_ps((float)w[0]), w1 = _mm256_set1_ps((float)w[1]),
+                 w2 = _mm256_set1_ps((float)w[2]), w3 = _mm256_set1_ps((float)w[3]),
+                 w4 = _mm256_set1_ps((float)w[4]), w5 = _mm256_set1_ps((float)w[5]);
+    const __m256 zero = _mm256_setzero_ps(), sign = _mm256_set1_ps(-0.0f);
     size_t k = 0, count = 0;
-    for (; k + 4 <= m; k += 4) {
-        int bits;
+    for (; k + 8 <= m; k += 8) {
+        __m256 v;
+        int bits, near;
+        uint32_t lo, hi;
         if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
             return count;
-        bits = _mm256_movemask_pd((__m256d)(load4(q0 + k) * w0 + load4(q1 + k) * w1 +
-                                                load4(q2 + k) * w2 + load4(q3 + k) * w3 +
-                                                load4(q4 + k) * w4 + load4(q5 + k) * w5 <
-                                            zero));
-        const uint32_t bytes = tvg__spread4(bits);
-        memcpy(in + k, &bytes, 4);
-        count += BITS4[bits];
+        v = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(load8(q0 + k), w0),
+                                                      _mm256_mul_ps(load8(q1 + k), w1)),
+                                        _mm256_add_ps(_mm256_mul_ps(load8(q2 + k), w2),
+                                                      _mm256_mul_ps(load8(q3 + k), w3))),
+                          _mm256_add_ps(_mm256_mul_ps(load8(q4 + k), w4),
+                                        _mm256_mul_ps(load8(q5 + k), w5)));
+        bits = _mm256_movemask_ps(_mm256_cmp_ps(v, zero, _CMP_LT_OQ));
+        near = _mm256_movemask_ps(
+            _mm256_cmp_ps(_mm256_andnot_ps(sign, v), load8(bound + k), _CMP_NGT_UQ));
+        if (near) {
+            int j;
+            for (j = 0; j < 8; j++)
+                if (near >> j & 1)
+                    bits = (bits & ~(1 << j)) | quad_below_avx2(d, w, k + (size_t)j) << j;
+        }
+        lo = tvg__spread4(bits & 15);
+        hi = tvg__spread4(bits >> 4);
+        memcpy(in + k, &lo, 4);
+        memcpy(in + k + 4, &hi, 4);
+        count += (size_t)BITS4[bits & 15] + BITS4[bits >> 4];
     }
     return count + flag_epipole_sse2(d, k, m, w, beat > count ? beat - count : 0, in);
 }
@@ -1015,24 +1135,29 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     memset(d, 0, sizeof *d);
     d->n = n;
     d->verdict = TVG__DG_PENDING;
-    d->plane = malloc(8 * n);
-    d->off = malloc(4 * n * sizeof *d->off);
+    d->plane = malloc(12 * n);
+    d->off = malloc(6 * n * sizeof *d->off);
     d->lines = malloc(4 * n * sizeof *d->lines);
-    d->keys = malloc(n * sizeof *d->keys);
+    d->keys = malloc(2 * n * sizeof *d->keys);
     d->soa = malloc(10 * (n + 4) * sizeof *d->soa);
-    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
+    d->quadf = malloc(7 * (n + 8) * sizeof *d->quadf);
+    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa || !d->quadf) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
     }
     d->support = d->plane + n;
     d->rival = d->plane + 2 * n;
-    d->seen1 = d->plane + 3 * n;
-    d->seen2 = d->plane + 4 * n;
+    d->points1.seen = d->plane + 3 * n;
+    d->points2.seen = d->plane + 4 * n;
     d->in = d->plane + 5 * n;
     d->cand = d->plane + 6 * n;
     d->trial = d->plane + 7 * n;
-    d->group1 = d->off + 2 * n;
-    d->group2 = d->off + 3 * n;
+    d->points1.single = d->plane + 8 * n;
+    d->points2.single = d->plane + 9 * n;
+    d->points1.group = d->off + 2 * n;
+    d->points2.group = d->off + 3 * n;
+    d->points1.multi = d->off + 4 * n;
+    d->points2.multi = d->off + 5 * n;
     d->d2 = d->lines + 3 * n;
     d->quad = d->soa + 4 * (n + 4);
     return TVG_OK;
@@ -1045,12 +1170,15 @@ void tvg__degensac_free(tvg__degensac *d)
     free(d->lines);
     free(d->keys);
     free(d->soa);
+    free(d->quadf);
+    d->quadf = NULL;
     d->keys = NULL;
     d->soa = d->quad = NULL;
-    d->plane = d->support = d->rival = d->seen1 = d->seen2 = d->in = NULL;
-    d->cand = d->trial = NULL;
-    d->off = d->group1 = d->group2 = NULL;
+    d->plane = d->support = d->rival = d->in = d->cand = d->trial = NULL;
+    d->off = NULL;
     d->lines = d->d2 = NULL;
+    memset(&d->points1, 0, sizeof d->points1);
+    memset(&d->points2, 0, sizeof d->points2);
 }
 
 static size_t count_flags(const unsigned char *f, size_t n)
@@ -1119,8 +1247,8 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
         return TVG_OK;
     m = d->n_off = off_plane(d, x1, x2, tq * tq);
     quad_fill(d, x1, x2, m, t * t);
-    group_points(d, x1, m, TVG__SAME_POINT * t, d->group1);
-    group_points(d, x2, m, TVG__SAME_POINT * t, d->group2);
+    group_points(d, x1, m, TVG__SAME_POINT * t, &d->points1);
+    group_points(d, x2, m, TVG__SAME_POINT * t, &d->points2);
     d->n_support = search_epipole(d, x1, x2, m, NULL, F, t * t, &rng, d->F, d->support);
     if (d->n_support < TVG__OFF_MIN || !left_epipole(d->F, d->e2)) {
         d->verdict = TVG__DG_NO_PARALLAX;
