@@ -157,13 +157,23 @@ deps: ## install the Debian packages the project needs that are missing (apt-get
 
 include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
 
+# The AVX-transition lint (tests/check_avx_transitions.py) holds for the default flags, GCC 12 or
+# Clang 14 at -O2; other flags change what the compiler inlines and where it clears the upper
+# register halves (at -O1 and -Os GCC leaves AVX functions without vzeroupper: a cost only).
+ifeq ($(strip $(CFLAGS)),-O2 -g)
+AVX_LINT = @if command -v python3 > /dev/null; then python3 tests/check_avx_transitions.py $(OBJ); \
+  else echo "check_avx_transitions: skipped (no python3)"; fi
+else
+AVX_LINT = @echo "check_avx_transitions: skipped (CFLAGS is not the default -O2 -g)"
+endif
+
 # ---- aggregates ---------------------------------------------------------------------------------
 check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) onelane-simd ## quick loop: the Check suites, the LAPACK-failure, root-finder-limit, export and AVX-transition checks, onelane-simd (installs nothing)
 	$(RUN) $(TEST_BIN)
 	$(RUN) $(LAPACK_FAIL_BIN)
 	$(RUN) $(ROOTS_FAIL_BIN)
 	bash tests/check_exports.sh $(SHARED)
-	bash tests/check_avx_transitions.sh $(OBJ)
+	$(AVX_LINT)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
 test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, simd-check, onelane-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)

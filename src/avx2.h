@@ -9,7 +9,7 @@
    clears the upper halves of the vector registers first (_mm256_zeroupper; TVG__LEAVE_AVX in
    the kernel headers): GCC 12 inserts no vzeroupper before calls within a file, and the SSE
    instructions that follow 256-bit ones with dirty upper halves are slow (on aloe's robust F
-   three such tails cost 5 % of the run). tests/check_avx_transitions.sh finds any that remain. */
+   three such tails cost 5 % of the run). tests/check_avx_transitions.py finds any that remain. */
 #ifndef TVG_AVX2_H
 #define TVG_AVX2_H
 

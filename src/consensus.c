@@ -564,9 +564,18 @@ static void local_optimise(tvg__consensus *c, size_t span, const double *m, cons
             break;
     }
     /* the result on all points: it wins only if better than the best; the first span points
-       are scored already (sc, and their flags in cur) */
-    if (span < c->n && !msac_range(c, span, c->n, hc, c->best_cost, 0, cur, &sc))
-        return;
+       are scored already (sc, and their flags in cur), which msac_range continues where span
+       is a multiple of its chunk (else it scores from 0 again) */
+    if (span < c->n) {
+        size_t from = span;
+        if (span % (CHUNK * BLOCK) != 0) {
+            from = 0;
+            sc.cost = 0;
+            sc.count = 0;
+        }
+        if (!msac_range(c, from, c->n, hc, c->best_cost, 0, cur, &sc))
+            return;
+    }
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;
         c->best_count = sc.count;

@@ -295,8 +295,14 @@ static void soa_fill(const tvg__degensac *d, const double *x1, const double *x2,
 }
 
 /* Matches are counted in chunks of this many, after each of which a count that can no longer
-   pass `beat` stops */
+   pass `beat` stops (cannot_pass; the plane samples and the epipole trials). Checked at the same
+   places in every code path, so that the paths return the same counts. */
 #define COUNT_CHUNK 32
+
+static int cannot_pass(size_t count, size_t k, size_t m, size_t beat)
+{
+    return k % COUNT_CHUNK == 0 && count + (m - k) <= beat;
+}
 
 /* transfer2 of the soa row entry k, the same operations. */
 static double transfer2_soa(const tvg__degensac *d, const double H[9], size_t k)
@@ -311,7 +317,7 @@ static size_t plane_count_plain(const tvg__degensac *d, const double H[9], doubl
 {
     size_t k;
     for (k = k0; k < m; k++) {
-        if (k % COUNT_CHUNK == 0 && count + (m - k) <= beat)
+        if (cannot_pass(count, k, m, beat))
             return count;
         count += transfer2_soa(d, H, k) < tp2;
     }
@@ -329,8 +335,10 @@ plane_count_avx2(const tvg__degensac *d, const double H[9], double tp2, size_t m
     for (k = 0; k + 4 <= m; k += 4) {
         tvg__v4d x, y, u, v, y0, y1, y2, du, dv;
         tvg__v4m ok;
-        if (k % COUNT_CHUNK == 0 && count + (m - k) <= beat)
+        if (cannot_pass(count, k, m, beat)) {
+            _mm256_zeroupper();
             return count;
+        }
         memcpy(&x, d->soa + k, sizeof x);
         memcpy(&y, d->soa + s + k, sizeof y);
         memcpy(&u, d->soa + 2 * s + k, sizeof u);
@@ -556,19 +564,16 @@ static size_t off_plane(tvg__degensac *d, const double *x1, const double *x2, do
     return m;
 }
 
-/* For F = [e]x H every term of the Sampson test of match k is linear in e: the residual
-   x2^T F x1 = e . (y x x2) with y = H x1, (F x1)_12 = rows 1-2 of e x y, and (F^T x2)_12 = rows
-   1-2 of H^T (x2 x e). So e^2 < t2 den is e^T M_k e < 0, M_k = r r^T - t2 (sum of the four
-   gradient rows' c c^T): six numbers per match, written to d->quad (rows of stride n + 4, the
-   off-diagonal ones doubled), and an epipole trial costs six products a match instead of the
-   Sampson distance of [e]x H. */
+#if TVG__AVX2_BUILD
 /* The single-precision copy of match k's form and the bound on the error of its value in single
-   precision (flag_epipole_avx2): for a unit e the six weights are at most 1, so the value v =
-   sum q_j w_j rounded through single precision (the q_j, the w_j, six products, five sums: 8
-   roundings of 2^-24 each at most) differs from the double value (6 roundings of 2^-53) by less
-   than 16 2^-24 sum |q_j|, plus a term for underflow; where |v| in single precision is not
-   above the bound its sign is taken from the double value, so the flags are the double path's.
-   Forms too large for single precision get an infinite bound (always the double value). */
+   precision (flag_epipole_avx2). For a unit e the six weights are at most 1, and the value v =
+   sum q_j w_j formed in single precision sees at most six roundings of 2^-24 per term (q_j, w_j,
+   the product, three sums of the tree), so it differs from the double value (a few roundings of
+   2^-53) by less than 16 2^-24 sum |q_j| plus what underflow adds: 2^-120 covers that with
+   subnormals and also where the caller runs with them flushed to zero (FTZ/DAZ), up to 2^-126
+   an operation. Where |v| in single precision is not above the bound its sign is taken from the
+   double value, so the flags are the double path's. Forms beyond single precision's range get
+   an infinite bound (always the double value). */
 static void quadf_fill(tvg__degensac *d, size_t k)
 {
     const size_t s = d->n + 4, sf = d->n + 8;
@@ -578,9 +583,16 @@ static void quadf_fill(tvg__degensac *d, size_t k)
         sum += fabs(d->quad[(size_t)j * s + k]);
         d->quadf[(size_t)j * sf + k] = (float)d->quad[(size_t)j * s + k];
     }
-    d->quadf[6 * sf + k] = sum < 1e36 ? (float)(16 * 0x1p-24 * sum + 1e-44) : HUGE_VALF;
+    d->quadf[6 * sf + k] = sum < 1e36 ? (float)(16 * 0x1p-24 * sum + 0x1p-120) : HUGE_VALF;
 }
+#endif
 
+/* For F = [e]x H every term of the Sampson test of match k is linear in e: the residual
+   x2^T F x1 = e . (y x x2) with y = H x1, (F x1)_12 = rows 1-2 of e x y, and (F^T x2)_12 = rows
+   1-2 of H^T (x2 x e). So e^2 < t2 den is e^T M_k e < 0, M_k = r r^T - t2 (sum of the four
+   gradient rows' c c^T): six numbers per match, written to d->quad (rows of stride n + 4, the
+   off-diagonal ones doubled), and an epipole trial costs six products a match instead of the
+   Sampson distance of [e]x H. */
 static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size_t m, double t2)
 {
     const size_t s = d->n + 4;
@@ -611,7 +623,10 @@ static void quad_fill(tvg__degensac *d, const double *x1, const double *x2, size
         d->quad[3 * s + k] = 2 * M[0][1];
         d->quad[4 * s + k] = 2 * M[0][2];
         d->quad[5 * s + k] = 2 * M[1][2];
-        quadf_fill(d, k);
+#if TVG__AVX2_BUILD
+        if (d->quadf)
+            quadf_fill(d, k);
+#endif
     }
 }
 
@@ -720,18 +735,10 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
 
 /* Flags the off-plane matches k0 <= k < m within t of F (in[k]), by e^2 < t^2 den without the
    division of the Sampson distance; returns how many. Two at a time (src/sampson_f.h) from the
-   soa rows: with the trials of search_epipole this was most of the analysis's time. A count that
-   cannot pass `beat` is not needed (support_of): once the flagged ones and the matches left
-   cannot add up to more than beat, a number <= beat is returned and the rest is not flagged.
-   Checked every BAIL_STRIDE matches, the same in both paths, so that the results are. */
-#define BAIL_STRIDE 64
-static int cannot_pass(size_t count, size_t k, size_t m, size_t beat)
-{
-    return count + (m - k) <= beat;
-}
+   soa rows. */
 
 static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, const double F[9],
-                               double t2, size_t beat, unsigned char *in)
+                               double t2, unsigned char *in)
 {
     const double *x = d->soa, *y = x + d->n + 4, *u = y + d->n + 4, *v = u + d->n + 4;
     size_t k = k0, count = 0;
@@ -741,8 +748,6 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
                                                   tvg__vset(y[k], y[k + 1]),
                                                   tvg__vset(u[k], u[k + 1]),
                                                   tvg__vset(v[k], v[k + 1]), t2);
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
-            return count;
         in[k] = TVG__LANE(s, 0) != 0;
         in[k + 1] = TVG__LANE(s, 1) != 0;
         count += (size_t)in[k] + in[k + 1];
@@ -750,8 +755,6 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
 #endif
     for (; k < m; k++) {
         const double p[2] = {x[k], y[k]}, q[2] = {u[k], v[k]};
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
-            return count;
         in[k] = (unsigned char)sampson_below(F, p, q, t2);
         count += in[k];
     }
@@ -760,17 +763,14 @@ static size_t flag_within_sse2(const tvg__degensac *d, size_t k0, size_t m, cons
 
 /* Four at a time with AVX2 where the processor has it: the same test. */
 #if TVG__AVX2_BUILD
-__attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degensac *d, size_t m,
-                                                               const double F[9], double t2,
-                                                               size_t beat, unsigned char *in)
+__attribute__((target("avx2"))) static size_t
+flag_within_avx2(const tvg__degensac *d, size_t m, const double F[9], double t2, unsigned char *in)
 {
     const double *px = d->soa, *py = px + d->n + 4, *pu = py + d->n + 4, *pv = pu + d->n + 4;
     size_t k = 0, count = 0;
     for (; k + 4 <= m; k += 4) {
         tvg__v4d x, y, u, v;
         int bits;
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
-            return count;
         memcpy(&x, px + k, sizeof x);
         memcpy(&y, py + k, sizeof y);
         memcpy(&u, pu + k, sizeof u);
@@ -781,18 +781,18 @@ __attribute__((target("avx2"))) static size_t flag_within_avx2(const tvg__degens
         count += BITS4[bits];
     }
     _mm256_zeroupper();
-    return count + flag_within_sse2(d, k, m, F, t2, beat > count ? beat - count : 0, in);
+    return count + flag_within_sse2(d, k, m, F, t2, in);
 }
 #endif
 
 static size_t flag_within(const tvg__degensac *d, size_t m, const double F[9], double t2,
-                          size_t beat, unsigned char *in)
+                          unsigned char *in)
 {
 #if TVG__AVX2_BUILD
     if (tvg__avx2_runs())
-        return flag_within_avx2(d, m, F, t2, beat, in);
+        return flag_within_avx2(d, m, F, t2, in);
 #endif
-    return flag_within_sse2(d, 0, m, F, t2, beat, in);
+    return flag_within_sse2(d, 0, m, F, t2, in);
 }
 
 /* flag_within for F = [e]x H by its quadratic form (quad_fill): w holds e0^2, e1^2, e2^2,
@@ -803,7 +803,8 @@ static void epipole_weights(const double e[3], double w[6])
     w[3] = e[0] * e[1], w[4] = e[0] * e[2], w[5] = e[1] * e[2];
 }
 
-static int quad_below(const tvg__degensac *d, const double w[6], size_t k)
+/* Inlined into the AVX2 pass too, so compiled there without the switch to SSE encoding. */
+TVG__INLINE int quad_below(const tvg__degensac *d, const double w[6], size_t k)
 {
     const size_t s = d->n + 4;
     const double *q = d->quad + k;
@@ -825,7 +826,7 @@ static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, con
     const tvg__vec zero = TVG__VDUP(0.0);
     for (; k + 2 <= m; k += 2) {
         tvg__mask below;
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+        if (cannot_pass(count, k, m, beat))
             return count;
         below = TVG__LT(tvg__vset(q0[k], q0[k + 1]) * w0 + tvg__vset(q1[k], q1[k + 1]) * w1 +
                             tvg__vset(q2[k], q2[k + 1]) * w2 + tvg__vset(q3[k], q3[k + 1]) * w3 +
@@ -837,7 +838,7 @@ static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, con
     }
 #endif
     for (; k < m; k++) {
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+        if (cannot_pass(count, k, m, beat))
             return count;
         in[k] = (unsigned char)quad_below(d, w, k);
         count += in[k];
@@ -848,23 +849,6 @@ static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, con
 #if TVG__AVX2_BUILD
 /* Eight matches at a time in single precision (quadf_fill), the lanes within the bound of zero
    decided by the double value (quad_below): the flags and counts of flag_epipole_sse2. */
-__attribute__((target("avx2"))) static __m256 load8(const float *p)
-{
-    return _mm256_loadu_ps(p);
-}
-
-/* quad_below compiled for AVX2 (no FMA: the same value): called between AVX instructions, the
-   SSE2 copy paid the transition between the two encodings (the flag pass took 20 % longer). */
-__attribute__((target("avx2"))) static int quad_below_avx2(const tvg__degensac *d,
-                                                           const double w[6], size_t k)
-{
-    const size_t s = d->n + 4;
-    const double *q = d->quad + k;
-    return q[0] * w[0] + q[s] * w[1] + q[2 * s] * w[2] + q[3 * s] * w[3] + q[4 * s] * w[4] +
-               q[5 * s] * w[5] <
-           0;
-}
-
 __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degensac *d, size_t m,
                                                                 const double w[6], size_t beat,
                                                                 unsigned char *in)
@@ -881,22 +865,24 @@ __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degen
         __m256 v;
         int bits, near;
         uint32_t lo, hi;
-        if (k % BAIL_STRIDE == 0 && cannot_pass(count, k, m, beat))
+        if (cannot_pass(count, k, m, beat)) {
+            _mm256_zeroupper();
             return count;
-        v = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(load8(q0 + k), w0),
-                                                      _mm256_mul_ps(load8(q1 + k), w1)),
-                                        _mm256_add_ps(_mm256_mul_ps(load8(q2 + k), w2),
-                                                      _mm256_mul_ps(load8(q3 + k), w3))),
-                          _mm256_add_ps(_mm256_mul_ps(load8(q4 + k), w4),
-                                        _mm256_mul_ps(load8(q5 + k), w5)));
+        }
+        v = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(q0 + k), w0),
+                                                      _mm256_mul_ps(_mm256_loadu_ps(q1 + k), w1)),
+                                        _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(q2 + k), w2),
+                                                      _mm256_mul_ps(_mm256_loadu_ps(q3 + k), w3))),
+                          _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(q4 + k), w4),
+                                        _mm256_mul_ps(_mm256_loadu_ps(q5 + k), w5)));
         bits = _mm256_movemask_ps(_mm256_cmp_ps(v, zero, _CMP_LT_OQ));
         near = _mm256_movemask_ps(
-            _mm256_cmp_ps(_mm256_andnot_ps(sign, v), load8(bound + k), _CMP_NGT_UQ));
+            _mm256_cmp_ps(_mm256_andnot_ps(sign, v), _mm256_loadu_ps(bound + k), _CMP_NGT_UQ));
         if (near) {
             int j;
             for (j = 0; j < 8; j++)
                 if (near >> j & 1)
-                    bits = (bits & ~(1 << j)) | quad_below_avx2(d, w, k + (size_t)j) << j;
+                    bits = (bits & ~(1 << j)) | quad_below(d, w, k + (size_t)j) << j;
         }
         lo = tvg__spread4(bits & 15);
         hi = tvg__spread4(bits >> 4);
@@ -915,17 +901,18 @@ static size_t flag_epipole(const tvg__degensac *d, size_t m, const double e[3], 
     double w[6];
     epipole_weights(e, w);
 #if TVG__AVX2_BUILD
-    if (tvg__avx2_runs())
+    if (tvg__avx2_runs() && d->quadf)
         return flag_epipole_avx2(d, m, w, beat, in);
 #endif
     return flag_epipole_sse2(d, 0, m, w, beat, in);
 }
 
-/* The off-plane matches within t of F: their count, and in *own how many of them are not flagged
-   in `against` (NULL: all of them). flag (NULL: scratch) receives the support. When fewer than
-   beat + 1 matches are within t, the count (in distinct points, at most the matches) cannot pass
-   beat: then a number <= beat (flag_within stops early) is returned as the count and as own (a
-   search trial that cannot beat the best needs neither; with beat 0 both are the exact 0). */
+/* The support of the count flagged matches in `in`: its count in distinct points, and in *own
+   how many of them are not flagged in `against` (NULL: all of them). When at most beat matches
+   are flagged, the count (in distinct points, at most the matches) cannot pass beat: then that
+   number (flag_epipole may have stopped early with a number <= beat) is returned as the count
+   and as own (a search trial that cannot beat the best needs neither; with beat 0 both are the
+   exact 0). */
 static size_t support_from(const tvg__degensac *d, size_t m, size_t count, const unsigned char *in,
                            const unsigned char *against, size_t beat, size_t *own)
 {
@@ -945,16 +932,17 @@ static size_t support_from(const tvg__degensac *d, size_t m, size_t count, const
     return count;
 }
 
+/* The off-plane matches within t of F, their support as support_from's; flag (NULL: scratch)
+   receives them. */
 static size_t support_of(const tvg__degensac *d, size_t m, const double F[9],
-                         const unsigned char *against, double t2, size_t beat, unsigned char *flag,
-                         size_t *own)
+                         const unsigned char *against, double t2, unsigned char *flag, size_t *own)
 {
     unsigned char *in = flag ? flag : d->in;
-    return support_from(d, m, flag_within(d, m, F, t2, beat, in), in, against, beat, own);
+    return support_from(d, m, flag_within(d, m, F, t2, in), in, against, 0, own);
 }
 
 /* The same for the plane-and-parallax F = [e]x H (written to F), by its quadratic form at the
-   analysis's t (quad_fill). */
+   analysis's t (quad_fill); a trial that cannot pass beat stops early (flag_epipole). */
 static size_t epipole_support(const tvg__degensac *d, size_t m, const double e[3],
                               const unsigned char *against, size_t beat, double F[9],
                               unsigned char *flag, size_t *own)
@@ -1023,7 +1011,7 @@ static void optimise(tvg__degensac *d, const double *x1, const double *x2, size_
         memcpy(F, c->F, sizeof F);
         if (tvg__fquick_fit(x1, x2, span, d->in, span, d->off + d->n, F) != TVG_OK)
             return;
-        count = support_of(d, m, F, against, t2, 0, d->trial, &own);
+        count = support_of(d, m, F, against, t2, d->trial, &own);
         if (count <= c->count || !admissible(count, own, against))
             return;
         c->count = count;
@@ -1081,7 +1069,7 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
     memset(flag, 0, m);
     if (start) {
         memcpy(best.F, start, sizeof best.F);
-        best.count = support_of(d, m, start, against, t2, 0, best.flag, &own);
+        best.count = support_of(d, m, start, against, t2, best.flag, &own);
         optimise(d, x1, x2, m, against, t2, &best);
     }
     for (trial = 0; trial < PARALLAX_TRIALS; trial++) {
@@ -1117,13 +1105,21 @@ int tvg__degensac_init(tvg__degensac *d, size_t n)
     memset(d, 0, sizeof *d);
     d->n = n;
     d->verdict = TVG__DG_PENDING;
-    d->plane = malloc(12 * n);
+    d->plane = malloc(10 * n);
     d->off = malloc(6 * n * sizeof *d->off);
     d->lines = malloc(4 * n * sizeof *d->lines);
     d->keys = malloc(2 * n * sizeof *d->keys);
     d->soa = malloc(10 * (n + 4) * sizeof *d->soa);
-    d->quadf = malloc(7 * (n + 8) * sizeof *d->quadf);
-    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa || !d->quadf) {
+#if TVG__AVX2_BUILD
+    if (tvg__avx2_runs()) { /* only flag_epipole_avx2 reads it */
+        d->quadf = malloc(7 * (n + 8) * sizeof *d->quadf);
+        if (!d->quadf) {
+            tvg__degensac_free(d);
+            return TVG_ENOMEM;
+        }
+    }
+#endif
+    if (!d->plane || !d->off || !d->lines || !d->keys || !d->soa) {
         tvg__degensac_free(d);
         return TVG_ENOMEM;
     }
@@ -1239,7 +1235,7 @@ int tvg__degensac_analyse(tvg__degensac *d, const double *x1, const double *x2, 
     d->n_rival = search_epipole(d, x1, x2, m, d->support, NULL, t * t, &rng, F_rival, d->rival);
     /* the consensus's own F is an answer too: when most of its off-plane support is not the
        best's, it is a rival like the searched one */
-    d->n_cons_support = support_of(d, m, F, d->support, t * t, 0, d->cand, &own);
+    d->n_cons_support = support_of(d, m, F, d->support, t * t, d->cand, &own);
     distinct_answer = admissible(d->n_cons_support, own, d->support);
     if (distinct_answer && d->n_cons_support > d->n_rival)
         d->n_rival = d->n_cons_support;

@@ -581,7 +581,7 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
 {
     lm_state s, trial;
     double lambda = *damping, d[NP], tt[9];
-    int st = orth_from_theta(start, &s.o), it;
+    int st = orth_from_theta(start, &s.o), it, newton_failed = 0;
     if (st != TVG_OK)
         return st;
     orth_theta(&s.o, tt);
@@ -594,15 +594,20 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
             st = TVG_OK;
             break;
         }
-        if (newton_first && promise >= 0 && take_step(p1, p2, q, n, f0, d, &s, &trial))
-            continue;
+        /* a Newton step that failed from this s would fail again: tried once per s */
+        if (newton_first && promise >= 0 && !newton_failed) {
+            if (take_step(p1, p2, q, n, f0, d, &s, &trial))
+                continue;
+            newton_failed = 1;
+        }
         while (!damped_step(s.A, s.b, lambda, d) && lambda <= LAMBDA_MAX)
             lambda *= 10; /* A indefinite: damp until positive definite, at no pass's cost */
         if (lambda > LAMBDA_MAX)
             break;
-        if (take_step(p1, p2, q, n, f0, d, &s, &trial))
+        if (take_step(p1, p2, q, n, f0, d, &s, &trial)) {
             lambda = fmax(lambda / 10, LAMBDA_MIN);
-        else if ((lambda *= 10) > LAMBDA_MAX) {
+            newton_failed = 0;
+        } else if ((lambda *= 10) > LAMBDA_MAX) {
             st = TVG_OK; /* J is at its minimum to rounding */
             break;
         }

@@ -17,7 +17,8 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
    one's minimum), with Levenberg-Marquardt's damping starting at *damping and left where it
    ended: a refit on a slightly changed set started near its minimum, where the damping of a
    cold start (tvg__fundamental_ml_damping()) cost the tail of the iterations. The undamped
-   Newton step is tried first wherever the Hessian is positive definite (lm_from in fml.c). The
+   Newton step is tried first wherever the Hessian is positive definite (lm_from in fml.c), so
+   that an iteration (max_iter counts them) can cost two passes over the pairs. The
    n pairs come normalised, q = (x1, y1, x2, y2) = (p1, p2) / f0, four doubles a pair (from
    tvg__consensus_gather_pairs: no copy of the pixels and no buffer of its own). */
 double tvg__fundamental_ml_damping(void);

@@ -398,6 +398,7 @@ static void residuals_avx2(const double *h, const double *x1, const double *x2, 
         load4(x2 + 2 * k, &u, &v);
         _mm256_storeu_pd(d2 + k, (__m256d)sampson_avx2(h, x, y, u, v));
     }
+    _mm256_zeroupper(); /* residuals_sse2 and the caller are SSE code (src/avx2.h) */
     if (k < n)
         residuals_sse2(h, x1 + 2 * k, x2 + 2 * k, n - k, d2 + k);
 }
