@@ -389,25 +389,14 @@ static void block_from_residuals(tvg__consensus *c, const double *m, size_t i, s
             mask[k] = (unsigned char)((d2[k] < c->ts2) | (d2[k] < c->t2) << 1);
 }
 
-/* Scores model m into *sc and, when mask is not NULL, flags each point: bit 0 within the scoring
-   threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero, the points
-   within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask partial) once
-   the cost passes `bail`, as the cost only grows and such a model will not be used, or, when
-   sprt, once the sequential probability ratio test says the model is bad. */
-static int msac_range(tvg__consensus *c, size_t i0, size_t n, const double *m, double bail,
-                      int sprt, unsigned char *mask, score *sc);
-
-static int msac_first(tvg__consensus *c, size_t n, const double *m, double bail, int sprt,
-                      unsigned char *mask, score *sc)
-{
-    sc->cost = 0;
-    sc->count = 0;
-    return msac_range(c, 0, n, m, bail, sprt, mask, sc);
-}
-
-/* msac_first on the points i0 <= i < n (i0 a multiple of CHUNK * BLOCK, without sprt), added to
-   the score of the points before (*sc): the same blocks, sums and bail tests as one pass from 0
-   whose first i0 points scored *sc, as the cost only grows. */
+/* Scores model m on the points i0 <= i < n into *sc, added to the score of the points before
+   (*sc: zero for i0 = 0; i0 a multiple of CHUNK * BLOCK, so that the blocks, sums and bail tests
+   are those of one pass from 0), and, when mask is not NULL, flags each point: bit 0 within the
+   scoring threshold, bit 1 within the inlier threshold (so that the mask selects, as nonzero,
+   the points within the inlier threshold, which local optimisation fits). Returns 0 (sc, mask
+   partial) once the cost passes `bail`, as the cost only grows and such a model will not be
+   used, or, when sprt (from 0 only), once the sequential probability ratio test says the model
+   is bad. */
 static int msac_range(tvg__consensus *c, size_t i0, size_t n, const double *m, double bail,
                       int sprt, unsigned char *mask, score *sc)
 {
@@ -446,11 +435,13 @@ static int msac_range(tvg__consensus *c, size_t i0, size_t n, const double *m, d
     return 1;
 }
 
-/* msac_first on all points. */
-static int msac(tvg__consensus *c, const double *m, double bail, int sprt, unsigned char *mask,
-                score *sc)
+/* msac_range on the first n points. */
+static int msac_first(tvg__consensus *c, size_t n, const double *m, double bail, int sprt,
+                      unsigned char *mask, score *sc)
 {
-    return msac_first(c, c->n, m, bail, sprt, mask, sc);
+    sc->cost = 0;
+    sc->count = 0;
+    return msac_range(c, 0, n, m, bail, sprt, mask, sc);
 }
 
 /* mask = the points within the scoring threshold of m. */
@@ -524,7 +515,10 @@ static double prosac_bound(tvg__consensus *c)
 /* The points local optimisation's rounds score: the first lo_span, or all. */
 static size_t lo_span(const tvg__consensus *c)
 {
-    return c->model->lo_span > 0 && c->model->lo_span < c->n ? c->model->lo_span : c->n;
+    /* a multiple of the scoring chunk, so that local optimisation's last fit continues the
+       score of its rounds (msac_range) */
+    const size_t span = c->model->lo_span / (CHUNK * BLOCK) * (CHUNK * BLOCK);
+    return span > 0 && span < c->n ? span : c->n;
 }
 
 /* Refit on the points within the inlier threshold (the model's quick fit; the final refit is the
@@ -564,18 +558,9 @@ static void local_optimise(tvg__consensus *c, size_t span, const double *m, cons
             break;
     }
     /* the result on all points: it wins only if better than the best; the first span points
-       are scored already (sc, and their flags in cur), which msac_range continues where span
-       is a multiple of its chunk (else it scores from 0 again) */
-    if (span < c->n) {
-        size_t from = span;
-        if (span % (CHUNK * BLOCK) != 0) {
-            from = 0;
-            sc.cost = 0;
-            sc.count = 0;
-        }
-        if (!msac_range(c, from, c->n, hc, c->best_cost, 0, cur, &sc))
-            return;
-    }
+       are scored already (sc, and their flags in cur) */
+    if (span < c->n && !msac_range(c, span, c->n, hc, c->best_cost, 0, cur, &sc))
+        return;
     if (sc.cost < c->best_cost) {
         c->best_cost = sc.cost;
         c->best_count = sc.count;
@@ -673,7 +658,7 @@ static void settle_basin(tvg__consensus *c, double *m)
             break;
         /* the flags of the scoring are the next round's set (bit 0: within the scoring
            threshold), as mask_below would find them again */
-        if (!msac(c, fitted, cost, 0, c->mask2, &sf))
+        if (!msac_first(c, c->n, fitted, cost, 0, c->mask2, &sf))
             break;
         for (i = 0; i < c->n; i++) {
             const unsigned char f = c->mask2[i] & 1;

@@ -74,8 +74,8 @@ typedef struct tvg__model {
                         size_t *count);
     /* the search scores its samples, and local optimisation's rounds compare their refits, on
        the first lo_span points only (the engine's random order); a refinement's last refit is
-       scored on all (continuing the rounds' score when lo_span is a multiple of 64, the
-       engine's scoring chunk); 0: all points */
+       scored on all, continuing the rounds' score; rounded down to a multiple of 64, the
+       engine's scoring chunk; 0 (or below 64): all points */
     size_t lo_span;
 } tvg__model;
 

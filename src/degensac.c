@@ -335,10 +335,8 @@ plane_count_avx2(const tvg__degensac *d, const double H[9], double tp2, size_t m
     for (k = 0; k + 4 <= m; k += 4) {
         tvg__v4d x, y, u, v, y0, y1, y2, du, dv;
         tvg__v4m ok;
-        if (cannot_pass(count, k, m, beat)) {
-            _mm256_zeroupper();
-            return count;
-        }
+        if (cannot_pass(count, k, m, beat))
+            break; /* the tail stops at once, at this k */
         memcpy(&x, d->soa + k, sizeof x);
         memcpy(&y, d->soa + s + k, sizeof y);
         memcpy(&u, d->soa + 2 * s + k, sizeof u);
@@ -814,9 +812,9 @@ TVG__INLINE int quad_below(const tvg__degensac *d, const double w[6], size_t k)
 }
 
 static size_t flag_epipole_sse2(const tvg__degensac *d, size_t k0, size_t m, const double w[6],
-                                size_t beat, unsigned char *in)
+                                size_t count, size_t beat, unsigned char *in)
 {
-    size_t k = k0, count = 0;
+    size_t k = k0;
 #if TVG__LANES == 2
     const size_t s = d->n + 4;
     const double *q0 = d->quad, *q1 = q0 + s, *q2 = q1 + s, *q3 = q2 + s, *q4 = q3 + s,
@@ -865,10 +863,8 @@ __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degen
         __m256 v;
         int bits, near;
         uint32_t lo, hi;
-        if (cannot_pass(count, k, m, beat)) {
-            _mm256_zeroupper();
-            return count;
-        }
+        if (cannot_pass(count, k, m, beat))
+            break; /* the tail stops at once, at this k */
         v = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(q0 + k), w0),
                                                       _mm256_mul_ps(_mm256_loadu_ps(q1 + k), w1)),
                                         _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(q2 + k), w2),
@@ -891,7 +887,7 @@ __attribute__((target("avx2"))) static size_t flag_epipole_avx2(const tvg__degen
         count += (size_t)BITS4[bits & 15] + BITS4[bits >> 4];
     }
     _mm256_zeroupper();
-    return count + flag_epipole_sse2(d, k, m, w, beat > count ? beat - count : 0, in);
+    return flag_epipole_sse2(d, k, m, w, count, beat, in);
 }
 #endif
 
@@ -901,10 +897,10 @@ static size_t flag_epipole(const tvg__degensac *d, size_t m, const double e[3], 
     double w[6];
     epipole_weights(e, w);
 #if TVG__AVX2_BUILD
-    if (tvg__avx2_runs() && d->quadf)
+    if (d->quadf) /* allocated only where the AVX2 code runs */
         return flag_epipole_avx2(d, m, w, beat, in);
 #endif
-    return flag_epipole_sse2(d, 0, m, w, beat, in);
+    return flag_epipole_sse2(d, 0, m, w, 0, beat, in);
 }
 
 /* The support of the count flagged matches in `in`: its count in distinct points, and in *own

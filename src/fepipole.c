@@ -330,8 +330,9 @@ static void dip_pairs(const double *q, size_t n, const double t0[9], int np, int
 }
 
 int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
-                        const double t0[9], int count, double *starts)
+                        const double t0[9], double *starts)
 {
+    enum { count = TVG__EPIPOLE_STARTS };
     enum { G = TVG__EPIPOLE_GRID };
     const size_t stride = n > PROFILE_PAIRS ? (n + PROFILE_PAIRS - 1) / PROFILE_PAIRS : 1;
     const int np = n > DIP_PAIRS ? DIP_PAIRS : (int)n, total = G + 2 * np;

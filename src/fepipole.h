@@ -20,11 +20,11 @@
 #  define TVG__EPIPOLE_STARTS (6 + TVG__EPIPOLE_DIPS)
 #endif
 
-/* The count <= TVG__EPIPOLE_STARTS starts (unit normalised theta, 9 doubles each) in the lowest
+/* The TVG__EPIPOLE_STARTS starts (unit normalised theta, 9 doubles each) in the lowest
    valleys of J*(e) = min J over F^T e = 0, for the pairs p1, p2 (pixels, n of them) with scale
    f0: M is their mean moment matrix (1/n) sum xi xi^T (9x9), t0 any unit theta near the
    estimates (the start of the inverse iterations). TVG_OK, TVG_ENOMEM. */
 int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
-                        const double t0[9], int count, double *starts);
+                        const double t0[9], double *starts);
 
 #endif /* TVG_FEPIPOLE_H */

@@ -726,7 +726,7 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     if (!tvg__f_to_normalised(F8, f0, starts + 18))
         return TVG_EDEGENERATE;
     *count = ML_STARTS;
-    return tvg__epipole_starts(p1, p2, n, f0, M, starts, TVG__EPIPOLE_STARTS, starts + 27);
+    return tvg__epipole_starts(p1, p2, n, f0, M, starts, starts + 27);
 }
 
 /* The sum of squared Sampson distances of the pixel F, pixels^2. */

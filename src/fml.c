@@ -226,7 +226,15 @@ static void orth_basis(const orth *o, double B[NP][9])
 #define FML_ACC_N 66
 #define FML_GROUP 4 /* pairs a step of the pass */
 #define KFN(name) name##_base
+#if TVG__LANES == 2
+#  define FML_LOAD(p, x1, y1, x2, y2)                                                              \
+    ((x1) = tvg__vset((p)[0], (p)[4]), (y1) = tvg__vset((p)[1], (p)[5]),                           \
+     (x2) = tvg__vset((p)[2], (p)[6]), (y2) = tvg__vset((p)[3], (p)[7]))
+#else
+#  define FML_LOAD(p, x1, y1, x2, y2) ((x1) = (p)[0], (y1) = (p)[1], (x2) = (p)[2], (y2) = (p)[3])
+#endif
 #include "fml_kernel.h"
+#undef FML_LOAD
 #undef KFN
 
 /* The accumulators' sums into J, H, g9, D1, D2. */
@@ -245,36 +253,6 @@ static void scatter_sums(const double s[FML_ACC_N], double *J, double *H, double
     for (i = 0, h = FML_ACC_H; i < 9; i++)
         for (j = i; j < 9; j++)
             H[9 * i + j] = s[h++];
-}
-
-/* The pass over the first n - n % 4 pairs of q in the baseline's lanes (FML_GROUP / TVG__LANES
-   sets of accumulators, set s holding the pairs a % 4 = s TVG__LANES + lane); sums gets each
-   accumulator's four lanes added in order. Returns the pairs summed. */
-static size_t cost_lanes_base(const double *q, size_t n, const double t[9], double sums[FML_ACC_N])
-{
-    tvg__vec acc[FML_GROUP / TVG__LANES][FML_ACC_N];
-    size_t a;
-    int i, s, l;
-    for (s = 0; s < FML_GROUP / TVG__LANES; s++)
-        for (i = 0; i < FML_ACC_N; i++)
-            acc[s][i] = TVG__VDUP(0.0);
-    for (a = 0; a + FML_GROUP <= n; a += FML_GROUP)
-        for (s = 0; s < FML_GROUP / TVG__LANES; s++) {
-            const double *p = q + 4 * (a + (size_t)(s * TVG__LANES));
-#if TVG__LANES == 2
-            cost_step_base(tvg__vset(p[0], p[4]), tvg__vset(p[1], p[5]), tvg__vset(p[2], p[6]),
-                           tvg__vset(p[3], p[7]), t, acc[s]);
-#else
-            cost_step_base(p[0], p[1], p[2], p[3], t, acc[s]);
-#endif
-        }
-    for (i = 0; i < FML_ACC_N; i++) {
-        double v = TVG__LANE(acc[0][i], 0);
-        for (l = 1; l < FML_GROUP; l++)
-            v += TVG__LANE(acc[l / TVG__LANES][i], l % TVG__LANES);
-        sums[i] = v;
-    }
-    return a;
 }
 
 #if TVG__AVX2_BUILD
@@ -684,32 +662,19 @@ int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter,
 /* ---- four lanes with AVX2 (after everything else: the region renames tvg__vec) ------------- */
 #  include "avx2_begin.h"
 #  define KFN(name) name##_avx2
+/* four pairs (x1, y1, x2, y2) transposed into four lanes each */
+#  define FML_LOAD(p, x1, y1, x2, y2)                                                              \
+    do {                                                                                           \
+      const __m256d r0 = _mm256_loadu_pd(p), r1 = _mm256_loadu_pd((p) + 4);                        \
+      const __m256d r2 = _mm256_loadu_pd((p) + 8), r3 = _mm256_loadu_pd((p) + 12);                 \
+      const __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);              \
+      const __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);              \
+      (x1) = _mm256_permute2f128_pd(u0, u2, 0x20), (y1) = _mm256_permute2f128_pd(u1, u3, 0x20);    \
+      (x2) = _mm256_permute2f128_pd(u0, u2, 0x31), (y2) = _mm256_permute2f128_pd(u1, u3, 0x31);    \
+    } while (0)
 #  include "fml_kernel.h"
+#  undef FML_LOAD
 #  undef KFN
 
-/* cost_lanes_base's pass with one set of four lanes: the same sums. */
-static size_t cost_lanes_avx2(const double *q, size_t n, const double t[9], double sums[FML_ACC_N])
-{
-    tvg__vec acc[FML_ACC_N];
-    double lanes[4];
-    size_t a;
-    int i;
-    for (i = 0; i < FML_ACC_N; i++)
-        acc[i] = TVG__VDUP(0.0);
-    for (a = 0; a + FML_GROUP <= n; a += FML_GROUP) { /* four pairs (x1, y1, x2, y2) transposed */
-        const __m256d r0 = _mm256_loadu_pd(q + 4 * a), r1 = _mm256_loadu_pd(q + 4 * a + 4);
-        const __m256d r2 = _mm256_loadu_pd(q + 4 * a + 8), r3 = _mm256_loadu_pd(q + 4 * a + 12);
-        const __m256d u0 = _mm256_unpacklo_pd(r0, r1), u1 = _mm256_unpackhi_pd(r0, r1);
-        const __m256d u2 = _mm256_unpacklo_pd(r2, r3), u3 = _mm256_unpackhi_pd(r2, r3);
-        cost_step_avx2(_mm256_permute2f128_pd(u0, u2, 0x20), _mm256_permute2f128_pd(u1, u3, 0x20),
-                       _mm256_permute2f128_pd(u0, u2, 0x31), _mm256_permute2f128_pd(u1, u3, 0x31),
-                       t, acc);
-    }
-    for (i = 0; i < FML_ACC_N; i++) {
-        _mm256_storeu_pd(lanes, acc[i]);
-        sums[i] = lanes[0] + lanes[1] + lanes[2] + lanes[3];
-    }
-    return a;
-}
 #  include "avx2_end.h"
 #endif

@@ -5,8 +5,10 @@
    time). The pass gives lane j of its accumulators the pairs a with a % 4 == j whatever the
    width (two lanes: two sets of accumulators, one for a % 4 in {0, 1}, one for {2, 3}), and adds
    the four lanes in the order of j at the end, so that every instance forms the same sums in the
-   same order. The includer defines tvg__vec, TVG__VDUP, TVG__LT, TVG__SELECT for its lanes,
-   KFN(name) for the names of this instance, and the accumulators' layout FML_ACC_*. No FMA. */
+   same order. The includer defines tvg__vec, TVG__VDUP, TVG__LT, TVG__SELECT, TVG__LANE for its
+   lanes, KFN(name) for the names of this instance, the accumulators' layout FML_ACC_*, FML_GROUP
+   and FML_LOAD(p, x1, y1, x2, y2): the lanes' pairs from TVG__LANES pairs (x1, y1, x2, y2) at p
+   (with four lanes the four pairs of one step). No FMA. */
 
 /* Adds the terms of the pairs (x1, y1) -> (x2, y2) of the lanes to acc: J, g9, the upper
    triangles of D1, D2 and of sum z y^T (see cost). Pairs at both epipoles (g = 0) add zeros. */
@@ -52,4 +54,31 @@ TVG__INLINE void KFN(cost_step)(tvg__vec x1, tvg__vec y1, tvg__vec x2, tvg__vec 
 #endif
         for (j = i; j < 9; j++)
             acc[h++] += z[i] * y[j];
+}
+
+/* The pass over the first n - n % FML_GROUP pairs of q (FML_GROUP / TVG__LANES sets of
+   accumulators, set s holding the pairs a % FML_GROUP = s TVG__LANES + lane); sums gets each
+   accumulator's FML_GROUP lanes added in order. Returns the pairs summed. */
+static size_t KFN(cost_lanes)(const double *q, size_t n, const double t[9], double sums[FML_ACC_N])
+{
+    tvg__vec acc[FML_GROUP / TVG__LANES][FML_ACC_N];
+    size_t a;
+    int i, s, l;
+    for (s = 0; s < FML_GROUP / TVG__LANES; s++)
+        for (i = 0; i < FML_ACC_N; i++)
+            acc[s][i] = TVG__VDUP(0.0);
+    for (a = 0; a + FML_GROUP <= n; a += FML_GROUP)
+        for (s = 0; s < FML_GROUP / TVG__LANES; s++) {
+            const double *p = q + 4 * (a + (size_t)(s * TVG__LANES));
+            tvg__vec x1, y1, x2, y2;
+            FML_LOAD(p, x1, y1, x2, y2);
+            KFN(cost_step)(x1, y1, x2, y2, t, acc[s]);
+        }
+    for (i = 0; i < FML_ACC_N; i++) {
+        double v = TVG__LANE(acc[0][i], 0);
+        for (l = 1; l < FML_GROUP; l++)
+            v += TVG__LANE(acc[l / TVG__LANES][i], l % TVG__LANES);
+        sums[i] = v;
+    }
+    return a;
 }

@@ -153,7 +153,7 @@ static void score_block_avx2(const double *m, const double *x1, const double *x2
     for (i = 0, b = 0; i < len; i += block, b++)
         score_one_avx2(m, x1 + 2 * i, x2 + 2 * i, len - i < block ? len - i : block, ts2, t2,
                        mask ? mask + i : NULL, cost + b, count + b);
-    _mm256_zeroupper(); /* the caller is SSE code (src/avx2.h) */
+    TVG__LEAVE_AVX(); /* the caller is SSE code (src/avx2.h) */
 }
 
 #endif

@@ -48,7 +48,7 @@ def legacy_sse(body):
     return any("%xmm" in ops and not mn.startswith("v") for _, mn, ops, _ in body)
 
 
-def leaves(body, name, obj, known, any_legacy):
+def leaves(body, name, obj, known):
     """The calls, jumps out and returns of one function reached with dirty upper halves."""
     index = {a: i for i, (a, _, _, _) in enumerate(body)}
     dirty_in = [None] * len(body)
@@ -69,7 +69,7 @@ def leaves(body, name, obj, known, any_legacy):
             inside = t and t.group(2) == name and reloc is None and int(t.group(1), 16) in index
             callee = reloc or (t.group(2) if t else ops)
             if mn.startswith("ret"):
-                if dirty_in[i] and any_legacy:
+                if dirty_in[i]:
                     found.append(f"{obj}: {name} returns at {a:x}")
                 break
             if mn.startswith("call") or (mn.startswith("jmp") and not inside):
@@ -102,7 +102,7 @@ def main(paths):
         known = dict(every, **{n: legacy_sse(b) for n, b in fs.items()})
         for name, body in fs.items():
             if any("%ymm" in ops or "%zmm" in ops for _, _, ops, _ in body):
-                found += leaves(body, name, obj, known, any_legacy)
+                found += leaves(body, name, obj, known)
     for f in found:
         print(f)
     if found:
