@@ -176,8 +176,8 @@ check: $(TEST_BIN) $(LAPACK_FAIL_BIN) $(ROOTS_FAIL_BIN) $(SHARED) onelane-simd #
 	$(AVX_LINT)
 
 # deps first, then a new make, so that the pkg-config calls above see the installed packages.
-test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, simd-check, onelane-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
-	$(MAKE) check regen-check format-check ceres-check fundamental-check simd-check onelane-check
+test: deps ## everything: deps, check, regen-check, format-check, ceres-check, fundamental-check, robust-f-real-check, simd-check, onelane-check, install-check, cmake-check, python-test, dask-check, abi-check, sanitizers, valgrind, fuzz replay, every LAPACK backend (CI)
+	$(MAKE) check regen-check format-check ceres-check fundamental-check robust-f-real-check simd-check onelane-check
 	$(MAKE) install-check cmake-check python-test dask-check abi-check sanitize tsan valgrind fuzz-replay backends-check
 
 help: ## this list

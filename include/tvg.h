@@ -566,8 +566,11 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  * every near-best model locally refined by the 8-point algorithm on its inliers (also those whose
  * inliers are mostly the best model's: at a high inlier ratio a slightly tilted basin shares most
  * inliers with the right one; each fit on at most 512 of them and, above 1024 matches, samples
- * and refinement rounds scored on 1024 of the matches, only a refinement's last fit on all); then
- * the inliers are refitted
+ * and refinement rounds scored on 1024 of the matches, only a refinement's last fit on all); at
+ * the end of the search 10 more samples of 14 of the best model's inliers (within t), each
+ * fitted and refined alike (the inner RANSAC of Chum, Matas and Kittler, "Locally optimized
+ * RANSAC", DAGM 2003: refits alone can stop in a wrong basin that shares a plane and most
+ * off-plane matches with the true one); then the inliers are refitted
  * by maximum likelihood (the cost of TVG_FUNDAMENTAL_ML, minimised from the consensus's model and
  * then from each previous fit, not from that method's own starts) and re-evaluated until the
  * inlier set is stable.
@@ -581,7 +584,7 @@ TVG_API int tvg_fundamental_error(const double F[9], const double F_true[9], dou
  *    of them, the homography through four (an F fitted to a small plane patch explains it
  *    without being compatible with its homography); refitted by the normalised DLT on all
  *    matches within 2 t of it while that keeps them. The consensus is plane-dominated when at
- *    least 30 % of it lies on that plane; otherwise it is kept as it is.
+ *    least 20 % of it lies on that plane; otherwise it is kept as it is.
  *  - the parallax: the matches at least 16 t off the plane (a smaller parallax fits a wide fan
  *    of epipoles within t) each put the epipole e2 on the line through x2 and H x1. 1000 2-point
  *    samples of e2; every sample with more support than those before (Sampson distance of

@@ -1,5 +1,5 @@
 # ---- tests: the Check suites, Ceres, the staged install, the Python bindings, sanitizers -------
-.PHONY: simd-check ceres-check fundamental-check python-test dask-check install-check sanitize asan ubsan tsan valgrind backends-check
+.PHONY: simd-check ceres-check fundamental-check robust-f-real-check python-test dask-check install-check sanitize asan ubsan tsan valgrind backends-check
 
 # The Check suites link the static library, so that they can test internal formulas directly.
 TEST_SRC := $(wildcard tests/check_*.c) tests/ref_homography.c tests/ref_correct.c tests/ref_fundamental.c \
@@ -35,6 +35,21 @@ $(eval $(call program,$(FCHECK_BIN),tests/fundamental_check.cpp,-I/usr/include/e
 
 fundamental-check: $(FCHECK_BIN) ## F: 8POINT against OpenCV's FM_8POINT, ML a minimum of J by Ceres
 	$(RUN) $(FCHECK_BIN)
+
+# The goal "never TVG_OK with a wrong F" on real matches: the demo's pipeline (SIFT matches of the
+# 14 opencv-doc pairs with a true F) with seeds 0-199 of tvg_fundamental_robust on every pair
+# (2800 runs); fails if any run returns an F more than 10 px (line error) off the true one. The
+# seeds are fixed, so it fails or passes alike on every machine with the same OpenCV matches.
+ROBUSTF_SEEDS := 200
+robust-f-real-check: $(B)/demo/fundamental ## robust F on the demo's real pairs, seeds 0-199: never a wrong F
+	@mkdir -p $(B)/robust_f_real
+	$(RUN) $(B)/demo/fundamental $(OPENCV_DATA) $(B)/robust_f_real $(ROBUSTF_SEEDS) \
+	  > $(B)/robust_f_real/out.txt
+	@line=$$(grep 'tvg_fundamental_robust, seeds 0-' $(B)/robust_f_real/out.txt); \
+	  echo "robust-f-real-check: right / WRONG / refused:$${line#*:}"; \
+	  wrong=$$(echo "$$line" | awk -F'/' '{gsub(/ /, "", $$2); print $$2}'); \
+	  test -n "$$wrong" && test "$$wrong" -eq 0 || \
+	  { echo "robust-f-real-check: FAILED, wrong runs (see $(B)/robust_f_real/out.txt)"; exit 1; }
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,
 # packages from make deps), offline (--no-build-isolation --no-index: Debian's setuptools and

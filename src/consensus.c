@@ -275,10 +275,11 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     memset(c, 0, sizeof *c);
     c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
     c->mask = malloc(3 * n);
-    c->order = malloc(n * sizeof *c->order);
+    c->order = malloc(2 * n * sizeof *c->order);
     c->rank = o->quality ? malloc(n * sizeof *c->rank) : NULL;
     if (!c->x1 || !c->mask || !c->order || (o->quality && !c->rank))
         return TVG_ENOMEM;
+    c->pool = c->order + n;
     c->mask2 = c->mask + n;
     c->best_mask = c->mask + 2 * n;
     c->x2 = c->x1 + 2 * n;
@@ -637,6 +638,42 @@ static int search(tvg__consensus *c)
     return trial;
 }
 
+/* Inner RANSAC (Chum, Matas and Kittler, "Locally optimized RANSAC", DAGM 2003): once the
+   search has ended, model->inner_trials samples of twice the minimal size are drawn from the best
+   model's inliers (within the inlier threshold), each fitted by the quick fit and refined by
+   local optimisation, and a better result replaces the best model. The refits of local
+   optimisation stop at the first inlier set that refits to itself, and on a plane-dominated pair
+   that can be a wrong epipole sharing the plane and most off-plane matches with the true one; a
+   fit to a part of the inliers starts elsewhere and can leave it (measured with the
+   fundamental matrix: src/model_f.c). */
+static void inner_ransac(tvg__consensus *c)
+{
+    const size_t span = lo_span(c), size = 2 * (size_t)c->model->sample_size;
+    int trial;
+    for (trial = 0; trial < c->model->inner_trials; trial++) {
+        double m[TVG__MODEL_MAX];
+        size_t i, k, pool = 0;
+        score sc;
+        for (i = 0; i < c->n; i++)
+            if (c->best_mask[i] & 2)
+                c->pool[pool++] = i;
+        if (pool <= size)
+            return;
+        memset(c->mask2, 0, c->n);
+        for (k = 0; k < size; k++) {
+            const size_t j = k + rng_below(c->rng, pool - k), t = c->pool[k];
+            c->pool[k] = c->pool[j];
+            c->pool[j] = t;
+            c->mask2[c->pool[k]] = 2;
+        }
+        memcpy(m, c->best, sizeof m);
+        if (c->model->fit(c, c->mask2, m) != TVG_OK)
+            continue;
+        if (msac_first(c, span, m, HUGE_VAL, 0, c->mask, &sc))
+            local_optimise(c, span, m, &sc);
+    }
+}
+
 /* The basin of the final model: the quick fit on the points within the scoring threshold of the
    best model, re-evaluated until that set no longer changes. Refitting on everything within
    `threshold` from the search's best model instead lets an off-plane cluster pull the fit back
@@ -748,6 +785,8 @@ int tvg__consensus_run(const tvg__model *model, const void *model_ctx, const dou
     st = state_init(&c, model, model_ctx, p1, p2, n, f0, o);
     if (st == TVG_OK) {
         trials = search(&c);
+        if (c.best_count >= (size_t)model->min_support)
+            inner_ransac(&c);
         st = c.best_count < (size_t)model->min_support ? TVG_EDEGENERATE
                                                        : refit_until_stable(&c, fitted);
     }

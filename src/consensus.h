@@ -77,6 +77,10 @@ typedef struct tvg__model {
        scored on all, continuing the rounds' score; rounded down to a multiple of 64, the
        engine's scoring chunk; 0 (or below 64): all points */
     size_t lo_span;
+    /* once the search has ended, this many samples of twice sample_size points drawn from the
+       best model's inliers (within the inlier threshold), each fitted by fit and refined by
+       local optimisation, the better result replacing the best model (inner RANSAC); 0: none */
+    int inner_trials;
 } tvg__model;
 
 /* The state of one call. Models read it; only the engine writes it. */
@@ -85,6 +89,7 @@ struct tvg__consensus {
     const void *model_ctx; /* the model's own parameters (refit options) */
     const double *p1, *p2; /* the caller's points, pixels, in the caller's order (order[]) */
     size_t *order;         /* order[k]: the caller's index of point k */
+    size_t *pool;          /* scratch: n indices (inner RANSAC's inliers) */
     size_t n;
     double f0;                /* x = p / f0 */
     double *x1, *x2;          /* the normalised points */

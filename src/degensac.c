@@ -508,7 +508,7 @@ static int find_plane(tvg__degensac *d, const double *x1, const double *x2, cons
             memcpy(d->H, H, sizeof H);
         }
     }
-    for (trial = 0; trial < PLANE_TRIALS && (double)best < TVG__PLANE_DOMINANT * (double)me;
+    for (trial = 0; trial < PLANE_TRIALS && (double)best < TVG__PLANE_FOUR_POINT * (double)me;
          trial++) {
         size_t s[4], count;
         s[0] = idx[below(rng, m)];

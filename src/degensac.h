@@ -21,8 +21,18 @@
 /* Off the plane: transfer distance of at least 16 t (a smaller parallax fits a wide fan of
    epipoles within t). */
 #define TVG__PARALLAX_FACTOR 16.0
-/* A consensus is plane-dominated when at least this fraction of it is on one plane. */
-#define TVG__PLANE_DOMINANT 0.3
+/* When the planes compatible with the consensus's F hold less than this fraction of it, planes
+   through four matches are sought too (src/degensac.c, find_plane). */
+#define TVG__PLANE_FOUR_POINT 0.3
+/* A consensus is plane-dominated, and analysed, when at least this fraction of it is on one
+   plane. 0.3 before: on the demo's stereo 05 (206 matches, 60 of them the true F's inliers) a
+   consensus with 15 of its 51 matches on the chessboard (29 %) was a wrong F (243 px of line
+   error) returned as not plane-dominated (seed 184, with the inner RANSAC of src/model_f.c);
+   analysed, it is refused as ambiguous. The analysis only tests the consensus (it stands,
+   is replaced by a better-supported F, or is refused), so a lower bound costs time, not
+   answers: seeds 0-199 of the demo's 14 pairs with a true F gave the same counts, pair by pair,
+   with 0.25, 0.2, 0.1 and 0 (every consensus with a plane of four matches analysed). */
+#define TVG__PLANE_DOMINANT 0.2
 /* The fewest off-plane matches that an epipole needs. */
 #define TVG__OFF_MIN 10
 /* Two image points closer than this times t (in x and in y) are one point: matches that share a

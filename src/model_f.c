@@ -44,6 +44,23 @@
    quarter to a third less time on the small pairs, about 5 % on aloe. */
 #define TRIALS_FACTOR 2.0
 #define SAME_BASIN_F 2.0
+/* Inner RANSAC after the search (src/consensus.c): samples of 14 of the best model's inliers.
+   On the demo's stereo 08 (294 matches, a chessboard holding 40 % of the consensus) the search
+   ended, on 34 of seeds 0-199, in a wrong basin that shares the plane and most off-plane matches
+   with the true one (107 inliers and an MSAC cost of 229 against 120-122 and 210, in units of the
+   squared scoring threshold, for seed 138; its epipole at x = 4200 px, the true one at -34000),
+   and the plane analysis caught all but one (seed 138, 16 px of line error, accepted: its plane,
+   refitted on 53 matches, was tilted, and in its family [e]x H the true epipole's refinement
+   stopped at 35 off-plane matches where the true F has 48). Without the plane analysis (every
+   consensus kept), seeds 0-199 gave 14 wrong runs (above 10 px) on stereo 08 and 1 on stereo 09;
+   with 10 inner trials 1 (14.3 px), with 30 none, the largest errors 25.1 -> 14.3 -> 2.4 px
+   (stereo 08), 10.7 -> 9.0 -> 4.0 (09), 6.4 -> 1.6 -> 1.6 (01). With the plane analysis
+   (TVG__PLANE_DOMINANT 0.2), seeds 0-599 of the 14 pairs (8400 runs), right / wrong / refused:
+   none 5967 / 4 / 2429 (with 0.3; stereo 08 seed 138, 09 seed 401, 05 seeds 262 and 444), 3
+   trials 5976 / 1 / 2423, 5 trials 5986 / 0 / 2414 (22 runs above 5 px of line error), 10
+   trials 5987 / 0 / 2413 (15), 20 trials 5986 / 0 / 2414 (9). Cost: 9 % more instructions on
+   aloe (callgrind, seeds 0-4; its errors unchanged), 2-4 % on the small pairs. */
+#define INNER_TRIALS 10
 
 static int coincide(const double *s, double scale2)
 {
@@ -273,4 +290,5 @@ const tvg__model tvg__model_fundamental = {.sample_size = 7,
                                            .trials_factor = TRIALS_FACTOR,
                                            .same_basin = SAME_BASIN_F,
                                            .lo_span = LO_SPAN_F,
+                                           .inner_trials = INNER_TRIALS,
                                            .score_block = SCORE_BLOCK};

@@ -426,5 +426,6 @@ static void residuals(const double *h, const double *x1, const double *x2, size_
 #  define SCORE_BLOCK NULL
 #endif
 
-const tvg__model tvg__model_homography = {4,     MIN_SUPPORT, degenerate, solve, residuals,   fit,
-                                          refit, 1.0,         0,          0,     SCORE_BLOCK, 0};
+const tvg__model tvg__model_homography = {4,           MIN_SUPPORT, degenerate, solve, residuals,
+                                          fit,         refit,       1.0,        0,     0,
+                                          SCORE_BLOCK, 0,           0};
