@@ -236,7 +236,9 @@ TVG_API int tvg_homography_error(const double H[9], const double H_true[9], doub
 /** Options of tvg_homography_robust. Fill with tvg_robust_options_init(). */
 typedef struct tvg_robust_options {
     uint32_t struct_size;  /* sizeof(tvg_robust_options), set by the init function */
-    int32_t max_trials;    /* samples drawn at most, >= 1; default 2000 */
+    int32_t max_trials;    /* minimal samples drawn at most, >= 1; default 2000
+                              (tvg_fundamental_robust then draws 10 samples of its best model's
+                              inliers: the inner RANSAC) */
     double threshold;      /* inlier if its Sampson distance from H (the joint first-order
                               distance, both images) is below this, pixels, > 0; default 3 */
     double confidence;     /* stop once this probability of an all-inlier sample is reached,
@@ -264,7 +266,7 @@ TVG_API void tvg_robust_options_init(tvg_robust_options *opt);
 /** Optional details of a tvg_homography_robust call. */
 typedef struct tvg_robust_result {
     uint32_t struct_size; /* sizeof(tvg_robust_result), set by the init function */
-    int32_t trials;       /* samples drawn */
+    int32_t trials;       /* minimal samples drawn */
     uint64_t n_inliers;
     double inlier_rms; /* RMS Sampson distance of the inliers, pixels */
 } tvg_robust_result;

@@ -38,17 +38,22 @@ fundamental-check: $(FCHECK_BIN) ## F: 8POINT against OpenCV's FM_8POINT, ML a m
 
 # The goal "never TVG_OK with a wrong F" on real matches: the demo's pipeline (SIFT matches of the
 # 14 opencv-doc pairs with a true F) with seeds 0-199 of tvg_fundamental_robust on every pair
-# (2800 runs); fails if any run returns an F more than 10 px (line error) off the true one. The
-# seeds are fixed, so it fails or passes alike on every machine with the same OpenCV matches.
+# (2800 runs); fails if any run returns an F more than 10 px (line error) off the true one, or if
+# fewer than 14 x 200 runs were made (missing images or chessboards). The seeds are fixed, so it
+# fails or passes alike on every machine with the same OpenCV matches and LAPACK/BLAS results
+# (the default backend only).
 ROBUSTF_SEEDS := 200
 robust-f-real-check: $(B)/demo/fundamental ## robust F on the demo's real pairs, seeds 0-199: never a wrong F
 	@mkdir -p $(B)/robust_f_real
 	$(RUN) $(B)/demo/fundamental $(OPENCV_DATA) $(B)/robust_f_real $(ROBUSTF_SEEDS) \
 	  > $(B)/robust_f_real/out.txt
 	@line=$$(grep 'tvg_fundamental_robust, seeds 0-' $(B)/robust_f_real/out.txt); \
+	  test -n "$$line" || { echo "robust-f-real-check: FAILED, no summary line"; exit 1; }; \
 	  echo "robust-f-real-check: right / WRONG / refused:$${line#*:}"; \
-	  wrong=$$(echo "$$line" | awk -F'/' '{gsub(/ /, "", $$2); print $$2}'); \
-	  test -n "$$wrong" && test "$$wrong" -eq 0 || \
+	  set -- $$(echo "$${line#*:}" | tr -d '/'); \
+	  test "$$#" -eq 3 && test "$$(($$1 + $$2 + $$3))" -eq "$$((14 * $(ROBUSTF_SEEDS)))" || \
+	  { echo "robust-f-real-check: FAILED, not 14 x $(ROBUSTF_SEEDS) runs"; exit 1; }; \
+	  test "$$2" -eq 0 || \
 	  { echo "robust-f-real-check: FAILED, wrong runs (see $(B)/robust_f_real/out.txt)"; exit 1; }
 
 # The Python bindings, pip-installed into a venv over Debian's numpy and pytest (/usr/bin/python3,

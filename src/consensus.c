@@ -3,8 +3,9 @@
    sum min(d^2, T^2) at half the inlier threshold, which ranks models by how well their inliers
    fit and not only by how many there are; bad models are rejected early by a sequential
    probability ratio test over the points in a random order; near-best samples outside the best
-   model's basin are refined on their inliers (local optimisation, LAPACK-free quick fits); the
-   basin of the best model is settled at the scoring threshold, then the points within the inlier
+   model's basin are refined on their inliers (local optimisation, LAPACK-free quick fits), and
+   after the search, where the model asks for it, samples of the best model's inliers too (inner
+   RANSAC); the basin of the best model is settled at the scoring threshold, then the points within the inlier
    threshold are refitted with the model's refit and re-evaluated until the set is stable, so that
    the returned model is the refit of exactly the returned inliers. With match qualities the
    samples are drawn PROSAC's way from the best-ranked matches first. */
@@ -275,11 +276,11 @@ static int state_init(tvg__consensus *c, const tvg__model *model, const void *mo
     memset(c, 0, sizeof *c);
     c->x1 = malloc(8 * n * sizeof *c->x1 + n * sizeof *c->d2);
     c->mask = malloc(3 * n);
-    c->order = malloc(2 * n * sizeof *c->order);
+    c->order = malloc((model->inner_trials > 0 ? 2 : 1) * n * sizeof *c->order);
     c->rank = o->quality ? malloc(n * sizeof *c->rank) : NULL;
     if (!c->x1 || !c->mask || !c->order || (o->quality && !c->rank))
         return TVG_ENOMEM;
-    c->pool = c->order + n;
+    c->pool = model->inner_trials > 0 ? c->order + n : NULL;
     c->mask2 = c->mask + n;
     c->best_mask = c->mask + 2 * n;
     c->x2 = c->x1 + 2 * n;
@@ -645,26 +646,29 @@ static int search(tvg__consensus *c)
    optimisation stop at the first inlier set that refits to itself, and on a plane-dominated pair
    that can be a wrong epipole sharing the plane and most off-plane matches with the true one; a
    fit to a part of the inliers starts elsewhere and can leave it (measured with the
-   fundamental matrix: src/model_f.c). */
+   fundamental matrix: src/model_f.c). The inliers are those of the best model at each trial
+   (Chum et al. sample those of the model the inner RANSAC started from): a trial that improved
+   the best model moves the next ones to its inliers. The sample keeps the points' flags of
+   best_mask, as fit receives them elsewhere. */
 static void inner_ransac(tvg__consensus *c)
 {
     const size_t span = lo_span(c), size = 2 * (size_t)c->model->sample_size;
     int trial;
     for (trial = 0; trial < c->model->inner_trials; trial++) {
         double m[TVG__MODEL_MAX];
-        size_t i, k, pool = 0;
+        size_t i, k, in = 0;
         score sc;
         for (i = 0; i < c->n; i++)
             if (c->best_mask[i] & 2)
-                c->pool[pool++] = i;
-        if (pool <= size)
+                c->pool[in++] = i;
+        if (in <= size)
             return;
         memset(c->mask2, 0, c->n);
         for (k = 0; k < size; k++) {
-            const size_t j = k + rng_below(c->rng, pool - k), t = c->pool[k];
+            const size_t j = k + rng_below(c->rng, in - k), t = c->pool[k];
             c->pool[k] = c->pool[j];
             c->pool[j] = t;
-            c->mask2[c->pool[k]] = 2;
+            c->mask2[c->pool[k]] = c->best_mask[c->pool[k]];
         }
         memcpy(m, c->best, sizeof m);
         if (c->model->fit(c, c->mask2, m) != TVG_OK)

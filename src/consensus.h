@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* The sample-consensus engine (src/consensus.c): minimal samples scored by MSAC on a squared
-   distance with early rejection (SPRT), local optimisation of near-best samples, and a final
-   refit re-evaluated until the inlier set is stable. It knows a model only through tvg__model, so
+   distance with early rejection (SPRT), local optimisation of near-best samples, optionally an
+   inner RANSAC of the best model's inliers, and a final refit re-evaluated until the inlier set
+   is stable. It knows a model only through tvg__model, so
    that each robust estimator is a model table and a thin entry point.
 
    What the engine expects of a model, and what changed in 0.2 (a model written against 0.1
@@ -11,8 +12,10 @@
      c->p2 are the caller's arrays), the caller's mask is put back at the end.
      A model must not assume the caller's order (tvg__consensus_gather is the way to the pixels).
    - fit (local optimisation) gets, in mask, the points within the INLIER threshold of the model
-     it starts from (0.1: within the scoring threshold), and in m that model (0.1: garbage). The
-     mask's nonzero bytes are the points to fit; their value carries engine flags.
+     it starts from (0.1: within the scoring threshold), and in m that model (0.1: garbage); with
+     inner_trials (0.2), also a random subset of 2 sample_size of the best model's inliers, m
+     then the best model. The mask's nonzero bytes are the points to fit; their value carries
+     engine flags.
    - refit is called first on the points within the inlier threshold of the settled basin, then
      on those of its own previous result until the set is stable; the model returned to the
      caller is the refit of exactly the returned inliers. c->refit_prev is NULL in the first
@@ -47,8 +50,8 @@ typedef struct tvg__model {
     /* The squared distances d2[i] of n points from model m (the scoring distance). */
     void (*residuals)(const double *m, const double *x1, const double *x2, size_t n, double *d2);
     /* Local optimisation: a quick fit m to the points of mask (nonzero bytes); a tvg status. On
-       entry m holds the model whose inliers mask are (a starting point the fit may use or
-       ignore). */
+       entry m holds the model whose inliers mask are, or whose inliers mask is a subset of
+       (inner_trials): a starting point the fit may use or ignore. */
     int (*fit)(const tvg__consensus *c, const unsigned char *mask, double *m);
     /* The final refit to the points of mask: the model as returned to the caller in out, and the
        squared distances of all n points from it in d2 (the scoring distance); a tvg status (not
@@ -91,15 +94,17 @@ struct tvg__consensus {
     size_t *order;         /* order[k]: the caller's index of point k */
     size_t *pool;          /* scratch: n indices (inner RANSAC's inliers) */
     size_t n;
-    double f0;                /* x = p / f0 */
-    double *x1, *x2;          /* the normalised points */
-    double *g1, *g2;          /* scratch for tvg__consensus_gather (2 n each, g2 = g1 + 2 n) */
-    double *d2;               /* scratch: n squared distances */
-    unsigned char *mask;      /* scratch: n flags */
-    unsigned char *mask2;     /* scratch: n more flags */
-    unsigned char *best_mask; /* the points within the scoring threshold of best */
-    double scale2;            /* mean squared distance of x1 from its centroid */
-    double t2, ts2;           /* squared thresholds (normalised): inlier, scoring */
+    double f0;            /* x = p / f0 */
+    double *x1, *x2;      /* the normalised points */
+    double *g1, *g2;      /* scratch for tvg__consensus_gather (2 n each, g2 = g1 + 2 n) */
+    double *d2;           /* scratch: n squared distances */
+    unsigned char *mask;  /* scratch: n flags */
+    unsigned char *mask2; /* scratch: n more flags */
+    /* msac's flags of best over all n points: bit 0 within the scoring threshold, bit 1 within
+       the inlier threshold */
+    unsigned char *best_mask;
+    double scale2;  /* mean squared distance of x1 from its centroid */
+    double t2, ts2; /* squared thresholds (normalised): inlier, scoring */
     double confidence;
     int max_trials;
     uint64_t rng[4]; /* xoshiro256** state */

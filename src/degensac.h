@@ -28,10 +28,11 @@
    plane. 0.3 before: on the demo's stereo 05 (206 matches, 60 of them the true F's inliers) a
    consensus with 15 of its 51 matches on the chessboard (29 %) was a wrong F (243 px of line
    error) returned as not plane-dominated (seed 184, with the inner RANSAC of src/model_f.c);
-   analysed, it is refused as ambiguous. The analysis only tests the consensus (it stands,
-   is replaced by a better-supported F, or is refused), so a lower bound costs time, not
-   answers: seeds 0-199 of the demo's 14 pairs with a true F gave the same counts, pair by pair,
-   with 0.25, 0.2, 0.1 and 0 (every consensus with a plane of four matches analysed). */
+   analysed, it is refused as ambiguous. The analysis can also refuse or replace a right
+   consensus, but in the measured runs a lower bound cost time and changed no count: seeds 0-199
+   of the demo's 14 pairs with a true F gave the same counts, pair by pair, with 0.25, 0.2, 0.1
+   and 0 (every consensus with a plane of four matches analysed). 0.2 keeps a margin below the
+   29 % of that wrong consensus without analysing consensus sets that no plane dominates. */
 #define TVG__PLANE_DOMINANT 0.2
 /* The fewest off-plane matches that an epipole needs. */
 #define TVG__OFF_MIN 10

@@ -52,14 +52,18 @@
    and the plane analysis caught all but one (seed 138, 16 px of line error, accepted: its plane,
    refitted on 53 matches, was tilted, and in its family [e]x H the true epipole's refinement
    stopped at 35 off-plane matches where the true F has 48). Without the plane analysis (every
-   consensus kept), seeds 0-199 gave 14 wrong runs (above 10 px) on stereo 08 and 1 on stereo 09;
-   with 10 inner trials 1 (14.3 px), with 30 none, the largest errors 25.1 -> 14.3 -> 2.4 px
-   (stereo 08), 10.7 -> 9.0 -> 4.0 (09), 6.4 -> 1.6 -> 1.6 (01). With the plane analysis
+   consensus kept: a build for the measurement), seeds 0-199 gave 14 wrong runs (above 10 px) on
+   stereo 08 and 1 on stereo 09; with 10 inner trials 1 (14.3 px), with 30 none, the largest
+   errors 25.1 -> 14.3 -> 2.4 px (stereo 08), 10.7 -> 9.0 -> 4.0 (09), 6.4 -> 1.6 -> 1.6 (01).
+   With the plane analysis
    (TVG__PLANE_DOMINANT 0.2), seeds 0-599 of the 14 pairs (8400 runs), right / wrong / refused:
-   none 5967 / 4 / 2429 (with 0.3; stereo 08 seed 138, 09 seed 401, 05 seeds 262 and 444), 3
-   trials 5976 / 1 / 2423, 5 trials 5986 / 0 / 2414 (22 runs above 5 px of line error), 10
-   trials 5987 / 0 / 2413 (15), 20 trials 5986 / 0 / 2414 (9). Cost: 9 % more instructions on
-   aloe (callgrind, seeds 0-4; its errors unchanged), 2-4 % on the small pairs. */
+   none 5967 / 4 / 2429 (the previous version, with 0.3 as well: stereo 08 seed 138, 09 seed 401,
+   05 seeds 262 and 444; with 0.2 and no inner RANSAC 5967 / 2 / 2431, stereo 08 seed 138 and 09
+   seed 401 still wrong), 3 trials 5976 / 1 / 2423,
+   5 trials 5986 / 0 / 2414 (22 runs above 5 px of line error), 10 trials 5987 / 0 / 2413 (15),
+   20 trials 5986 / 0 / 2414 (9). 10 for the cost: 9 % more instructions on aloe (callgrind,
+   seeds 0-4; its errors unchanged), 2-4 % on the small pairs; 20 would double it for fewer
+   imprecise runs, none of them wrong. */
 #define INNER_TRIALS 10
 
 static int coincide(const double *s, double scale2)
