@@ -259,38 +259,31 @@ static void scatter_sums(const double s[FML_ACC_N], double *J, double *H, double
 static size_t cost_lanes_avx2(const double *q, size_t n, const double t[9], double sums[FML_ACC_N]);
 #endif
 
-/* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), and (if H) g9 = sum r grad r and
-   the exact Hessian of J / 2 in theta: with k = e / g, grad r = (xi - k w) / sqrt(g) for
-   w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t) and, since grad g = 2 w and the
-   Hessian of g is 2 V0, grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0
+/* J = sum r^2, r = e / sqrt(g), e = (xi, t), g = (t, V0[xi] t), g9 = sum r grad r and the exact
+   Hessian H of J / 2 in theta, over the n normalised pairs q: with k = e / g,
+   grad r = (xi - k w) / sqrt(g) for w = V0[xi] t = u2 (u2^T T P) + P T u1 u1^T (T the 3x3 of t)
+   and, since grad g = 2 w and the Hessian of g is 2 V0,
+   grad r grad r^T + r Hess r = (xi - 2 k w)(xi - 2 k w)^T / g - k^2 V0
    (so r grad r = k (xi - k w)). The Gauss-Newton part alone converges only linearly (rate 0.9
    seen in the shallow scene), where the residual term matters. Pairs at both epipoles (g = 0)
    contribute nothing. One pass over the pairs, with one division a pair (1 / g) and no square
    root: the first term is accumulated as the products of (xi - 2 k w) / g with (xi - 2 k w);
    u1, u2 have third entry 1, which the explicit products use. */
-static double cost(const double *p1, const double *p2, const double *q, size_t n, double f0,
-                   const double t[9], double *H, double g9[9])
+static double cost(const double *q, size_t n, const double t[9], double H[81], double g9[9])
 {
-    double J = 0, D1[9] = {0}, D2[9] = {0}, z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
-    size_t a = 0;
+    double J, D1[9] = {0}, D2[9] = {0}, sums[FML_ACC_N], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
+    size_t a;
     int i, j, nb = 0;
-    if (H) {
-        memset(H, 0, 81 * sizeof *H);
-        memset(g9, 0, 9 * sizeof *g9);
-    }
-    if (H && q) {
-        double sums[FML_ACC_N];
+    memset(H, 0, 81 * sizeof *H);
+    memset(g9, 0, 9 * sizeof *g9);
 #if TVG__AVX2_BUILD
-        a = tvg__avx2_runs() ? cost_lanes_avx2(q, n, t, sums) : cost_lanes_base(q, n, t, sums);
+    a = tvg__avx2_runs() ? cost_lanes_avx2(q, n, t, sums) : cost_lanes_base(q, n, t, sums);
 #else
-        a = cost_lanes_base(q, n, t, sums);
+    a = cost_lanes_base(q, n, t, sums);
 #endif
-        scatter_sums(sums, &J, H, g9, D1, D2);
-    }
-    for (; a < n; a++) { /* the last n % 4 pairs (all without q), one by one onto the lanes' sums */
-        const double x1 = q ? q[4 * a] : p1[2 * a] / f0, y1 = q ? q[4 * a + 1] : p1[2 * a + 1] / f0;
-        const double x2 = q ? q[4 * a + 2] : p2[2 * a] / f0;
-        const double y2 = q ? q[4 * a + 3] : p2[2 * a + 1] / f0;
+    scatter_sums(sums, &J, H, g9, D1, D2);
+    for (; a < n; a++) { /* the last n % 4 pairs, one by one onto the lanes' sums */
+        const double x1 = q[4 * a], y1 = q[4 * a + 1], x2 = q[4 * a + 2], y2 = q[4 * a + 3];
         const double a0 = t[0] * x1 + t[1] * y1 + t[2], a1 = t[3] * x1 + t[4] * y1 + t[5];
         const double a2 = t[6] * x1 + t[7] * y1 + t[8];
         const double b0 = t[0] * x2 + t[3] * y2 + t[6], b1 = t[1] * x2 + t[4] * y2 + t[7];
@@ -301,8 +294,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         ig = 1.0 / g; /* the one division of a pair */
         k = e * ig;
         J += e * k;
-        if (!H)
-            continue;
         zk = z + 9 * nb;
         yk = y + 9 * nb;
         xi[0] = x2 * x1, xi[1] = x2 * y1, xi[2] = x2;
@@ -326,8 +317,6 @@ static double cost(const double *p1, const double *p2, const double *q, size_t n
         D2[0] += k2 * x2 * x2, D2[1] += k2 * x2 * y2, D2[2] += k2 * x2;
         D2[4] += k2 * y2 * y2, D2[5] += k2 * y2;
     }
-    if (!H)
-        return J;
     D2[8] = D1[8];
     if (nb > 0)
         tvg__add_products9(H, z, y, nb);
@@ -530,13 +519,12 @@ static double newton_decrement(const lm_state *s, double d[NP])
 }
 
 /* J at the step d from s (in trial); 1, and s moved there and linearised, when it is lower. */
-static int take_step(const double *p1, const double *p2, const double *q, size_t n, double f0,
-                     const double d[NP], lm_state *s, lm_state *trial)
+static int take_step(const double *q, size_t n, const double d[NP], lm_state *s, lm_state *trial)
 {
     double tt[9];
     orth_step(&s->o, d, &trial->o);
     orth_theta(&trial->o, tt);
-    trial->J = cost(p1, p2, q, n, f0, tt, trial->H, trial->g);
+    trial->J = cost(q, n, tt, trial->H, trial->g);
     if (!(trial->J < s->J))
         return 0;
     *s = *trial;
@@ -553,9 +541,8 @@ static int take_step(const double *p1, const double *p2, const double *q, size_t
    ill-conditioned (on aloe's 6950 inliers the damping had to fall from 1e-3 to 1e-11 of the
    diagonal before the steps stopped crawling: 11-13 passes a refit, 4-6 this way). From the
    starts of a global search it is not used: there it led to higher minima. */
-static int lm_from(const double *p1, const double *p2, const double *q, size_t n, double f0,
-                   int max_iter, double tol, const double start[9], int newton_first,
-                   double *damping, double t[9], double *J, int *iters)
+static int lm_from(const double *q, size_t n, int max_iter, double tol, const double start[9],
+                   int newton_first, double *damping, double t[9], double *J, int *iters)
 {
     lm_state s, trial;
     double lambda = *damping, d[NP], tt[9];
@@ -563,7 +550,7 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
     if (st != TVG_OK)
         return st;
     orth_theta(&s.o, tt);
-    s.J = cost(p1, p2, q, n, f0, tt, s.H, s.g);
+    s.J = cost(q, n, tt, s.H, s.g);
     linearise(&s);
     st = TVG_ENOCONVERGE;
     for (it = 0; it < max_iter; it++) {
@@ -574,7 +561,7 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
         }
         /* a Newton step that failed from this s would fail again: tried once per s */
         if (newton_first && promise >= 0 && !newton_failed) {
-            if (take_step(p1, p2, q, n, f0, d, &s, &trial))
+            if (take_step(q, n, d, &s, &trial))
                 continue;
             newton_failed = 1;
         }
@@ -582,7 +569,7 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
             lambda *= 10; /* A indefinite: damp until positive definite, at no pass's cost */
         if (lambda > LAMBDA_MAX)
             break;
-        if (take_step(p1, p2, q, n, f0, d, &s, &trial)) {
+        if (take_step(q, n, d, &s, &trial)) {
             lambda = fmax(lambda / 10, LAMBDA_MIN);
             newton_failed = 0;
         } else if ((lambda *= 10) > LAMBDA_MAX) {
@@ -597,9 +584,8 @@ static int lm_from(const double *p1, const double *p2, const double *q, size_t n
     return st;
 }
 
-/* The normalised pairs (x1, y1, x2, y2) / f0, four doubles a pair, for the cost's passes: the
-   same quotients each pass would form, divided once. NULL when there is no memory for them (the
-   passes then divide). */
+/* The normalised pairs (x1, y1, x2, y2) / f0, four doubles a pair, for the cost's passes, in small
+   when they fit; NULL when there is no memory for them. */
 static double *normalised_pairs(const double *p1, const double *p2, size_t n, double f0,
                                 double *small, size_t small_pairs)
 {
@@ -622,11 +608,12 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
     double best = HUGE_VAL, small[4 * SMALL_PAIRS];
     double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
     int k, total = 0, best_st = TVG_ELAPACK;
+    if (!q)
+        return TVG_ENOMEM;
     for (k = 0; k < count; k++) {
         double tk[9], J = HUGE_VAL, lambda = LAMBDA_START; /* a failed start sets no J */
         int it = 0;
-        const int st = lm_from(p1, p2, q, n, f0, max_iter, tol, starts + 9 * k, 0, &lambda, tk, &J,
-                               &it);
+        const int st = lm_from(q, n, max_iter, tol, starts + 9 * k, 0, &lambda, tk, &J, &it);
         total += it;
         if (st == TVG_ELAPACK)
             continue;
@@ -652,8 +639,8 @@ int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter,
 {
     double J = HUGE_VAL;
     int it = 0;
-    /* the cost reads the pixels only where q is NULL */
-    const int st = lm_from(NULL, NULL, q, n, f0, max_iter, tol, start, 1, damping, t, &J, &it);
+    const int st = lm_from(q, n, max_iter, tol, start, 1, damping, t, &J, &it);
+    (void)f0; /* the pairs come normalised: f0 is not needed */
     *iterations = it;
     return st;
 }

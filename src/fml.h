@@ -9,7 +9,7 @@
    starts (unit normalised rank-2 theta, 9 doubles each), at most max_iter iterations each; t gets the lowest minimum of
    J = sum (xi, t)^2 / (t, V0[xi] t) (normalised coordinates, scale f0), *iterations the iterations
    summed over the starts. TVG_OK, TVG_ENOCONVERGE (the chosen start reached max_iter; t written),
-   TVG_ELAPACK. */
+   TVG_ELAPACK, TVG_ENOMEM (no memory for the normalised pairs, n > 256; nothing written). */
 int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
                         double tol, const double *starts, int count, double t[9], int *iterations);
 
@@ -20,7 +20,7 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
    Newton step is tried first wherever the Hessian is positive definite (lm_from in fml.c), so
    that an iteration (max_iter counts them) can cost two passes over the pairs. The
    n pairs come normalised, q = (x1, y1, x2, y2) = (p1, p2) / f0, four doubles a pair (from
-   tvg__consensus_gather_pairs: no copy of the pixels and no buffer of its own). */
+   tvg__consensus_gather_pairs: no copy of the pixels and no buffer of its own); f0 is not read. */
 double tvg__fundamental_ml_damping(void);
 int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter, double tol,
                              const double start[9], double *damping, double t[9], int *iterations);
