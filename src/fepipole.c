@@ -39,6 +39,16 @@
 #define DIP_PAIRS 128
 #define GOLDEN_ANGLE 2.399963229728653
 
+/* The problem, and the same problem with the images swapped (J(F; x1, x2) = J(F^T; x2, x1)),
+   searching whose image-2 epipole is searching the image-1 epipole. u1 and u2 point at the first
+   pair's point in image 1 and in image 2 of the normalised pairs (x1, y1, x2, y2), a pair's
+   points 4 doubles apart; the swapped view reads the same pairs with u1 at x2 and u2 at x1 (no
+   swapped copy) and has M and t0 transposed. */
+typedef struct view {
+    const double *u1, *u2;
+    double M[81], t0[9];
+} view;
+
 /* A basis b1, b2 (b[0..2], b[3..5]) of the orthogonal complement of the unit e: the F with
    F^T e = 0 are F = [b1 b2] C, C 2x3. */
 static void epipole_basis(const double e[3], double b[6])
@@ -153,11 +163,11 @@ static void project_moments(const double M[81], const double b[6], double M6[36]
                 }
 }
 
-/* J of F = [b1 b2] C over the pairs q (x1, y1, x2, y2 each) and, for X, the FNS matrix
+/* J of F = [b1 b2] C over the pairs of w and, for X, the FNS matrix
    X = sum xi6 xi6^T / g - sum (e / g)^2 V0_6 of the six-dimensional problem: xi6 = v (x) u1 with
    v = (b1.u2, b2.u2), e = v^T C u1, g = |P B C u1|^2 + |P C^T v|^2, and
    V0_6 = (v v^T) (x) P + (B^T P B) (x) (u1 u1^T) (V0 in the basis). */
-static double pass(const double *q, size_t n, size_t stride, const double b[6], const double c[6],
+static double pass(const view *w, size_t n, size_t stride, const double b[6], const double c[6],
                    double *X)
 {
     double S[3][6], A2[3] = {0, 0, 0}, A1[6] = {0, 0, 0, 0, 0, 0}, J = 0;
@@ -165,7 +175,8 @@ static double pass(const double *q, size_t n, size_t stride, const double b[6], 
     int k, l, j, m;
     memset(S, 0, sizeof S);
     for (a = 0; a < n; a += stride) {
-        const double x1 = q[4 * a], y1 = q[4 * a + 1], x2 = q[4 * a + 2], y2 = q[4 * a + 3];
+        const double x1 = w->u1[4 * a], y1 = w->u1[4 * a + 1];
+        const double x2 = w->u2[4 * a], y2 = w->u2[4 * a + 1];
         const double v0 = b[0] * x2 + b[1] * y2 + b[2], v1 = b[3] * x2 + b[4] * y2 + b[5];
         const double w0 = c[0] * x1 + c[1] * y1 + c[2], w1 = c[3] * x1 + c[4] * y1 + c[5];
         const double f0 = b[0] * w0 + b[3] * w1, f1 = b[1] * w0 + b[4] * w1;
@@ -209,24 +220,25 @@ static double pass(const double *q, size_t n, size_t stride, const double b[6], 
 
 /* J*(e), approximately: the least-algebraic-error C (inverse iteration on M6 from t0's
    projection), then one FNS step; the lower J of the two, its C in c and the basis in b. */
-static double profile(const double *q, size_t n, size_t stride, const double M[81],
-                      const double t0[9], const double e[3], double b[6], double c[6])
+static double profile(const view *w, size_t n, size_t stride, const double e[3], double b[6],
+                      double c[6])
 {
     double M6[36], X[36], c1[6], J0, J1;
     int i, j, k;
     epipole_basis(e, b);
-    project_moments(M, b, M6);
+    project_moments(w->M, b, M6);
     for (k = 0; k < 2; k++)
         for (j = 0; j < 3; j++)
-            c[3 * k + j] = b[3 * k] * t0[j] + b[3 * k + 1] * t0[3 + j] + b[3 * k + 2] * t0[6 + j];
+            c[3 * k + j] = b[3 * k] * w->t0[j] + b[3 * k + 1] * w->t0[3 + j] +
+                           b[3 * k + 2] * w->t0[6 + j];
     if (tvg__unit_norm(c, 6) < 1e-3)
         for (i = 0; i < 6; i++)
             c[i] = i == 0 || i == 4 ? sqrt(0.5) : 0.0;
     inverse_iterate(M6, ALGEBRAIC_STEPS, c);
-    J0 = pass(q, n, stride, b, c, X);
+    J0 = pass(w, n, stride, b, c, X);
     memcpy(c1, c, sizeof c1);
     inverse_iterate(X, FNS_STEPS, c1);
-    J1 = pass(q, n, stride, b, c1, NULL);
+    J1 = pass(w, n, stride, b, c1, NULL);
     if (J1 < J0) {
         memcpy(c, c1, sizeof c1);
         return J1;
@@ -274,13 +286,6 @@ static int lowest_apart(const double *J, const double *E, int from, int to, cons
     return best;
 }
 
-/* The pairs normalised by f0, (x1, y1, x2, y2) each, and the same problem with the images
-   swapped (J(F; x1, x2) = J(F^T; x2, x1)): pairs (x2, y2, x1, y1), M and t0 transposed. Searching
-   the swapped problem's image-2 epipole is searching the image-1 epipole. */
-typedef struct view {
-    double *q, M[81], t0[9];
-} view;
-
 static void transpose3(const double a[9], double b[9])
 {
     int i, j;
@@ -289,17 +294,11 @@ static void transpose3(const double a[9], double b[9])
             b[3 * j + i] = a[3 * i + j];
 }
 
-static void make_views(const double *p1, const double *p2, size_t n, double f0, const double M[81],
-                       const double t0[9], view v[2])
+static void make_views(const double *q, const double M[81], const double t0[9], view v[2])
 {
-    size_t a;
     int i, j;
-    for (a = 0; a < n; a++) {
-        v[0].q[4 * a] = v[1].q[4 * a + 2] = p1[2 * a] / f0;
-        v[0].q[4 * a + 1] = v[1].q[4 * a + 3] = p1[2 * a + 1] / f0;
-        v[0].q[4 * a + 2] = v[1].q[4 * a] = p2[2 * a] / f0;
-        v[0].q[4 * a + 3] = v[1].q[4 * a + 1] = p2[2 * a + 1] / f0;
-    }
+    v[0].u1 = v[1].u2 = q;
+    v[0].u2 = v[1].u1 = q + 2;
     memcpy(v[0].M, M, sizeof v[0].M);
     memcpy(v[0].t0, t0, sizeof v[0].t0);
     for (i = 0; i < 9; i++) /* xi = u2 (x) u1 at 3 i + j becomes u1 (x) u2 at 3 j + i */
@@ -329,8 +328,8 @@ static void dip_pairs(const double *q, size_t n, const double t0[9], int np, int
     }
 }
 
-int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
-                        const double t0[9], double *starts)
+int tvg__epipole_starts(const double *q, size_t n, const double M[81], const double t0[9],
+                        double *starts)
 {
     enum { count = TVG__EPIPOLE_STARTS };
     enum { G = TVG__EPIPOLE_GRID };
@@ -340,22 +339,20 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     view v[2];
     int k, s, chosen[TVG__EPIPOLE_STARTS], *pick;
     size_t a;
-    J = malloc((8 * n + 16 * (size_t)total) * sizeof *J);
+    J = malloc(16 * (size_t)total * sizeof *J);
     pick = malloc((size_t)np * sizeof *pick);
     if (!J || !pick) {
         free(J);
         free(pick);
         return TVG_ENOMEM;
     }
-    v[0].q = J + total;
-    v[1].q = v[0].q + 4 * n;
-    E = v[1].q + 4 * n;
+    E = J + total;
     BC = E + 3 * (size_t)total; /* b and c of each profile, 12 doubles */
-    make_views(p1, p2, n, f0, M, t0, v);
-    dip_pairs(v[0].q, n, t0, np, pick, E); /* E as scratch until the grid is made */
+    make_views(q, M, t0, v);
+    dip_pairs(q, n, t0, np, pick, E); /* E as scratch until the grid is made */
     for (a = 0; a < n; a++) {
-        mx += v[0].q[4 * a + 2];
-        my += v[0].q[4 * a + 3];
+        mx += q[4 * a + 2];
+        my += q[4 * a + 3];
     }
     ax[6] = mx / (double)n, ax[7] = my / (double)n, ax[8] = 1;
     tvg__unit_norm(ax + 6, 3);
@@ -363,14 +360,14 @@ int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0,
     for (k = 0; k < G; k++)
         grid_point(ax, k, G, E + 3 * k);
     for (k = 0; k < 2 * np; k++) { /* the dips: e at a pair's point in image 2, then image 1 */
-        const double *u = (k < np ? v[0].q : v[1].q) + 4 * (size_t)pick[k % np] + 2;
+        const double *u = v[k >= np].u2 + 4 * (size_t)pick[k % np];
         double *e = E + 3 * (G + k);
         e[0] = u[0], e[1] = u[1], e[2] = 1;
         tvg__unit_norm(e, 3);
     }
     for (k = 0; k < total; k++) {
         const view *w = v + (k >= G + np);
-        J[k] = profile(w->q, n, stride, w->M, w->t0, E + 3 * k, BC + 12 * k, BC + 12 * k + 6);
+        J[k] = profile(w, n, stride, E + 3 * k, BC + 12 * k, BC + 12 * k + 6);
     }
     for (s = 0; s < count; s++) { /* the grid's valleys apart, then the lowest dips */
         const view *w;

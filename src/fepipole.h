@@ -21,10 +21,11 @@
 #endif
 
 /* The TVG__EPIPOLE_STARTS starts (unit normalised theta, 9 doubles each) in the lowest
-   valleys of J*(e) = min J over F^T e = 0, for the pairs p1, p2 (pixels, n of them) with scale
-   f0: M is their mean moment matrix (1/n) sum xi xi^T (9x9), t0 any unit theta near the
-   estimates (the start of the inverse iterations). TVG_OK, TVG_ENOMEM. */
-int tvg__epipole_starts(const double *p1, const double *p2, size_t n, double f0, const double M[81],
-                        const double t0[9], double *starts);
+   valleys of J*(e) = min J over F^T e = 0, for the n pairs q normalised by f0, (x1, y1, x2, y2)
+   = (p1, p2) / f0 each (those of tvg__fundamental_ml_pairs): M is their mean moment matrix
+   (1/n) sum xi xi^T (9x9), t0 any unit theta near the estimates (the start of the inverse
+   iterations). TVG_OK, TVG_ENOMEM. */
+int tvg__epipole_starts(const double *q, size_t n, const double M[81], const double t0[9],
+                        double *starts);
 
 #endif /* TVG_FEPIPOLE_H */

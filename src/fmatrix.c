@@ -4,6 +4,7 @@
    second-order bias vector is zero for F because the two images' noise is independent), the
    optimal a-posteriori rank-2 correction, and the choice of method. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fepipole.h"
@@ -691,8 +692,8 @@ static int rank2_correct(const double *p1, const double *p2, size_t n, double f0
    the 8-point estimate and the epipole starts. *count gets their number. Away from that case the
    other starts were measured to reach the same minimum (SPEC section 8 scenes, 600 trials). The
    8-point matrix makes the determinacy and near-planarity tests (by eight_point_clear where it
-   is clear, by its eigenvalues otherwise). */
-static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
+   is clear, by its eigenvalues otherwise). q: the pairs normalised, for the epipole search. */
+static int ml_starts(const double *p1, const double *p2, const double *q, size_t n, double f0,
                      double starts[9 * ML_STARTS], int *count)
 {
     double F8[9], w[9], t8[9], A[81], M[81], c1[2], c2[2], s1, s2;
@@ -726,7 +727,7 @@ static int ml_starts(const double *p1, const double *p2, size_t n, double f0,
     if (!tvg__f_to_normalised(F8, f0, starts + 18))
         return TVG_EDEGENERATE;
     *count = ML_STARTS;
-    return tvg__epipole_starts(p1, p2, n, f0, M, starts, starts + 27);
+    return tvg__epipole_starts(q, n, M, starts, starts + 27);
 }
 
 /* The sum of squared Sampson distances of the pixel F, pixels^2. */
@@ -739,20 +740,33 @@ static double pixel_cost(const double *p1, const double *p2, size_t n, const dou
     return J;
 }
 
+/* ML from its starts; the pairs normalised once, for the epipole search and ML's passes. */
+static int estimate_ml(const double *p1, const double *p2, size_t n, const tvg__fopt *o,
+                       double t[9], int *iters)
+{
+    double starts[9 * ML_STARTS], small[4 * TVG__ML_SMALL_PAIRS];
+    double *q = tvg__fundamental_ml_pairs(p1, p2, n, o->f0, small);
+    int st, count = 0;
+    if (!q)
+        return TVG_ENOMEM;
+    st = ml_starts(p1, p2, q, n, o->f0, starts, &count);
+    if (st == TVG_OK)
+        st = tvg__fundamental_ml(q, n, o->max_iter, o->tol, starts, count, t, iters);
+    if (q != small)
+        free(q);
+    return st;
+}
+
 static int estimate_normalised(const double *p1, const double *p2, size_t n, int method,
                                const tvg__fopt *o, double t[9], int *iters)
 {
-    double starts[9 * ML_STARTS];
-    int st, count = 0;
-    if (method == TVG_FUNDAMENTAL_ML) {
-        st = ml_starts(p1, p2, n, o->f0, starts, &count);
-        if (st != TVG_OK)
-            return st;
-        return tvg__fundamental_ml(p1, p2, n, o->f0, o->max_iter, o->tol, starts, count, t, iters);
-    }
-    st = eight_point_start(p1, p2, n, o->f0, starts);
+    double start[9];
+    int st;
+    if (method == TVG_FUNDAMENTAL_ML)
+        return estimate_ml(p1, p2, n, o, t, iters);
+    st = eight_point_start(p1, p2, n, o->f0, start);
     if (st == TVG_OK)
-        st = algebraic(p1, p2, n, o->f0, method, starts, t, NULL);
+        st = algebraic(p1, p2, n, o->f0, method, start, t, NULL);
     if (st == TVG_OK)
         st = rank2_correct(p1, p2, n, o->f0, t);
     return st;

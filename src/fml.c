@@ -584,12 +584,10 @@ static int lm_from(const double *q, size_t n, int max_iter, double tol, const do
     return st;
 }
 
-/* The normalised pairs (x1, y1, x2, y2) / f0, four doubles a pair, for the cost's passes, in small
-   when they fit; NULL when there is no memory for them. */
-static double *normalised_pairs(const double *p1, const double *p2, size_t n, double f0,
-                                double *small, size_t small_pairs)
+double *tvg__fundamental_ml_pairs(const double *p1, const double *p2, size_t n, double f0,
+                                  double *small)
 {
-    double *q = n <= small_pairs ? small : malloc(4 * n * sizeof *q);
+    double *q = n <= TVG__ML_SMALL_PAIRS ? small : malloc(4 * n * sizeof *q);
     size_t a;
     if (!q)
         return NULL;
@@ -600,16 +598,11 @@ static double *normalised_pairs(const double *p1, const double *p2, size_t n, do
     return q;
 }
 
-#define SMALL_PAIRS 256
-
-int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                        double tol, const double *starts, int count, double t[9], int *iterations)
+int tvg__fundamental_ml(const double *q, size_t n, int max_iter, double tol, const double *starts,
+                        int count, double t[9], int *iterations)
 {
-    double best = HUGE_VAL, small[4 * SMALL_PAIRS];
-    double *q = normalised_pairs(p1, p2, n, f0, small, SMALL_PAIRS);
+    double best = HUGE_VAL;
     int k, total = 0, best_st = TVG_ELAPACK;
-    if (!q)
-        return TVG_ENOMEM;
     for (k = 0; k < count; k++) {
         double tk[9], J = HUGE_VAL, lambda = LAMBDA_START; /* a failed start sets no J */
         int it = 0;
@@ -623,8 +616,6 @@ int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0,
             memcpy(t, tk, sizeof tk);
         }
     }
-    if (q != small)
-        free(q);
     *iterations = total;
     return best_st;
 }

@@ -5,13 +5,21 @@
 
 #include <stddef.h>
 
-/* Levenberg-Marquardt on the orthonormal representation from each of the count
-   starts (unit normalised rank-2 theta, 9 doubles each), at most max_iter iterations each; t gets the lowest minimum of
-   J = sum (xi, t)^2 / (t, V0[xi] t) (normalised coordinates, scale f0), *iterations the iterations
-   summed over the starts. TVG_OK, TVG_ENOCONVERGE (the chosen start reached max_iter; t written),
-   TVG_ELAPACK, TVG_ENOMEM (no memory for the normalised pairs, n > 256; nothing written). */
-int tvg__fundamental_ml(const double *p1, const double *p2, size_t n, double f0, int max_iter,
-                        double tol, const double *starts, int count, double t[9], int *iterations);
+/* The n pairs normalised, q = (x1, y1, x2, y2) = (p1, p2) / f0, four doubles a pair, for
+   tvg__fundamental_ml and tvg__epipole_starts: in small (4 TVG__ML_SMALL_PAIRS doubles) when
+   n <= TVG__ML_SMALL_PAIRS, else in memory of malloc (the caller frees q when it is not small);
+   NULL when there is no memory. */
+#define TVG__ML_SMALL_PAIRS 256
+double *tvg__fundamental_ml_pairs(const double *p1, const double *p2, size_t n, double f0,
+                                  double *small);
+
+/* Levenberg-Marquardt on the orthonormal representation from each of the count starts (unit
+   normalised rank-2 theta, 9 doubles each), at most max_iter iterations each, over the n pairs q
+   of tvg__fundamental_ml_pairs; t gets the lowest minimum of J = sum (xi, t)^2 / (t, V0[xi] t)
+   (normalised coordinates), *iterations the iterations summed over the starts. TVG_OK,
+   TVG_ENOCONVERGE (the chosen start reached max_iter; t written), TVG_ELAPACK. */
+int tvg__fundamental_ml(const double *q, size_t n, int max_iter, double tol, const double *starts,
+                        int count, double t[9], int *iterations);
 
 /* The same from one start whose basin is known (the robust F's refits, each from the previous
    one's minimum), with Levenberg-Marquardt's damping starting at *damping and left where it
