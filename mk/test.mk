@@ -201,15 +201,22 @@ $(eval $(call objects,$(NOAVX2_B)/obj,src,CC,NOAVX2_LIB_CFLAGS))
 SIMD_OBJ := $(B)/tests/obj/simd_check.o
 ALL_OBJ += $(NOAVX2_OBJ) $(SIMD_OBJ)
 
-# objects.list (the same list as $(STATIC)'s) rebuilds the archive when a source is removed
-$(NOAVX2_B)/libtvg.a: $(NOAVX2_OBJ) $(B)/obj/objects.list
-	rm -f $@
-	$(AR) rcs $@ $(NOAVX2_OBJ)
+# $(call library_variant,DIR,OBJECTS): DIR/libtvg.a, the archive of the objects in the variable
+# OBJECTS (the library compiled again with other flags), and DIR/simd_check, the same program
+# as $(B)/tests/simd_check linked with it ($^: the object, then the archive); for this build and
+# the one-lane one below. objects.list (the same list as $(STATIC)'s) rebuilds the archive when a
+# source is removed.
+define library_variant
+$(1)/libtvg.a: $$($(2)) $$(B)/obj/objects.list
+	rm -f $$@
+	$$(AR) rcs $$@ $$($(2))
 
-# the same program linked with each library ($^: the object, then the archive)
+$(1)/simd_check: $$(SIMD_OBJ) $(1)/libtvg.a
+	$$(CC) $$(CFLAGS) $$^ -o $$@ $$(LAPACK_LIBS) $$(LDFLAGS)
+endef
+$(eval $(call library_variant,$(NOAVX2_B),NOAVX2_OBJ))
+
 $(B)/tests/simd_check: $(SIMD_OBJ) $(STATIC)
-$(NOAVX2_B)/simd_check: $(SIMD_OBJ) $(NOAVX2_B)/libtvg.a
-$(B)/tests/simd_check $(NOAVX2_B)/simd_check:
 	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
 simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2 (the library again with -DTVG_NO_AVX2, one program run on both)
@@ -246,16 +253,10 @@ ONELANE_TEST_OBJ := $(patsubst tests/%.c,$(ONELANE_B)/tests/%.o,$(TEST_SRC))
 ONELANE_TEST_CFLAGS = $(TEST_CFLAGS) -DTVG_NO_VECTOR
 $(eval $(call objects,$(ONELANE_B)/tests,tests,CC,ONELANE_TEST_CFLAGS))
 ALL_OBJ += $(ONELANE_OBJ) $(ONELANE_TEST_OBJ)
-
-$(ONELANE_B)/libtvg.a: $(ONELANE_OBJ) $(B)/obj/objects.list
-	rm -f $@
-	$(AR) rcs $@ $(ONELANE_OBJ)
+$(eval $(call library_variant,$(ONELANE_B),ONELANE_OBJ))
 
 $(ONELANE_B)/check_tvg: $(ONELANE_TEST_OBJ) $(ONELANE_B)/libtvg.a
 	$(CC) $(CFLAGS) $(ONELANE_TEST_OBJ) -o $@ $(ONELANE_B)/libtvg.a $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)
-
-$(ONELANE_B)/simd_check: $(SIMD_OBJ) $(ONELANE_B)/libtvg.a
-	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
 .PHONY: onelane-simd onelane-check
 # the quick part (make check): the one-lane library compiles, and simd_check's calls on it
