@@ -22,10 +22,15 @@
 static const int tvg__fmono2_of[9] = {3, 4, 1, 4, 5, 2, 1, 2, 0};
 
 /* The tables by monomial take the pairs' monomials this many pairs at a time, so that each sum
-   is loaded and stored once per block (src/fmatrix.c's too). */
+   is loaded and stored once per block (src/fmatrix.c's too). Not a tuning knob: four is the
+   block that tvg__fmono_add_row is written out for (four broadcasts, one sum of four products
+   in a fixed order): with another value it would add the wrong number of pairs. */
 #define TVG__FBLOCK 4
+#if TVG__FBLOCK != 4
+#  error "tvg__fmono_add_row adds blocks of exactly 4 pairs"
+#endif
 
-/* t[j] += sum_b c_b m1_b[j], j < len, over the TVG__FBLOCK pairs b with c_b = m2_b[i] (c points
+/* t[j] += sum_b c_b m1_b[j], j < len, over the TVG__FBLOCK = 4 pairs b with c_b = m2_b[i] (c points
    at m2_0[i]; the pairs' monomials are stride apart), TVG__LANES entries at a time. */
 static inline void tvg__fmono_add_row(double *t, const double *m1, int len, const double *c,
                                       int stride)
