@@ -625,13 +625,12 @@ double tvg__fundamental_ml_damping(void)
     return LAMBDA_START;
 }
 
-int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter, double tol,
+int tvg__fundamental_ml_warm(const double *q, size_t n, int max_iter, double tol,
                              const double start[9], double *damping, double t[9], int *iterations)
 {
     double J = HUGE_VAL;
     int it = 0;
     const int st = lm_from(q, n, max_iter, tol, start, 1, damping, t, &J, &it);
-    (void)f0; /* the pairs come normalised: f0 is not needed */
     *iterations = it;
     return st;
 }

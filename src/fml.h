@@ -28,9 +28,9 @@ int tvg__fundamental_ml(const double *q, size_t n, int max_iter, double tol, con
    Newton step is tried first wherever the Hessian is positive definite (lm_from in fml.c), so
    that an iteration (max_iter counts them) can cost two passes over the pairs. The
    n pairs come normalised, q = (x1, y1, x2, y2) = (p1, p2) / f0, four doubles a pair (from
-   tvg__consensus_gather_pairs: no copy of the pixels and no buffer of its own); f0 is not read. */
+   tvg__consensus_gather_pairs: no copy of the pixels and no buffer of its own). */
 double tvg__fundamental_ml_damping(void);
-int tvg__fundamental_ml_warm(const double *q, size_t n, double f0, int max_iter, double tol,
+int tvg__fundamental_ml_warm(const double *q, size_t n, int max_iter, double tol,
                              const double start[9], double *damping, double t[9], int *iterations);
 
 #endif /* TVG_FML_H */

@@ -206,7 +206,7 @@ static int ml_from(const tvg__consensus *c, const unsigned char *mask, const dou
         return st;
     if (!(tvg__unit_norm(start, 9) > 0))
         return TVG_EDEGENERATE;
-    st = tvg__fundamental_ml_warm(c->g1, m, c->f0, ctx->fopt.max_iter, ctx->fopt.tol, start,
+    st = tvg__fundamental_ml_warm(c->g1, m, ctx->fopt.max_iter, ctx->fopt.tol, start,
                                   &ctx->state->damping, t, &it);
     if (st != TVG_OK && st != TVG_ENOCONVERGE)
         return st;
