@@ -19,7 +19,8 @@ DESTDIR ?=
 
 CC ?= cc
 CXX ?= c++
-CFLAGS ?= -O2 -g
+DEFAULT_CFLAGS := -O2 -g
+CFLAGS ?= $(DEFAULT_CFLAGS)
 CXXFLAGS ?= -O2 -g
 
 WARN := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual \
@@ -160,11 +161,11 @@ include mk/demo.mk mk/install.mk mk/test.mk mk/fuzz.mk mk/abi.mk mk/maint.mk
 # The AVX-transition lint (tests/check_avx_transitions.py) holds for the default flags, GCC 12 or
 # Clang 14 at -O2; other flags change what the compiler inlines and where it clears the upper
 # register halves (at -O1 and -Os GCC leaves AVX functions without vzeroupper: a cost only).
-ifeq ($(strip $(CFLAGS)),-O2 -g)
+ifeq ($(strip $(CFLAGS)),$(DEFAULT_CFLAGS))
 AVX_LINT = @if command -v python3 > /dev/null; then python3 tests/check_avx_transitions.py $(OBJ); \
   else echo "check_avx_transitions: skipped (no python3)"; fi
 else
-AVX_LINT = @echo "check_avx_transitions: skipped (CFLAGS is not the default -O2 -g)"
+AVX_LINT = @echo "check_avx_transitions: skipped (CFLAGS is not the default $(DEFAULT_CFLAGS))"
 endif
 
 # ---- aggregates ---------------------------------------------------------------------------------

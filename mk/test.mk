@@ -202,8 +202,8 @@ SIMD_OBJ := $(B)/tests/obj/simd_check.o
 ALL_OBJ += $(NOAVX2_OBJ) $(SIMD_OBJ)
 
 # $(call library_variant,DIR,OBJECTS): DIR/libtvg.a, the archive of the objects in the variable
-# OBJECTS (the library compiled again with other flags), and DIR/simd_check, the same program
-# as $(B)/tests/simd_check linked with it ($^: the object, then the archive); for this build and
+# OBJECTS (the library compiled again with other flags), and the prerequisites of DIR/simd_check,
+# the same program as $(B)/tests/simd_check linked with it (its rule below); for this build and
 # the one-lane one below. objects.list (the same list as $(STATIC)'s) rebuilds the archive when a
 # source is removed.
 define library_variant
@@ -212,12 +212,10 @@ $(1)/libtvg.a: $$($(2)) $$(B)/obj/objects.list
 	$$(AR) rcs $$@ $$($(2))
 
 $(1)/simd_check: $$(SIMD_OBJ) $(1)/libtvg.a
-	$$(CC) $$(CFLAGS) $$^ -o $$@ $$(LAPACK_LIBS) $$(LDFLAGS)
 endef
 $(eval $(call library_variant,$(NOAVX2_B),NOAVX2_OBJ))
 
 $(B)/tests/simd_check: $(SIMD_OBJ) $(STATIC)
-	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
 simd-check: $(B)/tests/simd_check $(NOAVX2_B)/simd_check ## results bit-identical with and without AVX2 (the library again with -DTVG_NO_AVX2, one program run on both)
 	@$(RUN) $(B)/tests/simd_check > $(B)/simd_check.out
@@ -254,6 +252,10 @@ ONELANE_TEST_CFLAGS = $(TEST_CFLAGS) -DTVG_NO_VECTOR
 $(eval $(call objects,$(ONELANE_B)/tests,tests,CC,ONELANE_TEST_CFLAGS))
 ALL_OBJ += $(ONELANE_OBJ) $(ONELANE_TEST_OBJ)
 $(eval $(call library_variant,$(ONELANE_B),ONELANE_OBJ))
+
+# simd_check linked with the library, the -DTVG_NO_AVX2 one or the one-lane one (above)
+$(B)/tests/simd_check $(NOAVX2_B)/simd_check $(ONELANE_B)/simd_check:
+	$(CC) $(CFLAGS) $^ -o $@ $(LAPACK_LIBS) $(LDFLAGS)
 
 $(ONELANE_B)/check_tvg: $(ONELANE_TEST_OBJ) $(ONELANE_B)/libtvg.a
 	$(CC) $(CFLAGS) $(ONELANE_TEST_OBJ) -o $@ $(ONELANE_B)/libtvg.a $(LAPACK_LIBS) $(CHECK_LIBS) $(LDFLAGS)

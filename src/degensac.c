@@ -677,12 +677,12 @@ static void count_group(const tvg__dg_points *p, size_t k, size_t *touched)
     }
 }
 
-/* The flagged matches of the 8 at k that share their point in p's image with others. */
-static void count_groups8(const tvg__dg_points *p, const unsigned char *flag, size_t k,
-                          size_t *touched)
+/* The flagged matches k <= i < end that share their point in p's image with others. */
+static void count_groups(const tvg__dg_points *p, const unsigned char *flag, size_t k, size_t end,
+                         size_t *touched)
 {
     size_t i;
-    for (i = k; i < k + 8; i++)
+    for (i = k; i < end; i++)
         if (flag[i] && !p->single[i])
             count_group(p, i, touched);
 }
@@ -707,20 +707,18 @@ static size_t distinct(const tvg__degensac *d, const unsigned char *flag, size_t
             sum1 += f & s1;
             sum2 += f & s2;
             if (f & ~s1)
-                count_groups8(p1, flag, k, &t1);
+                count_groups(p1, flag, k, k + 8, &t1);
             if (f & ~s2)
-                count_groups8(p2, flag, k, &t2);
+                count_groups(p2, flag, k, k + 8, &t2);
         }
         c1 += (size_t)((sum1 * ones) >> 56);
         c2 += (size_t)((sum2 * ones) >> 56);
     }
+    count_groups(p1, flag, k, m, &t1);
+    count_groups(p2, flag, k, m, &t2);
     for (; k < m; k++) {
         c1 += flag[k] & p1->single[k];
         c2 += flag[k] & p2->single[k];
-        if (flag[k] && !p1->single[k])
-            count_group(p1, k, &t1);
-        if (flag[k] && !p2->single[k])
-            count_group(p2, k, &t2);
     }
     for (j = 0; j < t1; j++)
         p1->seen[p1->multi[j]] = 0;
@@ -944,7 +942,8 @@ static size_t epipole_support(const tvg__degensac *d, size_t m, const double e[3
                               unsigned char *flag, size_t *own)
 {
     unsigned char *in = flag ? flag : d->in;
-    skew_times(e, d->H, F);
+    if (F)
+        skew_times(e, d->H, F);
     return support_from(d, m, flag_epipole(d, m, e, beat, in), in, against, beat, own);
 }
 
@@ -1070,14 +1069,14 @@ static size_t search_epipole(tvg__degensac *d, const double *x1, const double *x
     }
     for (trial = 0; trial < PARALLAX_TRIALS; trial++) {
         const size_t a = below(rng, me), b = below(rng, me);
-        double e[3], Fs[9];
+        double e[3];
         size_t count;
         if (a == b)
             continue;
         cross(d->lines + 3 * a, d->lines + 3 * b, e);
         if (!(tvg__unit_norm(e, 3) > 0))
             continue;
-        count = epipole_support(d, me, e, against, best_sample, Fs, NULL, &own);
+        count = epipole_support(d, me, e, against, best_sample, NULL, NULL, &own);
         if (count <= best_sample || !admissible(count, own, against))
             continue;
         best_sample = count;

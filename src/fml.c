@@ -271,11 +271,9 @@ static size_t cost_lanes_avx2(const double *q, size_t n, const double t[9], doub
    u1, u2 have third entry 1, which the explicit products use. */
 static double cost(const double *q, size_t n, const double t[9], double H[81], double g9[9])
 {
-    double J, D1[9] = {0}, D2[9] = {0}, sums[FML_ACC_N], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
+    double J, D1[9], D2[9], sums[FML_ACC_N], z[TVG__BLOCK * 9], y[TVG__BLOCK * 9];
     size_t a;
     int i, j, nb = 0;
-    memset(H, 0, 81 * sizeof *H);
-    memset(g9, 0, 9 * sizeof *g9);
 #if TVG__AVX2_BUILD
     a = tvg__avx2_runs() ? cost_lanes_avx2(q, n, t, sums) : cost_lanes_base(q, n, t, sums);
 #else

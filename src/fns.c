@@ -285,8 +285,6 @@ typedef tvg__mask tvg__mask2;
 /* The pseudo-inverse of sym3.h once more, for four lanes (tvg__sym3_pinv2_fast_avx2). */
 #  define SYM3_FN(name) name##_avx2
 #  define tvg__vabs(x) ((tvg__vec)((tvg__mask)(x) & ~(tvg__mask)TVG__VDUP(-0.0)))
-#  undef TVG__NOT_GT /* the compare instruction, not GCC's blend of constants */
-#  define TVG__NOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((__m256d)(a), (__m256d)(b), _CMP_NGT_UQ))
 #  include "sym3_kernel.h"
 #  undef tvg__vabs
 #  undef SYM3_FN

@@ -77,18 +77,10 @@ static int solve(const double *x1, const double *x2, double *h)
     return tvg__unit_norm(h, 9) > 0;
 }
 
-/* The Sampson distance, two points at a time (src/simd.h). GCC's generic vector comparison
-   becomes a blend of constants, or without SSE4.1 a loop over the lanes: the compare
-   instruction is the mask itself. */
-#if defined(__SSE2__) && TVG__LANES == 2
-#  define KNOT_GT(a, b) ((tvg__mask)_mm_cmpngt_pd((a), (b)))
-#else
-#  define KNOT_GT(a, b) TVG__NOT_GT(a, b)
-#endif
+/* The Sampson distance, two points at a time (src/simd.h). */
 #define KFN(name) name##_sse2
 #include "model_h_sampson.h"
 #undef KFN
-#undef KNOT_GT
 
 static void residuals_sse2(const double *h, const double *x1, const double *x2, size_t n,
                            double *d2)
@@ -379,11 +371,9 @@ TVG__INLINE tvg__vec sampson_last(const double *h, const double *a, const double
    and the system support it: four points at a time, the same results. */
 #  if TVG__AVX2_BUILD
 #    include "avx2_begin.h"
-#    define KNOT_GT(a, b) ((tvg__mask)_mm256_cmp_pd((a), (b), _CMP_NGT_UQ))
 #    define KFN(name) name##_avx2
 #    include "model_h_sampson.h"
 #    undef KFN
-#    undef KNOT_GT
 #    define KDIST(h, x, y, u, v) sampson_avx2(h, x, y, u, v)
 #    include "score_block_kernel.h"
 #    undef KDIST
@@ -426,6 +416,12 @@ static void residuals(const double *h, const double *x1, const double *x2, size_
 #  define SCORE_BLOCK NULL
 #endif
 
-const tvg__model tvg__model_homography = {4,           MIN_SUPPORT, degenerate, solve, residuals,
-                                          fit,         refit,       1.0,        0,     0,
-                                          SCORE_BLOCK, 0,           0};
+const tvg__model tvg__model_homography = {.sample_size = 4,
+                                          .min_support = MIN_SUPPORT,
+                                          .degenerate = degenerate,
+                                          .solve = solve,
+                                          .residuals = residuals,
+                                          .fit = fit,
+                                          .refit = refit,
+                                          .models_per_sample = 1.0,
+                                          .score_block = SCORE_BLOCK};

@@ -20,6 +20,6 @@ TVG__INLINE tvg__vec KFN(sampson)(const double h[9], tvg__vec x, tvg__vec y, tvg
     const tvg__vec y22 = y2 * y2;
     const tvg__vec p = j0 * j0 + j1 * j1 + y22, q = j0 * k0 + j1 * k1, r = k0 * k0 + k1 * k1 + y22;
     const tvg__vec det = p * r - q * q, num = r * e0 * e0 - 2.0 * q * e0 * e1 + p * e1 * e1;
-    const tvg__mask bad = KNOT_GT(det, TVG__VDUP(0.0));
+    const tvg__mask bad = TVG__NOT_GT(det, TVG__VDUP(0.0));
     return TVG__SELECT(TVG__NOT(bad), num / det) + TVG__SELECT(bad, TVG__VDUP(HUGE_VAL));
 }

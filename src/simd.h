@@ -27,8 +27,6 @@ static inline tvg__vec tvg__vset(double a, double b)
 #  define TVG__ALL(m) (((m)[0] & (m)[1]) != 0)
 #  define TVG__NOT(m) (~(m))
 #  define TVG__MASK_SET(m, i) ((m)[i] = -1)
-/* Lanes where a > b fails (NaN included). */
-#  define TVG__NOT_GT(a, b) (((a) > (b)) == 0)
 /* a where the mask m is set, else +0. */
 #  define TVG__SELECT(m, a) ((tvg__vec)((tvg__mask)(a) & (m)))
 static inline tvg__vec tvg__vabs(tvg__vec x)
@@ -42,6 +40,8 @@ static inline tvg__vec tvg__vabs(tvg__vec x)
    instructions give the mask directly. */
 #  if defined(__SSE2__)
 #    include <emmintrin.h>
+/* Lanes where a > b fails (NaN included). */
+#    define TVG__NOT_GT(a, b) ((tvg__mask)_mm_cmpngt_pd((a), (b)))
 #    define TVG__LT(a, b) ((tvg__mask)_mm_cmplt_pd((a), (b)))
 #    define TVG__LE(a, b) ((tvg__mask)_mm_cmple_pd((a), (b)))
 #    define TVG__EQ(a, b) ((tvg__mask)_mm_cmpeq_pd((a), (b)))
@@ -51,6 +51,7 @@ static inline tvg__vec tvg__vabs(tvg__vec x)
 #    define TVG__BLEND(m, a, b)                                                                    \
       ((tvg__vec)_mm_or_pd(_mm_and_pd((__m128d)(m), (a)), _mm_andnot_pd((__m128d)(m), (b))))
 #  else
+#    define TVG__NOT_GT(a, b) (((a) > (b)) == 0)
 #    define TVG__LT(a, b) ((tvg__mask)((a) < (b)))
 #    define TVG__LE(a, b) ((tvg__mask)((a) <= (b)))
 #    define TVG__EQ(a, b) ((tvg__mask)((a) == (b)))

@@ -20,6 +20,7 @@ typedef long long tvg__mask4 __attribute__((vector_size(32)));
 #undef TVG__MASK_SET
 #undef TVG__NOT
 #undef TVG__SELECT
+#undef TVG__NOT_GT
 #undef TVG__LT
 #undef TVG__EQ
 #undef TVG__BLEND
@@ -34,6 +35,7 @@ typedef long long tvg__mask4 __attribute__((vector_size(32)));
 #define TVG__MASK_SET(m, i) ((m)[i] = -1)
 #define TVG__NOT(m) (~(m))
 #define TVG__SELECT(m, a) ((tvg__vec4)_mm256_and_pd((__m256d)(m), (a)))
+#define TVG__NOT_GT(a, b) ((tvg__mask4)_mm256_cmp_pd((__m256d)(a), (__m256d)(b), _CMP_NGT_UQ))
 #define TVG__LT(a, b) ((tvg__mask4)_mm256_cmp_pd((a), (b), _CMP_LT_OQ))
 #define TVG__EQ(a, b) ((tvg__mask4)_mm256_cmp_pd((a), (b), _CMP_EQ_OQ))
 #define TVG__BLEND(m, a, b) ((tvg__vec4)_mm256_blendv_pd((b), (a), (__m256d)(m)))

@@ -48,6 +48,11 @@ def legacy_sse(body):
     return any("%xmm" in ops and not mn.startswith("v") for _, mn, ops, _ in body)
 
 
+def wide(ops):
+    """Whether an instruction's operands name a 256-bit or 512-bit register."""
+    return "%ymm" in ops or "%zmm" in ops
+
+
 def leaves(body, name, obj, known):
     """The calls, jumps out and returns of one function reached with dirty upper halves."""
     index = {a: i for i, (a, _, _, _) in enumerate(body)}
@@ -63,7 +68,7 @@ def leaves(body, name, obj, known):
             a, mn, ops, reloc = body[i]
             if mn in ("vzeroupper", "vzeroall"):
                 dirty = False
-            elif "%ymm" in ops or "%zmm" in ops:
+            elif wide(ops):
                 dirty = True
             t = TARGET.match(ops)
             inside = t and t.group(2) == name and reloc is None and int(t.group(1), 16) in index
@@ -94,14 +99,15 @@ def main(paths):
     objs = {p: functions(p) for p in paths}
     # whether each function of the objects has legacy-encoded SSE (a file's own functions
     # first: static functions of different files may share a name)
-    every = {n: legacy_sse(b) for fs in objs.values() for n, b in fs.items()}
+    legacy = {p: {n: legacy_sse(b) for n, b in fs.items()} for p, fs in objs.items()}
+    every = {n: v for ls in legacy.values() for n, v in ls.items()}
     any_legacy = any(every.values())
     found = []
     for p, fs in objs.items() if any_legacy else ():
         obj = p.rsplit("/", 1)[-1]
-        known = dict(every, **{n: legacy_sse(b) for n, b in fs.items()})
+        known = dict(every, **legacy[p])
         for name, body in fs.items():
-            if any("%ymm" in ops or "%zmm" in ops for _, _, ops, _ in body):
+            if any(wide(ops) for _, _, ops, _ in body):
                 found += leaves(body, name, obj, known)
     for f in found:
         print(f)
